@@ -1,0 +1,277 @@
+//! Normalised probability vectors over a finite set of states.
+
+use thiserror::Error;
+
+/// What happened when a vector of weights was normalised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[must_use]
+pub enum Normalisation {
+    /// The weights had positive mass and were scaled to sum to one.
+    Normal,
+    /// Every weight was zero (or underflowed): the result is uniform over the allowed states.
+    /// MRBP counts these as degenerate updates.
+    Degenerate,
+}
+
+/// A weight vector could not become a distribution.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DistributionError {
+    /// A distribution over no states is meaningless.
+    #[error("a distribution needs at least one state")]
+    Empty,
+    /// A weight was NaN, infinite or negative.
+    #[error("weight {index} is {value}, not a finite non-negative number")]
+    BadWeight {
+        /// Index of the offending weight.
+        index: usize,
+        /// The offending value.
+        value: f32,
+    },
+    /// Two vectors that must range over the same states do not.
+    #[error("length mismatch: {left} states against {right}")]
+    LengthMismatch {
+        /// States of the left operand.
+        left: usize,
+        /// States of the right operand.
+        right: usize,
+    },
+}
+
+/// A probability distribution over `len()` states: finite, non-negative, summing to one.
+///
+/// The invariant is established by every constructor, so a `Distribution` handed to a
+/// function is always usable as is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Distribution {
+    p: Vec<f32>,
+}
+
+impl Distribution {
+    /// The uniform distribution over `states` states.
+    ///
+    /// # Panics
+    /// If `states` is zero (a programming error, not an input error).
+    pub fn uniform(states: usize) -> Self {
+        assert!(states > 0, "a distribution needs at least one state");
+        Self {
+            p: vec![1.0 / states as f32; states],
+        }
+    }
+
+    /// The uniform distribution over the states where `allowed` is true (all states if none is).
+    pub fn uniform_over(allowed: &[bool]) -> Self {
+        let mut p = vec![0.0; allowed.len()];
+        fill_uniform(&mut p, Some(allowed));
+        Self { p }
+    }
+
+    /// Normalises `weights` into a distribution. All-zero weights become uniform over the
+    /// `allowed` states (or all states) and are reported as [`Normalisation::Degenerate`].
+    pub fn from_weights(
+        mut weights: Vec<f32>,
+        allowed: Option<&[bool]>,
+    ) -> Result<(Self, Normalisation), DistributionError> {
+        if weights.is_empty() {
+            return Err(DistributionError::Empty);
+        }
+        if let Some((index, &value)) = weights
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && **w >= 0.0))
+        {
+            return Err(DistributionError::BadWeight { index, value });
+        }
+        if let Some(mask) = allowed {
+            if mask.len() != weights.len() {
+                return Err(DistributionError::LengthMismatch {
+                    left: weights.len(),
+                    right: mask.len(),
+                });
+            }
+        }
+        let how = normalise_in_place(&mut weights, allowed);
+        Ok((Self { p: weights }, how))
+    }
+
+    /// Wraps weights that the caller has already normalised with [`normalise_in_place`].
+    ///
+    /// Checked in debug builds only: this is the hot path of message passing.
+    pub fn from_normalised(p: Vec<f32>) -> Self {
+        debug_assert!(!p.is_empty());
+        debug_assert!(p.iter().all(|w| w.is_finite() && *w >= 0.0));
+        debug_assert!((p.iter().map(|&w| w as f64).sum::<f64>() - 1.0).abs() < 1e-3);
+        Self { p }
+    }
+
+    /// Number of states.
+    pub fn len(&self) -> usize {
+        self.p.len()
+    }
+
+    /// Always false: a distribution has at least one state.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The probabilities, indexed by state.
+    pub fn as_slice(&self) -> &[f32] {
+        &self.p
+    }
+
+    /// Gives the vector back.
+    pub fn into_vec(self) -> Vec<f32> {
+        self.p
+    }
+
+    /// Probability of one state.
+    pub fn get(&self, state: usize) -> f32 {
+        self.p[state]
+    }
+
+    /// The most probable state; ties go to the lowest index, so the answer is deterministic.
+    pub fn argmax(&self) -> usize {
+        let mut best = 0;
+        for (i, &w) in self.p.iter().enumerate() {
+            if w > self.p[best] {
+                best = i;
+            }
+        }
+        best
+    }
+
+    /// Shannon entropy in nats.
+    pub fn entropy(&self) -> f64 {
+        self.p
+            .iter()
+            .filter(|&&w| w > 0.0)
+            .map(|&w| {
+                let w = w as f64;
+                -w * w.ln()
+            })
+            .sum()
+    }
+
+    /// Kullback-Leibler divergence `KL(self || other)` in nats; infinite where `other` rules
+    /// out a state that `self` allows.
+    pub fn kl_divergence(&self, other: &Distribution) -> Result<f64, DistributionError> {
+        if self.len() != other.len() {
+            return Err(DistributionError::LengthMismatch {
+                left: self.len(),
+                right: other.len(),
+            });
+        }
+        let mut kl = 0.0;
+        for (&p, &q) in self.p.iter().zip(&other.p) {
+            if p > 0.0 {
+                if q <= 0.0 {
+                    return Ok(f64::INFINITY);
+                }
+                kl += p as f64 * (p as f64 / q as f64).ln();
+            }
+        }
+        Ok(kl.max(0.0))
+    }
+
+    /// Largest absolute difference between two distributions (the residual of loopy BP).
+    pub fn max_abs_diff(&self, other: &Distribution) -> f32 {
+        self.p
+            .iter()
+            .zip(&other.p)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max)
+    }
+
+    /// Mixes with the uniform distribution: `(1 - eps) p + eps / n`.
+    ///
+    /// MRBP applies this to every received advice message so that two neighbours whose advice
+    /// does not overlap cannot veto every state between them.
+    pub fn mix_uniform(&mut self, eps: f32) {
+        let floor = eps / self.p.len() as f32;
+        for w in &mut self.p {
+            *w = (1.0 - eps) * *w + floor;
+        }
+    }
+}
+
+/// Scales `weights` to sum to one. All-zero weights (including weights that are zero outside
+/// `allowed`) become uniform over `allowed` and the result is [`Normalisation::Degenerate`].
+///
+/// The weights must be finite and non-negative.
+pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Normalisation {
+    // Summing in f64 keeps the result exact enough for vectors of 10^5 states and more.
+    let sum: f64 = weights.iter().map(|&w| w as f64).sum();
+    if sum > 0.0 && sum.is_finite() {
+        let inv = (1.0 / sum) as f32;
+        for w in weights.iter_mut() {
+            *w *= inv;
+        }
+        Normalisation::Normal
+    } else {
+        fill_uniform(weights, allowed);
+        Normalisation::Degenerate
+    }
+}
+
+fn fill_uniform(weights: &mut [f32], allowed: Option<&[bool]>) {
+    let count = allowed.map_or(weights.len(), |m| m.iter().filter(|&&a| a).count());
+    match allowed {
+        Some(mask) if count > 0 => {
+            let u = 1.0 / count as f32;
+            for (w, &a) in weights.iter_mut().zip(mask) {
+                *w = if a { u } else { 0.0 };
+            }
+        }
+        _ => {
+            let u = 1.0 / weights.len() as f32;
+            weights.fill(u);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_zero_weights_become_uniform_over_allowed_states_and_are_degenerate() {
+        let (d, how) =
+            Distribution::from_weights(vec![0.0; 4], Some(&[true, false, true, false])).unwrap();
+        assert_eq!(how, Normalisation::Degenerate);
+        assert_eq!(d.as_slice(), &[0.5, 0.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn nan_weight_is_rejected_with_its_index() {
+        let err = Distribution::from_weights(vec![1.0, f32::NAN], None).unwrap_err();
+        assert!(matches!(err, DistributionError::BadWeight { index: 1, .. }));
+    }
+
+    #[test]
+    fn argmax_breaks_ties_toward_the_lowest_index() {
+        let (d, _) = Distribution::from_weights(vec![1.0, 3.0, 3.0], None).unwrap();
+        assert_eq!(d.argmax(), 1);
+    }
+
+    #[test]
+    fn entropy_of_uniform_is_ln_n_and_kl_to_itself_is_zero() {
+        let u = Distribution::uniform(8);
+        assert!((u.entropy() - (8f64).ln()).abs() < 1e-6);
+        assert!(u.kl_divergence(&u).unwrap().abs() < 1e-9);
+    }
+
+    #[test]
+    fn kl_is_infinite_where_the_other_rules_out_a_state() {
+        let (p, _) = Distribution::from_weights(vec![0.5, 0.5], None).unwrap();
+        let (q, _) = Distribution::from_weights(vec![1.0, 0.0], None).unwrap();
+        assert_eq!(p.kl_divergence(&q).unwrap(), f64::INFINITY);
+    }
+
+    #[test]
+    fn mixing_with_uniform_keeps_the_sum_at_one() {
+        let (mut d, _) = Distribution::from_weights(vec![1.0, 0.0, 0.0, 0.0], None).unwrap();
+        d.mix_uniform(0.1);
+        let s: f32 = d.as_slice().iter().sum();
+        assert!((s - 1.0).abs() < 1e-6);
+        assert!(d.get(3) > 0.0);
+    }
+}

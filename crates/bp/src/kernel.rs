@@ -1,0 +1,165 @@
+//! Sparse compatibility kernels in compressed-row form.
+
+use thiserror::Error;
+
+/// A kernel row could not be stored.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum KernelError {
+    /// A column index is not below the number of columns.
+    #[error("row {row}: column {column} is out of range for {columns} columns")]
+    ColumnOutOfRange {
+        /// Row holding the entry.
+        row: usize,
+        /// The offending column.
+        column: u32,
+        /// Number of columns of the kernel.
+        columns: usize,
+    },
+    /// A weight is NaN, infinite or negative.
+    #[error("row {row}, column {column}: weight {value} is not a finite non-negative number")]
+    BadWeight {
+        /// Row holding the entry.
+        row: usize,
+        /// Column of the entry.
+        column: u32,
+        /// The offending value.
+        value: f32,
+    },
+    /// The kernel would have more nonzeros than a `u32` offset can address.
+    #[error("more than {} nonzeros", u32::MAX)]
+    TooLarge,
+}
+
+/// A non-negative compatibility `psi(x_j, x_i)` stored as compressed rows (CSR): row `x_j`
+/// holds the states `x_i` it is compatible with and their weights.
+///
+/// Memory is 8 bytes per nonzero (a `u32` column and an `f32` weight) plus 4 bytes per row.
+/// It is never densified.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SparseKernel {
+    columns: usize,
+    row_starts: Vec<u32>,
+    cols: Vec<u32>,
+    weights: Vec<f32>,
+}
+
+impl SparseKernel {
+    /// Builds a kernel with `columns` columns from its rows, each a list of `(column, weight)`.
+    /// Zero weights are dropped; columns within a row are sorted.
+    pub fn from_rows<R>(columns: usize, rows: R) -> Result<Self, KernelError>
+    where
+        R: IntoIterator,
+        R::Item: IntoIterator<Item = (u32, f32)>,
+    {
+        let mut kernel = SparseKernel {
+            columns,
+            row_starts: vec![0],
+            cols: Vec::new(),
+            weights: Vec::new(),
+        };
+        let mut row_buf: Vec<(u32, f32)> = Vec::new();
+        for (row, entries) in rows.into_iter().enumerate() {
+            row_buf.clear();
+            for (column, value) in entries {
+                if column as usize >= columns {
+                    return Err(KernelError::ColumnOutOfRange {
+                        row,
+                        column,
+                        columns,
+                    });
+                }
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(KernelError::BadWeight { row, column, value });
+                }
+                if value > 0.0 {
+                    row_buf.push((column, value));
+                }
+            }
+            row_buf.sort_unstable_by_key(|&(c, _)| c);
+            kernel.cols.extend(row_buf.iter().map(|&(c, _)| c));
+            kernel.weights.extend(row_buf.iter().map(|&(_, w)| w));
+            let end = u32::try_from(kernel.cols.len()).map_err(|_| KernelError::TooLarge)?;
+            kernel.row_starts.push(end);
+        }
+        Ok(kernel)
+    }
+
+    /// Number of rows (states of the sender `x_j`).
+    pub fn rows(&self) -> usize {
+        self.row_starts.len() - 1
+    }
+
+    /// Number of columns (states of the recipient `x_i`).
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    /// Number of stored (nonzero) entries.
+    pub fn nonzeros(&self) -> usize {
+        self.cols.len()
+    }
+
+    /// Bytes held by the kernel's arrays.
+    pub fn memory_bytes(&self) -> usize {
+        self.row_starts.len() * 4 + self.cols.len() * 4 + self.weights.len() * 4
+    }
+
+    /// The columns and weights of one row.
+    pub fn row(&self, row: usize) -> (&[u32], &[f32]) {
+        let start = self.row_starts[row] as usize;
+        let end = self.row_starts[row + 1] as usize;
+        (&self.cols[start..end], &self.weights[start..end])
+    }
+
+    /// `out(x_i) += sum_{x_j} h(x_j) psi(x_j, x_i)`: the un-normalised sum of Eq. 2.
+    ///
+    /// # Panics
+    /// If `h` does not have `rows()` entries or `out` does not have `columns()` entries.
+    pub fn accumulate_transposed(&self, h: &[f32], out: &mut [f32]) {
+        assert_eq!(h.len(), self.rows(), "h must have one entry per kernel row");
+        assert_eq!(
+            out.len(),
+            self.columns,
+            "out must have one entry per column"
+        );
+        for (row, &weight) in h.iter().enumerate() {
+            if weight == 0.0 {
+                continue;
+            }
+            let start = self.row_starts[row] as usize;
+            let end = self.row_starts[row + 1] as usize;
+            for (&col, &w) in self.cols[start..end].iter().zip(&self.weights[start..end]) {
+                // Columns were checked against `columns` at construction.
+                out[col as usize] += weight * w;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_of_range_column_is_reported_with_its_row() {
+        let err = SparseKernel::from_rows(2, vec![vec![(0, 1.0)], vec![(2, 1.0)]]).unwrap_err();
+        assert_eq!(
+            err,
+            KernelError::ColumnOutOfRange {
+                row: 1,
+                column: 2,
+                columns: 2
+            }
+        );
+    }
+
+    #[test]
+    fn transposed_product_matches_the_dense_sum() {
+        let k = SparseKernel::from_rows(3, vec![vec![(2, 0.5), (0, 0.5)], vec![(1, 1.0)]]).unwrap();
+        let mut out = vec![0.0; 3];
+        k.accumulate_transposed(&[0.25, 0.75], &mut out);
+        assert_eq!(out, vec![0.125, 0.75, 0.125]);
+        assert_eq!(k.row(0), (&[0u32, 2][..], &[0.5f32, 0.5][..]));
+        assert_eq!(k.memory_bytes(), 3 * 4 + 3 * 8);
+    }
+}

@@ -1,0 +1,152 @@
+//! The sum-product updates of MRBP: the belief (paper Eq. 1) and the advice message (Eq. 2).
+
+use crate::{normalise_in_place, Distribution, Normalisation, SparseKernel};
+
+/// Multiplies `acc` by `factor` element by element and rescales so that the largest entry is
+/// one. Returns false when the product is zero everywhere.
+///
+/// Rescaling after every factor keeps products of hundreds of peaked messages inside the
+/// range of `f32`; entries that fall below `f32::MIN_POSITIVE` relative to the largest one
+/// carry no weight that could ever matter after normalisation.
+pub fn multiply_rescaled(acc: &mut [f32], factor: &[f32]) -> bool {
+    assert_eq!(
+        acc.len(),
+        factor.len(),
+        "factors must range over the same states"
+    );
+    let mut max = 0.0f32;
+    for (a, &f) in acc.iter_mut().zip(factor) {
+        *a *= f;
+        max = max.max(*a);
+    }
+    if max <= 0.0 {
+        return false;
+    }
+    if !(0.5..=2.0).contains(&max) {
+        let inv = 1.0 / max;
+        for a in acc.iter_mut() {
+            *a *= inv;
+        }
+    }
+    true
+}
+
+/// The belief `b(x) = Z phi(x) prod_j m_j(x)` (Eq. 1).
+///
+/// A product that is zero everywhere becomes uniform over `allowed` and is reported as
+/// [`Normalisation::Degenerate`].
+pub fn belief<'a>(
+    local_evidence: &[f32],
+    messages: impl IntoIterator<Item = &'a Distribution>,
+    allowed: Option<&[bool]>,
+) -> (Distribution, Normalisation) {
+    let mut acc = local_evidence.to_vec();
+    let mut alive = rescale(&mut acc);
+    for m in messages {
+        if !alive {
+            break;
+        }
+        alive = multiply_rescaled(&mut acc, m.as_slice());
+    }
+    if !alive {
+        acc.fill(0.0);
+    }
+    let how = normalise_in_place(&mut acc, allowed);
+    (Distribution::from_normalised(acc), how)
+}
+
+/// The cavity product `h(x) = phi(x) prod_{k != skip} m_k(x)` that a sender folds into its
+/// advice to neighbour `skip` (Eq. 2), computed directly rather than by dividing the belief,
+/// so that a message with zeros never poisons the result. Unnormalised: only its shape
+/// matters, and its largest entry is kept between 0.5 and 2 (or it is all zeros).
+pub fn cavity<'a>(
+    local_evidence: &[f32],
+    messages: impl IntoIterator<Item = &'a Distribution>,
+    skip: usize,
+) -> Vec<f32> {
+    let mut acc = local_evidence.to_vec();
+    let mut alive = rescale(&mut acc);
+    for (k, m) in messages.into_iter().enumerate() {
+        if k == skip {
+            continue;
+        }
+        if !alive {
+            break;
+        }
+        alive = multiply_rescaled(&mut acc, m.as_slice());
+    }
+    if !alive {
+        acc.fill(0.0);
+    }
+    acc
+}
+
+/// The advice message `m(x_i) = Z sum_{x_j} h(x_j) psi(x_j, x_i)` (Eq. 2) from a cavity
+/// product `h` over the sender's states, normalised. A message that is zero everywhere
+/// becomes uniform over `allowed` and is reported as degenerate.
+pub fn advice(
+    cavity: &[f32],
+    kernel: &SparseKernel,
+    allowed: Option<&[bool]>,
+) -> (Distribution, Normalisation) {
+    let mut out = vec![0.0f32; kernel.columns()];
+    kernel.accumulate_transposed(cavity, &mut out);
+    let how = normalise_in_place(&mut out, allowed);
+    (Distribution::from_normalised(out), how)
+}
+
+/// Rescales a non-negative vector so its largest entry is one; false if it is all zeros.
+fn rescale(acc: &mut [f32]) -> bool {
+    let max = acc.iter().copied().fold(0.0f32, f32::max);
+    if max <= 0.0 {
+        return false;
+    }
+    let inv = 1.0 / max;
+    for a in acc.iter_mut() {
+        *a *= inv;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dist(w: &[f32]) -> Distribution {
+        Distribution::from_weights(w.to_vec(), None).unwrap().0
+    }
+
+    #[test]
+    fn belief_is_the_normalised_product() {
+        let (b, how) = belief(
+            &[1.0, 1.0, 2.0],
+            [&dist(&[1.0, 1.0, 0.0]), &dist(&[1.0, 3.0, 1.0])],
+            None,
+        );
+        assert_eq!(how, Normalisation::Normal);
+        assert!((b.get(0) - 0.25).abs() < 1e-6 && (b.get(1) - 0.75).abs() < 1e-6);
+    }
+
+    #[test]
+    fn contradicting_messages_give_a_degenerate_uniform_belief() {
+        let (b, how) = belief(&[1.0, 1.0], [&dist(&[1.0, 0.0]), &dist(&[0.0, 1.0])], None);
+        assert_eq!(how, Normalisation::Degenerate);
+        assert_eq!(b.as_slice(), &[0.5, 0.5]);
+    }
+
+    #[test]
+    fn cavity_leaves_out_exactly_the_skipped_message() {
+        let ms = [dist(&[1.0, 0.0]), dist(&[1.0, 1.0])];
+        let h = cavity(&[1.0, 1.0], &ms, 0);
+        assert_eq!(h[0], h[1], "the vetoing message 0 must be left out");
+        let h = cavity(&[1.0, 1.0], &ms, 1);
+        assert_eq!(h[1], 0.0, "message 0 must be kept when 1 is skipped");
+    }
+
+    #[test]
+    fn advice_sums_the_kernel_rows_weighted_by_the_cavity() {
+        let k = SparseKernel::from_rows(2, vec![vec![(1, 1.0)], vec![(0, 1.0)]]).unwrap();
+        let (m, _) = advice(&[1.0, 0.0], &k, None);
+        assert_eq!(m.as_slice(), &[0.0, 1.0]);
+    }
+}

@@ -1,0 +1,5 @@
+//! The `mrbp` command.
+
+fn main() {
+    println!("mrbp: being built");
+}

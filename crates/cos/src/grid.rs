@@ -1,0 +1,231 @@
+//! The occupancy grid every other part of chain-of-sight stands on.
+
+use thiserror::Error;
+
+/// A position in the map frame, in metres (x right, y up, as in ROS).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Point {
+    /// Metres to the right of the map frame's origin.
+    pub x: f64,
+    /// Metres up from the map frame's origin.
+    pub y: f64,
+}
+
+impl Point {
+    /// A point from its coordinates.
+    pub const fn new(x: f64, y: f64) -> Self {
+        Self { x, y }
+    }
+
+    /// Euclidean distance to another point.
+    pub fn distance(self, other: Point) -> f64 {
+        (self.x - other.x).hypot(self.y - other.y)
+    }
+}
+
+/// A cell of the grid: column `x` from the left, row `y` from the bottom.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Cell {
+    /// Column, from the left edge.
+    pub x: u32,
+    /// Row, from the bottom edge (the first row of a ROS map image is the top one).
+    pub y: u32,
+}
+
+impl Cell {
+    /// A cell from its column and row.
+    pub const fn new(x: u32, y: u32) -> Self {
+        Self { x, y }
+    }
+}
+
+/// A grid could not be built from its parts.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GridError {
+    /// Width or height is zero, or their product overflows.
+    #[error("a map must have at least one cell, got {width} x {height}")]
+    Empty {
+        /// Columns.
+        width: usize,
+        /// Rows.
+        height: usize,
+    },
+    /// The resolution is not a positive finite number of metres per cell.
+    #[error("resolution must be a positive number of metres per cell, got {0}")]
+    BadResolution(f64),
+    /// The origin is not finite.
+    #[error("origin must be finite, got [{0}, {1}]")]
+    BadOrigin(f64, f64),
+    /// The cell data does not have `width * height` entries.
+    #[error("{width} x {height} map needs {expected} cells, got {got}")]
+    WrongCellCount {
+        /// Columns.
+        width: usize,
+        /// Rows.
+        height: usize,
+        /// `width * height`.
+        expected: usize,
+        /// Cells supplied.
+        got: usize,
+    },
+}
+
+/// An occupancy grid: `width x height` square cells of `resolution` metres, the lower-left
+/// corner of cell (0, 0) at `origin` in the map frame (ROS map_server convention). A cell is
+/// occupied or free; unknown cells are occupied, because a robot must not plan through them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridMap {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point,
+    /// Row-major from the bottom row: index `y * width + x`.
+    occupied: Vec<bool>,
+}
+
+impl GridMap {
+    /// A grid from its cells, row-major from the bottom row (`occupied[y * width + x]`).
+    pub fn new(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: Point,
+        occupied: Vec<bool>,
+    ) -> Result<Self, GridError> {
+        let expected = width
+            .checked_mul(height)
+            .filter(|&n| n > 0 && width <= u32::MAX as usize && height <= u32::MAX as usize)
+            .ok_or(GridError::Empty { width, height })?;
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(GridError::BadResolution(resolution));
+        }
+        if !(origin.x.is_finite() && origin.y.is_finite()) {
+            return Err(GridError::BadOrigin(origin.x, origin.y));
+        }
+        if occupied.len() != expected {
+            return Err(GridError::WrongCellCount {
+                width,
+                height,
+                expected,
+                got: occupied.len(),
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            resolution,
+            origin,
+            occupied,
+        })
+    }
+
+    /// Columns.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Rows.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.occupied.len()
+    }
+
+    /// Always false: a grid has at least one cell.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// Map-frame position of the lower-left corner of cell (0, 0).
+    pub fn origin(&self) -> Point {
+        self.origin
+    }
+
+    /// The occupancy of every cell, row-major from the bottom row.
+    pub fn cells(&self) -> &[bool] {
+        &self.occupied
+    }
+
+    /// Flat index of a cell (`y * width + x`).
+    pub fn index(&self, cell: Cell) -> usize {
+        cell.y as usize * self.width + cell.x as usize
+    }
+
+    /// The cell with a flat index.
+    pub fn cell_at(&self, index: usize) -> Cell {
+        Cell::new((index % self.width) as u32, (index / self.width) as u32)
+    }
+
+    /// Whether a cell is occupied; cells off the map are occupied.
+    pub fn is_occupied(&self, cell: Cell) -> bool {
+        (cell.x as usize) >= self.width
+            || (cell.y as usize) >= self.height
+            || self.occupied[self.index(cell)]
+    }
+
+    /// Whether the cell at signed coordinates is occupied; off the map counts as occupied.
+    pub fn is_occupied_xy(&self, x: i64, y: i64) -> bool {
+        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height {
+            return true;
+        }
+        self.occupied[y as usize * self.width + x as usize]
+    }
+
+    /// The cell containing a map-frame point, or `None` off the map.
+    pub fn cell_of(&self, p: Point) -> Option<Cell> {
+        let fx = ((p.x - self.origin.x) / self.resolution).floor();
+        let fy = ((p.y - self.origin.y) / self.resolution).floor();
+        if fx < 0.0 || fy < 0.0 || fx >= self.width as f64 || fy >= self.height as f64 {
+            return None;
+        }
+        Some(Cell::new(fx as u32, fy as u32))
+    }
+
+    /// The map-frame centre of a cell.
+    pub fn center_of(&self, cell: Cell) -> Point {
+        Point::new(
+            self.origin.x + (cell.x as f64 + 0.5) * self.resolution,
+            self.origin.y + (cell.y as f64 + 0.5) * self.resolution,
+        )
+    }
+
+    /// Whether a point lies on the map and in a free cell.
+    pub fn is_free_point(&self, p: Point) -> bool {
+        self.cell_of(p).is_some_and(|c| !self.is_occupied(c))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_and_cells_convert_both_ways_with_the_origin_at_the_lower_left() {
+        let map = GridMap::new(4, 3, 0.5, Point::new(-1.0, 2.0), vec![false; 12]).unwrap();
+        assert_eq!(map.cell_of(Point::new(-1.0, 2.0)), Some(Cell::new(0, 0)));
+        assert_eq!(map.cell_of(Point::new(0.9, 3.4)), Some(Cell::new(3, 2)));
+        assert_eq!(map.cell_of(Point::new(1.0, 2.0)), None);
+        assert_eq!(map.center_of(Cell::new(1, 1)), Point::new(-0.25, 2.75));
+    }
+
+    #[test]
+    fn wrong_cell_count_is_an_error_naming_both_counts() {
+        let err = GridMap::new(2, 2, 1.0, Point::default(), vec![false; 3]).unwrap_err();
+        assert!(matches!(
+            err,
+            GridError::WrongCellCount {
+                expected: 4,
+                got: 3,
+                ..
+            }
+        ));
+    }
+}
