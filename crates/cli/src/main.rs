@@ -1,5 +1,39 @@
-//! The `mrbp` command.
+//! The `mrbp` command: every user-facing job of the project, one subcommand each.
+//!
+//! Arguments are parsed into plain structs here; each subcommand's module resolves them into
+//! checked configuration and runs. Errors are reported with their whole chain of causes and
+//! exit code 2 for bad input, 1 for a failed run.
 
-fn main() {
-    println!("mrbp: being built");
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod infer;
+
+/// Multi-Robot Belief Propagation.
+#[derive(Debug, Parser)]
+#[command(name = "mrbp", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Loopy belief propagation on a UAI MARKOV model; writes its marginals in MAR format.
+    Infer(infer::InferArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Infer(args) => infer::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
 }
