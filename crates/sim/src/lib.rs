@@ -1,4 +1,8 @@
 //! # mrbp-sim: the simulated world of MRBP
 //!
-//! (Being built: see the project's issues.) Scenarios, bodies that drive and collide,
-//! sensors, navigation, the radio medium and the trial runner.
+//! Scenarios, bodies that drive and collide, sensors, navigation, the radio medium and the
+//! trial runner.
+
+pub mod nav;
+pub mod radio;
+pub mod world;

@@ -1,0 +1,1 @@
+//! Navigation: the wavefront planner and VFH+ local obstacle avoidance.

@@ -1,0 +1,1 @@
+//! The radio medium that carries the nodes' datagrams between robots.

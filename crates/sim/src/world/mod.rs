@@ -1,0 +1,1 @@
+//! The physical world: bodies that drive and collide, and their sensors.
