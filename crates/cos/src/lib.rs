@@ -6,13 +6,22 @@
 //! the centralised baselines.
 //!
 //! ```
-//! use mrbp_cos::{Cell, GridMap, Point};
+//! use mrbp_cos::{Cell, DistanceField, FreeSpace, GridMap, Point};
 //!
 //! let map = GridMap::new(10, 5, 0.1, Point::new(0.0, 0.0), vec![false; 50])?;
 //! assert_eq!(map.cell_of(Point::new(0.25, 0.05)), Some(Cell::new(2, 0)));
+//! let free = FreeSpace::inflate(&map, 0.05);
+//! let field = DistanceField::from_cell(&free, Cell::new(1, 2));
+//! assert!((field.distance(Cell::new(4, 2)) - 0.3).abs() < 1e-6);
 //! # Ok::<(), mrbp_cos::GridError>(())
 //! ```
 
+mod clearance;
+mod distance_field;
+mod free_space;
 mod grid;
 
+pub use clearance::Clearance;
+pub use distance_field::DistanceField;
+pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point};

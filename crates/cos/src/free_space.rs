@@ -1,0 +1,140 @@
+//! Free space: the cells a robot's centre may occupy once obstacles are inflated by its radius.
+
+use crate::{Cell, Clearance, GridMap, Point};
+
+/// The cells whose centre is farther than the robot radius from every occupied cell (and
+/// from the map edge), from the map's [`Clearance`] field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSpace {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point,
+    radius_m: f64,
+    free: Vec<bool>,
+}
+
+impl FreeSpace {
+    /// Inflates the map's obstacles by `radius_m` metres.
+    pub fn inflate(map: &GridMap, radius_m: f64) -> FreeSpace {
+        Self::from_clearance(map, &Clearance::of(map), radius_m)
+    }
+
+    /// Inflates with a clearance field already computed for this map.
+    pub fn from_clearance(map: &GridMap, clearance: &Clearance, radius_m: f64) -> FreeSpace {
+        let r = radius_m.max(0.0) as f32;
+        let free = clearance
+            .as_slice()
+            .iter()
+            .zip(map.cells())
+            .map(|(&c, &occ)| !occ && c > r)
+            .collect();
+        FreeSpace {
+            width: map.width(),
+            height: map.height(),
+            resolution: map.resolution(),
+            origin: map.origin(),
+            radius_m,
+            free,
+        }
+    }
+
+    /// Columns.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Rows.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// Map-frame position of the lower-left corner of cell (0, 0).
+    pub fn origin(&self) -> Point {
+        self.origin
+    }
+
+    /// The inflation radius in metres.
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Whether each cell is free, row-major from the bottom row.
+    pub fn as_slice(&self) -> &[bool] {
+        &self.free
+    }
+
+    /// Whether a cell is free; cells off the map are not.
+    pub fn is_free(&self, cell: Cell) -> bool {
+        (cell.x as usize) < self.width
+            && (cell.y as usize) < self.height
+            && self.free[cell.y as usize * self.width + cell.x as usize]
+    }
+
+    /// Whether the cell at signed coordinates is free; off the map is not.
+    pub fn is_free_xy(&self, x: i64, y: i64) -> bool {
+        x >= 0
+            && y >= 0
+            && (x as usize) < self.width
+            && (y as usize) < self.height
+            && self.free[y as usize * self.width + x as usize]
+    }
+
+    /// Whether the cell containing a map-frame point is free.
+    pub fn is_free_point(&self, p: Point) -> bool {
+        self.cell_of(p).is_some_and(|c| self.is_free(c))
+    }
+
+    /// The cell containing a map-frame point, or `None` off the map.
+    pub fn cell_of(&self, p: Point) -> Option<Cell> {
+        let fx = ((p.x - self.origin.x) / self.resolution).floor();
+        let fy = ((p.y - self.origin.y) / self.resolution).floor();
+        if !(fx >= 0.0 && fy >= 0.0 && fx < self.width as f64 && fy < self.height as f64) {
+            return None;
+        }
+        Some(Cell::new(fx as u32, fy as u32))
+    }
+
+    /// The map-frame centre of a cell.
+    pub fn center_of(&self, cell: Cell) -> Point {
+        Point::new(
+            self.origin.x + (cell.x as f64 + 0.5) * self.resolution,
+            self.origin.y + (cell.y as f64 + 0.5) * self.resolution,
+        )
+    }
+
+    /// Number of free cells.
+    pub fn free_count(&self) -> usize {
+        self.free.iter().filter(|&&f| f).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_within_the_radius_of_a_wall_are_not_free() {
+        // A wall in column 0 of a 10 x 3 map; radius 0.25 m at 0.1 m per cell.
+        let mut cells = vec![false; 30];
+        for y in 0..3 {
+            cells[y * 10] = true;
+        }
+        let map = GridMap::new(10, 3, 0.1, Point::default(), cells).unwrap();
+        let free = FreeSpace::inflate(&map, 0.05);
+        assert!(!free.is_free(Cell::new(0, 1)));
+        assert!(free.is_free(Cell::new(1, 1)));
+        let free = FreeSpace::inflate(&map, 0.15);
+        assert!(!free.is_free(Cell::new(1, 1)));
+        assert!(free.is_free(Cell::new(2, 1)) && !free.is_free(Cell::new(1, 1)));
+        // Rows 0 and 2 touch the map edge.
+        assert!(!free.is_free(Cell::new(5, 0)) && !free.is_free(Cell::new(5, 2)));
+        assert!(free.is_free_point(Point::new(0.55, 0.15)));
+        assert!(!free.is_free_point(Point::new(-0.5, 0.15)));
+    }
+}
