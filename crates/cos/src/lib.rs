@@ -20,8 +20,14 @@ mod clearance;
 mod distance_field;
 mod free_space;
 mod grid;
+mod lattice;
+mod lattice_geodesic;
+mod visibility;
 
 pub use clearance::Clearance;
 pub use distance_field::DistanceField;
 pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point};
+pub use lattice::{Lattice, LocationId};
+pub use lattice_geodesic::LatticeGraph;
+pub use visibility::{sees, segment_is_free, walk};
