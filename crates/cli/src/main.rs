@@ -9,6 +9,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod infer;
+// Not yet called: the plan, sim and demo subcommands will draw their pictures with it.
+#[allow(dead_code, unused_imports)]
+mod render;
 
 /// Multi-Robot Belief Propagation.
 #[derive(Debug, Parser)]
