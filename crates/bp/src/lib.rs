@@ -6,6 +6,12 @@
 //! product computed directly, and the [`AllocationModel`] trait through which a robot node
 //! sees an allocation problem.
 //!
+//! The same message functions drive loopy BP on pairwise Markov random fields
+//! ([`PairwiseMrf`], built with [`MrfBuilder`] or read from a UAI MARKOV file with
+//! [`parse_uai`]): [`loopy_bp`] runs the flooding or the residual [`Schedule`] with damping,
+//! [`exact_marginals`] enumerates small models for comparison, and [`write_mar`] writes the
+//! marginals in the UAI MAR format.
+//!
 //! ```
 //! use mrbp_bp::{advice, belief, cavity, Distribution, SparseKernel};
 //!
@@ -19,13 +25,38 @@
 //! assert_eq!(b.argmax(), 1);
 //! # Ok::<(), mrbp_bp::KernelError>(())
 //! ```
+//!
+//! A two-variable model from a UAI file, solved by loopy BP and checked by enumeration:
+//!
+//! ```
+//! use mrbp_bp::{exact_marginals, loopy_bp, parse_uai, write_mar, LoopyOptions, EXACT_STATE_LIMIT};
+//!
+//! let mrf = parse_uai("MARKOV\n2\n2 2\n2\n1 0\n2 0 1\n2 0.2 0.8\n4 0.9 0.1 0.1 0.9\n")?;
+//! let bp = loopy_bp(&mrf, &LoopyOptions::default())?;
+//! let exact = exact_marginals(&mrf, EXACT_STATE_LIMIT)?;
+//! assert!(bp.converged);
+//! assert!((bp.marginals[1].get(1) - exact[1].get(1)).abs() < 1e-6);
+//! assert!(write_mar(&bp.marginals).starts_with("MAR\n2 2 "));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod distribution;
+mod exact;
 mod kernel;
+mod loopy;
+mod mar;
 mod message;
 mod model;
+mod mrf;
+mod queue;
+mod uai;
 
 pub use distribution::{normalise_in_place, Distribution, DistributionError, Normalisation};
+pub use exact::{exact_marginals, ExactError, EXACT_STATE_LIMIT};
 pub use kernel::{KernelError, SparseKernel};
+pub use loopy::{loopy_bp, LoopyOptions, LoopyOptionsError, LoopyOutcome, Schedule};
+pub use mar::{parse_mar, write_mar, MarError};
 pub use message::{advice, belief, cavity, multiply_rescaled};
 pub use model::AllocationModel;
+pub use mrf::{Directed, Edge, MrfBuilder, MrfError, PairwiseMrf};
+pub use uai::{parse_uai, UaiError, UaiErrorKind, MAX_CARDINALITY, MAX_TOTAL_STATES};
