@@ -1,0 +1,101 @@
+//! The laser range finder: beams cast against the map and the other robots' discs.
+
+use super::raycast::{first_occupied, ray_disc};
+use super::{LaserConfig, Pose};
+use mrbp_cos::{GridMap, Point};
+
+/// One sweep of the laser, in the robot's frame (angles relative to its heading, counter-
+/// clockwise positive), as a ROS `LaserScan` lays it out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaserScan {
+    /// Angle of the first beam, radians relative to the heading.
+    pub angle_min: f64,
+    /// Angle between consecutive beams, radians.
+    pub angle_increment: f64,
+    /// Maximum range, metres; a beam that hits nothing reads exactly this.
+    pub range_max: f64,
+    /// Measured range of every beam, metres, from `angle_min` counter-clockwise.
+    pub ranges: Vec<f32>,
+}
+
+impl LaserScan {
+    /// Angle of beam `k` relative to the heading.
+    pub fn angle(&self, k: usize) -> f64 {
+        self.angle_min + k as f64 * self.angle_increment
+    }
+}
+
+/// Sweep the laser of a robot at `pose` against `map` and the discs of `radius` centred at
+/// `discs` (the other robots; a disc containing the laser is ignored).
+pub fn sweep(
+    map: &GridMap,
+    cfg: &LaserConfig,
+    pose: Pose,
+    discs: &[Point],
+    radius: f64,
+) -> LaserScan {
+    let beams = cfg.beams.max(1);
+    let increment = if beams > 1 {
+        cfg.fov_rad / (beams - 1) as f64
+    } else {
+        0.0
+    };
+    let angle_min = if beams > 1 { -cfg.fov_rad / 2.0 } else { 0.0 };
+    let from = pose.position();
+    let reach = cfg.range_m + radius;
+    let near: Vec<Point> = discs
+        .iter()
+        .copied()
+        .filter(|d| d.distance(from) <= reach)
+        .collect();
+    let ranges = (0..beams)
+        .map(|k| {
+            let a = pose.theta + angle_min + k as f64 * increment;
+            let dir = (a.cos(), a.sin());
+            let mut r = first_occupied(map, from, dir, cfg.range_m).unwrap_or(cfg.range_m);
+            for &d in &near {
+                if let Some(t) = ray_disc(from, dir, d, radius) {
+                    r = r.min(t);
+                }
+            }
+            r as f32
+        })
+        .collect();
+    LaserScan {
+        angle_min,
+        angle_increment: increment,
+        range_max: cfg.range_m,
+        ranges,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn beams_see_the_wall_ahead_a_robot_to_the_left_and_nothing_behind() {
+        // 20 m x 4 m corridor, 0.1 m cells, wall column at x = 5 m.
+        let (w, h) = (200, 40);
+        let cells = (0..w * h).map(|i| i % w == 50).collect();
+        let map = GridMap::new(w, h, 0.1, Point::new(0.0, 0.0), cells).unwrap();
+        let cfg = LaserConfig::default();
+        let pose = Pose::new(2.0, 2.0, 0.0);
+        let scan = sweep(&map, &cfg, pose, &[Point::new(2.0, 3.0)], 0.2);
+        assert_eq!(scan.ranges.len(), 181);
+        assert!((scan.angle(90)).abs() < 1e-12);
+        assert!((scan.ranges[90] - 3.0).abs() < 1e-5, "{}", scan.ranges[90]);
+        assert!((scan.angle(180) - PI / 2.0).abs() < 1e-12);
+        assert!(
+            (scan.ranges[180] - 0.8).abs() < 1e-5,
+            "{}",
+            scan.ranges[180]
+        );
+        assert!(
+            (scan.ranges[0] - 2.0).abs() < 1e-5,
+            "floor edge: {}",
+            scan.ranges[0]
+        );
+    }
+}
