@@ -1,0 +1,251 @@
+//! The chain-of-sight model: map, free space, lattice, `psi`, and MRBP's view of it.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use mrbp_bp::{AllocationModel, Distribution, KernelError, SparseKernel};
+use thiserror::Error;
+
+use crate::psi_cache::{cache_key, cache_path, load, store};
+use crate::{
+    build_psi, sees, Clearance, CosObservation, CosParams, DistanceField, FreeSpace, GridMap,
+    Lattice, LatticeGraph, LocationId, Point,
+};
+
+/// The chain-of-sight model could not be built.
+#[derive(Debug, Error)]
+pub enum CosError {
+    /// The start lies outside the map.
+    #[error("start ({x}, {y}) is off the map")]
+    StartOffMap {
+        /// Start x, metres.
+        x: f64,
+        /// Start y, metres.
+        y: f64,
+    },
+    /// The start lies in an occupied cell.
+    #[error("start ({x}, {y}) is in an occupied cell")]
+    StartInWall {
+        /// Start x, metres.
+        x: f64,
+        /// Start y, metres.
+        y: f64,
+    },
+    /// No location sees the start, so no chain can ever reach it.
+    #[error("no location sees the start ({x}, {y}) within the sight range")]
+    StartUnseen {
+        /// Start x, metres.
+        x: f64,
+        /// Start y, metres.
+        y: f64,
+    },
+    /// The map has no free space once inflated by the robot radius.
+    #[error("the map has no location: no free space after inflating by {radius_m} m")]
+    NoLocations {
+        /// The inflation radius.
+        radius_m: f64,
+    },
+    /// The `psi` cache could not be written.
+    #[error("cannot write the psi cache {path}: {source}")]
+    CacheWrite {
+        /// The cache file.
+        path: PathBuf,
+        /// What failed.
+        source: io::Error,
+    },
+    /// `psi` could not be stored as a kernel (more nonzeros than a `u32` addresses).
+    #[error("psi: {0}")]
+    Kernel(#[from] KernelError),
+}
+
+/// Where the model's `psi` came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsiSource {
+    /// Computed now (no cache, or a cache that did not match or was damaged).
+    Built,
+    /// Read from a matching, intact cache file.
+    Cached,
+}
+
+/// The chain-of-sight allocation problem on one map with one start.
+#[derive(Debug, Clone)]
+pub struct ChainOfSight {
+    map: GridMap,
+    clearance: Clearance,
+    free: FreeSpace,
+    lattice: Lattice,
+    graph: LatticeGraph,
+    params: CosParams,
+    start: Point,
+    start_distance: Vec<f32>,
+    psi: SparseKernel,
+    psi_source: PsiSource,
+}
+
+impl ChainOfSight {
+    /// Builds the model: inflates the map, lays the lattice, computes each location's
+    /// geodesic distance to the start (cell-level Dijkstra) and `psi`, reading `psi` from
+    /// `cache_dir` when a matching intact file is there and writing it there otherwise.
+    pub fn build(
+        map: GridMap,
+        start: Point,
+        params: CosParams,
+        cache_dir: Option<&Path>,
+    ) -> Result<ChainOfSight, CosError> {
+        let (x, y) = (start.x, start.y);
+        let cell = map.cell_of(start).ok_or(CosError::StartOffMap { x, y })?;
+        if map.is_occupied(cell) {
+            return Err(CosError::StartInWall { x, y });
+        }
+        let clearance = Clearance::of(&map);
+        let free = FreeSpace::from_clearance(&map, &clearance, params.robot_radius_m);
+        let lattice = Lattice::new(&free, params.spacing_m);
+        if lattice.is_empty() {
+            return Err(CosError::NoLocations {
+                radius_m: params.robot_radius_m,
+            });
+        }
+        let near = lattice.around(
+            lattice.coarse_near(start),
+            (params.sight_range_m / lattice.spacing_m()).ceil() as i64 + 1,
+        );
+        if !near
+            .iter()
+            .any(|&id| sees(&map, lattice.point(id), start, params.sight_range_m))
+        {
+            return Err(CosError::StartUnseen { x, y });
+        }
+        let graph = LatticeGraph::new(&lattice, &free);
+        let field = DistanceField::from_cell(&free, cell);
+        let start_distance: Vec<f32> = lattice
+            .ids()
+            .map(|id| field.distance(lattice.cell(id)))
+            .collect();
+        let (psi, psi_source) = match cache_dir {
+            None => (
+                build_psi(&map, &lattice, start, &start_distance, &params)?,
+                PsiSource::Built,
+            ),
+            Some(dir) => {
+                let key = cache_key(&map, start, &params);
+                let path = cache_path(dir, &key);
+                match load(&path, &key).filter(|k| k.rows() == lattice.len()) {
+                    Some(k) => (k, PsiSource::Cached),
+                    None => {
+                        let k = build_psi(&map, &lattice, start, &start_distance, &params)?;
+                        store(&path, &key, &k)
+                            .map_err(|source| CosError::CacheWrite { path, source })?;
+                        (k, PsiSource::Built)
+                    }
+                }
+            }
+        };
+        Ok(ChainOfSight {
+            map,
+            clearance,
+            free,
+            lattice,
+            graph,
+            params,
+            start,
+            start_distance,
+            psi,
+            psi_source,
+        })
+    }
+
+    /// The (un-inflated) map.
+    pub fn map(&self) -> &GridMap {
+        &self.map
+    }
+
+    /// The clearance field of the map.
+    pub fn clearance(&self) -> &Clearance {
+        &self.clearance
+    }
+
+    /// Free space after inflating by the robot radius.
+    pub fn free_space(&self) -> &FreeSpace {
+        &self.free
+    }
+
+    /// The location lattice `L`.
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// The lattice graph used for the distance factor.
+    pub fn lattice_graph(&self) -> &LatticeGraph {
+        &self.graph
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &CosParams {
+        &self.params
+    }
+
+    /// The start point.
+    pub fn start(&self) -> Point {
+        self.start
+    }
+
+    /// Each location's geodesic distance to the start, metres.
+    pub fn start_distance(&self) -> &[f32] {
+        &self.start_distance
+    }
+
+    /// The compatibility kernel.
+    pub fn psi(&self) -> &SparseKernel {
+        &self.psi
+    }
+
+    /// Whether `psi` was computed or read from the cache.
+    pub fn psi_source(&self) -> PsiSource {
+        self.psi_source
+    }
+
+    /// Whether two points see each other on this map with the model's sight range.
+    pub fn sees(&self, a: Point, b: Point) -> bool {
+        sees(&self.map, a, b, self.params.sight_range_m)
+    }
+
+    /// A robot's observation: its position, whether it sees the goal and the locations its
+    /// laser finds blocked. Computes the geodesic distance from the position to every
+    /// location once (on the lattice graph) and keeps it in the observation.
+    pub fn observe(
+        &self,
+        position: Point,
+        sees_goal: bool,
+        blocked: Vec<LocationId>,
+    ) -> CosObservation {
+        let distance = self.graph.from_point(&self.lattice, &self.free, position);
+        CosObservation::new(
+            position,
+            sees_goal,
+            blocked,
+            distance,
+            self.params.distance_floor,
+        )
+    }
+}
+
+impl AllocationModel for ChainOfSight {
+    type Observation = CosObservation;
+
+    fn states(&self) -> usize {
+        self.lattice.len()
+    }
+
+    fn local_evidence(
+        &self,
+        observation: &CosObservation,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
+        observation.local_evidence(&self.lattice, &self.params, shared_beliefs, out);
+    }
+
+    fn compatibility(&self) -> &SparseKernel {
+        &self.psi
+    }
+}

@@ -1,0 +1,196 @@
+//! A robot's observation and the local evidence `phi = D * G * O` it gives (SPEC sec. 3).
+
+use mrbp_bp::Distribution;
+
+use crate::{CosParams, Lattice, LocationId, Point};
+
+/// What one robot perceives, with the geodesic distance from it to every location computed
+/// once (by [`ChainOfSight::observe`](crate::ChainOfSight::observe)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CosObservation {
+    position: Point,
+    sees_goal: bool,
+    blocked: Vec<LocationId>,
+    distance: Vec<f32>,
+    distance_factor: Vec<f32>,
+}
+
+/// The three factors of `phi` for one observation, each one entry per location.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvidenceParts {
+    /// `D(x)`: 1 for the nearest reachable location, `eps` for the farthest, 0 unreachable.
+    pub distance: Vec<f32>,
+    /// `G(x)`: a Gaussian around the robot if it sees the goal, else 1.
+    pub goal: Vec<f32>,
+    /// `O(x) = M(x) * prod_k (1 - b_k(x))`.
+    pub occupancy: Vec<f32>,
+}
+
+impl CosObservation {
+    /// An observation from its parts; `distance` holds metres to every location
+    /// (`f32::INFINITY` unreachable) and `eps` is the distance factor's floor.
+    pub fn new(
+        position: Point,
+        sees_goal: bool,
+        mut blocked: Vec<LocationId>,
+        distance: Vec<f32>,
+        eps: f64,
+    ) -> CosObservation {
+        blocked.sort_unstable();
+        blocked.dedup();
+        let distance_factor = distance_factor(&distance, eps as f32);
+        CosObservation {
+            position,
+            sees_goal,
+            blocked,
+            distance,
+            distance_factor,
+        }
+    }
+
+    /// The robot's position.
+    pub fn position(&self) -> Point {
+        self.position
+    }
+
+    /// Whether the robot sees the goal.
+    pub fn sees_goal(&self) -> bool {
+        self.sees_goal
+    }
+
+    /// Locations the robot found blocked, sorted.
+    pub fn blocked(&self) -> &[LocationId] {
+        &self.blocked
+    }
+
+    /// Geodesic metres from the robot to every location.
+    pub fn distance(&self) -> &[f32] {
+        &self.distance
+    }
+
+    /// The distance factor `D`.
+    pub fn distance_factor(&self) -> &[f32] {
+        &self.distance_factor
+    }
+
+    /// The three factors of `phi` separately (for pictures such as the paper's Fig. 4).
+    pub fn local_evidence_parts(
+        &self,
+        lattice: &Lattice,
+        params: &CosParams,
+        shared_beliefs: &[&Distribution],
+    ) -> EvidenceParts {
+        let n = self.distance_factor.len();
+        let mut goal = vec![1.0f32; n];
+        if self.sees_goal {
+            let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
+            for (g, p) in goal.iter_mut().zip(lattice.points()) {
+                let d2 = p.distance(self.position).powi(2);
+                *g = (-d2 / s2).exp() as f32;
+            }
+        }
+        let mut occupancy = vec![1.0f32; n];
+        self.occupancy_into(shared_beliefs, &mut occupancy);
+        EvidenceParts {
+            distance: self.distance_factor.clone(),
+            goal,
+            occupancy,
+        }
+    }
+
+    /// Writes `phi = D * G * O` into `out`. Shared beliefs of another length are ignored;
+    /// the product is rescaled as it goes so that many neighbours cannot underflow it.
+    pub fn local_evidence(
+        &self,
+        lattice: &Lattice,
+        params: &CosParams,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
+        for (o, &d) in out.iter_mut().zip(&self.distance_factor) {
+            *o = d;
+        }
+        if self.sees_goal {
+            let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
+            for (o, p) in out.iter_mut().zip(lattice.points()) {
+                let d2 = p.distance(self.position).powi(2);
+                *o *= (-d2 / s2).exp() as f32;
+            }
+        }
+        self.occupancy_into(shared_beliefs, out);
+    }
+
+    fn occupancy_into(&self, shared_beliefs: &[&Distribution], out: &mut [f32]) {
+        for id in &self.blocked {
+            if let Some(o) = out.get_mut(id.index()) {
+                *o = 0.0;
+            }
+        }
+        for b in shared_beliefs {
+            if b.len() != out.len() {
+                continue;
+            }
+            let mut max = 0.0f32;
+            for (o, &p) in out.iter_mut().zip(b.as_slice()) {
+                *o *= (1.0 - p).max(0.0);
+                max = max.max(*o);
+            }
+            if max > 0.0 && max < 1e-20 {
+                let inv = 1.0 / max;
+                out.iter_mut().for_each(|o| *o *= inv);
+            }
+        }
+    }
+}
+
+/// `D(x) = eps + (1 - eps) (d_max - d) / (d_max - d_min)` over reachable locations, 0 for
+/// unreachable ones; 1 everywhere reachable when all distances are equal.
+fn distance_factor(distance: &[f32], eps: f32) -> Vec<f32> {
+    let reachable = || distance.iter().copied().filter(|d| d.is_finite());
+    let d_min = reachable().fold(f32::INFINITY, f32::min);
+    let d_max = reachable().fold(f32::NEG_INFINITY, f32::max);
+    let span = d_max - d_min;
+    distance
+        .iter()
+        .map(|&d| {
+            if !d.is_finite() {
+                0.0
+            } else if span <= 0.0 {
+                1.0
+            } else {
+                eps + (1.0 - eps) * (d_max - d) / span
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_factor_maps_linearly_from_one_to_eps() {
+        let f = distance_factor(&[2.0, 4.0, 6.0, f32::INFINITY], 0.01);
+        assert_eq!(f[0], 1.0);
+        assert!((f[1] - 0.505).abs() < 1e-6);
+        assert!((f[2] - 0.01).abs() < 1e-7);
+        assert_eq!(f[3], 0.0);
+    }
+
+    #[test]
+    fn occupancy_multiplies_one_minus_each_shared_belief_and_zeroes_blocked() {
+        let obs = CosObservation::new(
+            Point::default(),
+            false,
+            vec![LocationId(2)],
+            vec![1.0; 3],
+            0.01,
+        );
+        let b = Distribution::from_weights(vec![0.5, 0.5, 0.0], None)
+            .unwrap()
+            .0;
+        let mut out = vec![1.0; 3];
+        obs.occupancy_into(&[&b, &b], &mut out);
+        assert_eq!(out, vec![0.25, 0.25, 0.0]);
+    }
+}

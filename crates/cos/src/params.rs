@@ -1,0 +1,46 @@
+//! The parameters of the chain-of-sight model, with SPEC's defaults.
+
+/// How `psi` treats a location that itself sees the start (SPEC sec. 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum PsiRule {
+    /// SPEC's deviation: such a location has no predecessor to ask for, so its row advises
+    /// nothing but staying in sight: it is uniform over the locations it sees (uniform over all
+    /// of `L` would be a dense row; restricted to what it sees it stays sparse).
+    #[default]
+    SeesStartUniform,
+    /// The paper's literal rule: its target is the start itself.
+    Paper,
+}
+
+/// Everything the model depends on besides the map and the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CosParams {
+    /// Distance between neighbouring locations, metres (rounded to whole cells).
+    pub spacing_m: f64,
+    /// Farthest distance at which two points see each other, metres.
+    pub sight_range_m: f64,
+    /// Robot radius: obstacles are inflated by it, metres.
+    pub robot_radius_m: f64,
+    /// Width of the goal attraction `G` around a robot that sees the goal, metres.
+    pub sigma_goal_m: f64,
+    /// Width of a `psi` row around its target, metres (cut at 3 sigma).
+    pub sigma_psi_m: f64,
+    /// `eps` of the distance factor: the farthest reachable location gets this weight.
+    pub distance_floor: f64,
+    /// The rule for rows of locations that see the start.
+    pub psi_rule: PsiRule,
+}
+
+impl Default for CosParams {
+    fn default() -> Self {
+        Self {
+            spacing_m: 0.5,
+            sight_range_m: 8.0,
+            robot_radius_m: 0.2,
+            sigma_goal_m: 0.5,
+            sigma_psi_m: 0.5,
+            distance_floor: 0.01,
+            psi_rule: PsiRule::SeesStartUniform,
+        }
+    }
+}

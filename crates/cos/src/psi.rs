@@ -1,0 +1,186 @@
+//! The compatibility `psi` of SPEC sec. 4, built row by row in parallel.
+//!
+//! Row `l`: its target `t(l)` is the location `l` sees with the smallest geodesic distance to
+//! the start (ties: the one farther from `l`); the row is `[sees(l, x)] * exp(-|x - t|^2 /
+//! (2 sigma^2))` over the locations within `3 sigma` of `t`, normalised. Finding `t(l)` does
+//! not test sight to every location in range: the candidates in range are sorted by distance
+//! to the start and tested in that order, and the first one seen is the target.
+
+use mrbp_bp::{KernelError, SparseKernel};
+use rayon::prelude::*;
+
+use crate::{sees, CosParams, GridMap, Lattice, LocationId, Point, PsiRule};
+
+/// Builds `psi` for a lattice. `start_distance` holds each location's geodesic distance to
+/// the start (`f32::INFINITY` when unreachable).
+pub fn build_psi(
+    map: &GridMap,
+    lattice: &Lattice,
+    start: Point,
+    start_distance: &[f32],
+    params: &CosParams,
+) -> Result<SparseKernel, KernelError> {
+    let ids: Vec<LocationId> = lattice.ids().collect();
+    let rows: Vec<Vec<(u32, f32)>> = ids
+        .par_iter()
+        .map(|&l| row(map, lattice, start, start_distance, params, l))
+        .collect();
+    SparseKernel::from_rows(lattice.len(), rows)
+}
+
+/// One row of `psi`, normalised to sum 1.
+fn row(
+    map: &GridMap,
+    lattice: &Lattice,
+    start: Point,
+    start_distance: &[f32],
+    params: &CosParams,
+    l: LocationId,
+) -> Vec<(u32, f32)> {
+    let p = lattice.point(l);
+    let range = params.sight_range_m;
+    let rings = (range / lattice.spacing_m()).ceil() as i64;
+    let in_range: Vec<LocationId> = lattice
+        .around(lattice.coarse_of(l), rings)
+        .into_iter()
+        .filter(|&x| lattice.point(x).distance(p) <= range)
+        .collect();
+    let mut entries = Vec::new();
+    if sees(map, p, start, range) {
+        match params.psi_rule {
+            PsiRule::SeesStartUniform => {
+                entries = in_range
+                    .iter()
+                    .filter(|&&x| sees(map, p, lattice.point(x), range))
+                    .map(|&x| (x.0, 1.0f32))
+                    .collect();
+            }
+            PsiRule::Paper => entries = around_target(map, lattice, params, p, start, &in_range),
+        }
+    }
+    if entries.is_empty() {
+        let target = target_of(map, lattice, start_distance, range, p, &in_range);
+        entries = around_target(map, lattice, params, p, lattice.point(target), &in_range);
+    }
+    if entries.is_empty() {
+        // Unreachable in practice: the target is seen and at distance 0 from itself.
+        entries.push((l.0, 1.0));
+    }
+    let sum: f32 = entries.iter().map(|&(_, w)| w).sum();
+    for e in &mut entries {
+        e.1 /= sum;
+    }
+    entries
+}
+
+/// `t(l)`: among the locations in range that `p` sees, the one nearest to the start by
+/// geodesic distance, ties to the one farther from `p`, then to the lower id. `p`'s own
+/// location is in range and seen, so there is always one.
+fn target_of(
+    map: &GridMap,
+    lattice: &Lattice,
+    start_distance: &[f32],
+    range: f64,
+    p: Point,
+    in_range: &[LocationId],
+) -> LocationId {
+    let mut order: Vec<(f32, f64, LocationId)> = in_range
+        .iter()
+        .map(|&x| (start_distance[x.index()], lattice.point(x).distance(p), x))
+        .collect();
+    order.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(b.1.total_cmp(&a.1))
+            .then(a.2.cmp(&b.2))
+    });
+    order
+        .iter()
+        .find(|&&(_, _, x)| sees(map, p, lattice.point(x), range))
+        .map(|&(_, _, x)| x)
+        .unwrap_or_else(|| lattice.nearest(p).unwrap_or(LocationId(0)))
+}
+
+/// The Gaussian around a target point over the locations within 3 sigma that `p` sees.
+fn around_target(
+    map: &GridMap,
+    lattice: &Lattice,
+    params: &CosParams,
+    p: Point,
+    target: Point,
+    in_range: &[LocationId],
+) -> Vec<(u32, f32)> {
+    let sigma = params.sigma_psi_m;
+    let cut = 3.0 * sigma;
+    in_range
+        .iter()
+        .filter_map(|&x| {
+            let q = lattice.point(x);
+            let d = q.distance(target);
+            (d <= cut && sees(map, p, q, params.sight_range_m))
+                .then(|| (x.0, (-d * d / (2.0 * sigma * sigma)).exp() as f32))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DistanceField, FreeSpace};
+
+    /// A 12 x 3 m corridor at 0.1 m per cell, start at its left end.
+    fn corridor() -> (GridMap, Lattice, Vec<f32>, Point) {
+        let map = GridMap::new(120, 30, 0.1, Point::default(), vec![false; 3600]).unwrap();
+        let free = FreeSpace::inflate(&map, 0.2);
+        let lattice = Lattice::new(&free, 0.5);
+        let start = Point::new(0.75, 1.55);
+        let field = DistanceField::from_point(&free, start).unwrap();
+        let d = lattice
+            .ids()
+            .map(|id| field.distance(lattice.cell(id)))
+            .collect();
+        (map, lattice, d, start)
+    }
+
+    #[test]
+    fn rows_are_normalised_and_point_toward_the_start() {
+        let (map, lattice, d, start) = corridor();
+        let params = CosParams::default();
+        let psi = build_psi(&map, &lattice, start, &d, &params).unwrap();
+        for r in 0..psi.rows() {
+            let (_, w) = psi.row(r);
+            assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+        }
+        // A location 10 m from the start sees up to 8 m toward it: its row peaks about 8 m
+        // to its left.
+        let far = lattice.nearest(Point::new(10.75, 1.55)).unwrap();
+        let (cols, w) = psi.row(far.index());
+        let peak = cols[w
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0];
+        let x = lattice.point(LocationId(peak)).x;
+        assert!((2.5..3.5).contains(&x), "peak at x = {x}");
+    }
+
+    #[test]
+    fn the_two_rules_differ_only_on_rows_that_see_the_start() {
+        let (map, lattice, d, start) = corridor();
+        let uniform = build_psi(&map, &lattice, start, &d, &CosParams::default()).unwrap();
+        let paper = CosParams {
+            psi_rule: PsiRule::Paper,
+            ..CosParams::default()
+        };
+        let paper = build_psi(&map, &lattice, start, &d, &paper).unwrap();
+        let near = lattice.nearest(Point::new(3.25, 1.55)).unwrap();
+        let (cols, w) = uniform.row(near.index());
+        assert!(w.iter().all(|&v| (v - w[0]).abs() < 1e-7) && cols.len() > 20);
+        let (cols, _) = paper.row(near.index());
+        assert!(cols
+            .iter()
+            .all(|&c| lattice.point(LocationId(c)).distance(start) <= 1.5 + 1e-9));
+        let far = lattice.nearest(Point::new(10.75, 1.55)).unwrap();
+        assert_eq!(uniform.row(far.index()), paper.row(far.index()));
+    }
+}
