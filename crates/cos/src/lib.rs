@@ -16,12 +16,15 @@
 //! # Ok::<(), mrbp_cos::GridError>(())
 //! ```
 
+mod baseline;
+mod chain;
 mod clearance;
 mod distance_field;
 mod free_space;
 mod grid;
 mod lattice;
 mod lattice_geodesic;
+mod minimal_chain;
 mod model;
 mod observation;
 mod params;
@@ -29,12 +32,15 @@ mod psi;
 mod psi_cache;
 mod visibility;
 
+pub use baseline::{greedy_assignment, optimal_assignment, Assignment, AssignmentError};
+pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
 pub use distance_field::DistanceField;
 pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point};
 pub use lattice::{Lattice, LocationId};
 pub use lattice_geodesic::LatticeGraph;
+pub use minimal_chain::minimal_chain;
 pub use model::{ChainOfSight, CosError, PsiSource};
 pub use observation::{CosObservation, EvidenceParts};
 pub use params::{CosParams, PsiRule};

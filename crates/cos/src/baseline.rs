@@ -1,0 +1,174 @@
+//! Centralised baselines: a minimal chain's locations assigned to robots optimally (Hungarian
+//! method on geodesic travel distance) or greedily (each chain location, from the start side,
+//! takes the nearest robot still free). Robots left over stay where they are.
+
+use pathfinding::kuhn_munkres::kuhn_munkres;
+use pathfinding::matrix::Matrix;
+use thiserror::Error;
+
+use crate::{minimal_chain, ChainOfSight, LocationId, Point};
+
+/// Costs of unreachable pairs, centimetres: larger than any path on a real map.
+const UNREACHABLE_CM: i64 = 1 << 40;
+
+/// No assignment could be made.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AssignmentError {
+    /// No chain of sight through the lattice reaches the goal.
+    #[error("no chain of sight through the locations reaches the goal ({x}, {y})")]
+    NoChain {
+        /// Goal x, metres.
+        x: f64,
+        /// Goal y, metres.
+        y: f64,
+    },
+    /// The minimal chain needs more robots than there are.
+    #[error("the minimal chain needs {needed} robots, the team has {have}")]
+    TooFewRobots {
+        /// Robots in the minimal chain.
+        needed: usize,
+        /// Robots given.
+        have: usize,
+    },
+    /// Some chain location cannot be reached by any robot left for it.
+    #[error("chain location {0} is unreachable for the robots")]
+    Unreachable(u32),
+}
+
+/// Robots assigned to a chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    /// The chain's locations from the start side.
+    pub chain: Vec<LocationId>,
+    /// Per robot: its chain location, or `None` when it stays where it is.
+    pub targets: Vec<Option<LocationId>>,
+    /// Per robot: geodesic metres it travels (0 for robots that stay).
+    pub distance_m: Vec<f64>,
+    /// Sum of `distance_m`.
+    pub total_m: f64,
+}
+
+/// The optimal assignment of the minimal chain's locations to robots: the least total
+/// geodesic travel (lattice geodesic, integer centimetres), by the Hungarian method.
+pub fn optimal_assignment(
+    model: &ChainOfSight,
+    goal: Point,
+    robots: &[Point],
+) -> Result<Assignment, AssignmentError> {
+    let (chain, costs) = prepare(model, goal, robots)?;
+    if chain.is_empty() {
+        return finish(chain, robots.len(), &[], &costs).check();
+    }
+    // kuhn_munkres maximises: negate the costs. Rows are chain locations (<= robots).
+    let negated: Vec<i64> = (0..chain.len())
+        .flat_map(|k| costs.iter().map(move |c| -c[k]))
+        .collect();
+    let weights = Matrix::from_vec(chain.len(), robots.len(), negated).map_err(|_| {
+        AssignmentError::TooFewRobots {
+            needed: chain.len(),
+            have: robots.len(),
+        }
+    })?;
+    let (_, robot_of) = kuhn_munkres(&weights);
+    finish(chain, robots.len(), &robot_of, &costs).check()
+}
+
+/// The greedy baseline: each chain location in order from the start side takes the nearest
+/// (geodesic) robot not yet taken, ties to the lower index.
+pub fn greedy_assignment(
+    model: &ChainOfSight,
+    goal: Point,
+    robots: &[Point],
+) -> Result<Assignment, AssignmentError> {
+    let (chain, costs) = prepare(model, goal, robots)?;
+    let mut taken = vec![false; robots.len()];
+    let mut robot_of = Vec::with_capacity(chain.len());
+    for (k, _) in chain.iter().enumerate() {
+        // There are at least as many robots as chain locations (checked in prepare).
+        let r = (0..robots.len())
+            .filter(|&r| !taken[r])
+            .min_by_key(|&r| (costs[r][k], r))
+            .ok_or(AssignmentError::TooFewRobots {
+                needed: chain.len(),
+                have: robots.len(),
+            })?;
+        taken[r] = true;
+        robot_of.push(r);
+    }
+    finish(chain, robots.len(), &robot_of, &costs).check()
+}
+
+/// The minimal chain and each robot's cost in centimetres to each chain location.
+fn prepare(
+    model: &ChainOfSight,
+    goal: Point,
+    robots: &[Point],
+) -> Result<(Vec<LocationId>, Vec<Vec<i64>>), AssignmentError> {
+    let chain = minimal_chain(model, goal).ok_or(AssignmentError::NoChain {
+        x: goal.x,
+        y: goal.y,
+    })?;
+    if chain.len() > robots.len() {
+        return Err(AssignmentError::TooFewRobots {
+            needed: chain.len(),
+            have: robots.len(),
+        });
+    }
+    let costs = robots
+        .iter()
+        .map(|&p| {
+            let d = model
+                .lattice_graph()
+                .from_point(model.lattice(), model.free_space(), p);
+            chain
+                .iter()
+                .map(|id| {
+                    let m = d[id.index()];
+                    if m.is_finite() {
+                        (m as f64 * 100.0).round() as i64
+                    } else {
+                        UNREACHABLE_CM
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    Ok((chain, costs))
+}
+
+struct Draft {
+    assignment: Assignment,
+    unreachable: Option<u32>,
+}
+
+impl Draft {
+    fn check(self) -> Result<Assignment, AssignmentError> {
+        match self.unreachable {
+            Some(id) => Err(AssignmentError::Unreachable(id)),
+            None => Ok(self.assignment),
+        }
+    }
+}
+
+fn finish(chain: Vec<LocationId>, robots: usize, robot_of: &[usize], costs: &[Vec<i64>]) -> Draft {
+    let mut targets = vec![None; robots];
+    let mut distance_m = vec![0.0; robots];
+    let mut unreachable = None;
+    for (k, &r) in robot_of.iter().enumerate() {
+        targets[r] = Some(chain[k]);
+        if costs[r][k] >= UNREACHABLE_CM {
+            unreachable.get_or_insert(chain[k].0);
+        }
+        distance_m[r] = costs[r][k] as f64 / 100.0;
+    }
+    let total_m = distance_m.iter().sum();
+    Draft {
+        assignment: Assignment {
+            chain,
+            targets,
+            distance_m,
+            total_m,
+        },
+        unreachable,
+    }
+}

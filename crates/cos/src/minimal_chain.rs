@@ -1,0 +1,68 @@
+//! The minimal chain: the fewest robots on lattice locations that link start and goal.
+//!
+//! Breadth-first search over the `sees` graph on `L`, level by level. The neighbours of a
+//! frontier are found in parallel (each location's visible locations in range), then merged
+//! in frontier order, so the result does not depend on the number of threads.
+
+use rayon::prelude::*;
+
+use crate::{ChainOfSight, LocationId, Point};
+
+/// The locations of a minimal chain from the start side to the goal side; an empty chain
+/// when the start sees the goal, `None` when no chain through `L` reaches the goal.
+pub fn minimal_chain(model: &ChainOfSight, goal: Point) -> Option<Vec<LocationId>> {
+    let lattice = model.lattice();
+    let range = model.params().sight_range_m;
+    if model.sees(model.start(), goal) {
+        return Some(Vec::new());
+    }
+    let n = lattice.len();
+    let rings = (range / lattice.spacing_m()).ceil() as i64 + 1;
+    let visible_from = |p: Point| -> Vec<LocationId> {
+        lattice
+            .around(lattice.coarse_near(p), rings)
+            .into_iter()
+            .filter(|&x| model.sees(p, lattice.point(x)))
+            .collect()
+    };
+    let sees_goal = |id: LocationId| model.sees(lattice.point(id), goal);
+    let mut parent: Vec<u32> = vec![u32::MAX; n];
+    let mut seen = vec![false; n];
+    let mut frontier = visible_from(model.start());
+    for id in &frontier {
+        seen[id.index()] = true;
+    }
+    while !frontier.is_empty() {
+        if let Some(&end) = frontier.iter().find(|&&id| sees_goal(id)) {
+            let mut path = vec![end];
+            let mut at = end;
+            while parent[at.index()] != u32::MAX {
+                at = LocationId(parent[at.index()]);
+                path.push(at);
+            }
+            path.reverse();
+            return Some(path);
+        }
+        let expansions: Vec<Vec<LocationId>> = frontier
+            .par_iter()
+            .map(|&u| {
+                visible_from(lattice.point(u))
+                    .into_iter()
+                    .filter(|x| !seen[x.index()])
+                    .collect()
+            })
+            .collect();
+        let mut next = Vec::new();
+        for (&u, vs) in frontier.iter().zip(expansions) {
+            for v in vs {
+                if !seen[v.index()] {
+                    seen[v.index()] = true;
+                    parent[v.index()] = u.0;
+                    next.push(v);
+                }
+            }
+        }
+        frontier = next;
+    }
+    None
+}
