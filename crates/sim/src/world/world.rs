@@ -4,7 +4,6 @@ use super::advance::{advance, Blocker};
 use super::body::Body;
 use super::clearance::clearance;
 use super::laser::{sweep, LaserScan};
-use super::raycast::first_occupied;
 use super::{wrap_angle, Pose, VelocityCommand, WorldConfig, WorldError};
 use mrbp_cos::{GridMap, Point};
 use std::sync::Arc;
@@ -167,9 +166,9 @@ impl World {
         )
     }
 
-    /// Whether robot `i` sees the point `goal`: within the sight range, within the field of
-    /// view around its heading, and every map cell the segment passes through free. A dead
-    /// robot sees nothing. Panics if `i >= len()`.
+    /// Whether robot `i` sees the point `goal`: within the field of view around its heading,
+    /// and [`mrbp_cos::sees`] (within the sight range, every map cell the segment touches
+    /// free: the same test the chain check uses). A dead robot sees nothing. Panics if `i >= len()`.
     pub fn sees(&self, i: usize, goal: Point) -> bool {
         let b = &self.bodies[i];
         let from = b.pose.position();
@@ -184,8 +183,7 @@ impl World {
         if bearing.abs() > self.config.goal_fov_rad / 2.0 {
             return false;
         }
-        let dir = ((goal.x - from.x) / d, (goal.y - from.y) / d);
-        first_occupied(&self.map, from, dir, d).is_none()
+        mrbp_cos::sees(&self.map, from, goal, self.config.sight_range_m)
     }
 
     // ---- commands ----
