@@ -5,14 +5,27 @@
 //! subcommands write are built by [`render_plan`], [`render_beliefs`] and [`render_run`]
 //! from plain data, and [`GifRecorder`] animates a run frame by frame.
 
+mod beliefs;
 mod canvas;
 mod color;
+mod figure;
 mod font;
+mod gif;
+mod gif_palette;
 mod heatmap;
+mod legend;
+mod markers;
+mod plan;
+mod run;
 mod shapes;
+mod style;
 mod view;
 
+pub use beliefs::render_beliefs;
 pub use canvas::Canvas;
 pub use color::{robot_color, Rgb};
+pub use gif::GifRecorder;
 pub use heatmap::draw_heat_map;
+pub use plan::render_plan;
+pub use run::render_run;
 pub use view::MapView;

@@ -49,6 +49,16 @@ impl MapView {
         ((self.cells_h as f64 * self.scale).round() as u32).max(1)
     }
 
+    /// Canvas column of the map's left edge.
+    pub fn left_px(&self) -> u32 {
+        self.left as u32
+    }
+
+    /// Canvas row of the map's top edge.
+    pub fn top_px(&self) -> u32 {
+        self.top as u32
+    }
+
     /// Canvas pixels per metre of the map frame.
     pub fn px_per_m(&self) -> f64 {
         self.scale / self.resolution
