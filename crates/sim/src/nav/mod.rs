@@ -1,1 +1,36 @@
 //! Navigation: the wavefront planner and VFH+ local obstacle avoidance.
+//!
+//! A [`Route`] is the geodesic distance field from a target over inflated free space
+//! (planned once per target and shared); a [`Navigator`] steers toward a lookahead point
+//! down that field, lets [`Vfh`] pick a free direction on the laser scan, stops on arrival
+//! and reports [`NavEvent`]s. A [`Fleet`] runs every robot's navigator against a
+//! [`crate::world::World`].
+//!
+//! ```
+//! use mrbp_cos::{FreeSpace, GridMap, Point};
+//! use mrbp_sim::nav::{Fleet, NavConfig, NavEvent};
+//! use mrbp_sim::world::{Pose, World, WorldConfig};
+//! use std::sync::Arc;
+//!
+//! let map = GridMap::new(60, 40, 0.1, Point::new(0.0, 0.0), vec![false; 2400])?;
+//! let free = Arc::new(FreeSpace::inflate(&map, 0.25));
+//! let mut world = World::new(map, WorldConfig::default(), &[Pose::new(1.0, 2.0, 0.0)])?;
+//! let mut fleet = Fleet::new(&world, free, NavConfig::default());
+//! fleet.set_target(0, Some(Point::new(4.5, 2.5)), world.time());
+//! let mut arrived = false;
+//! for _ in 0..400 {
+//!     arrived |= fleet.step(&mut world).events.contains(&(0, NavEvent::Arrived));
+//! }
+//! assert!(arrived && world.pose(0).position().distance(Point::new(4.5, 2.5)) < 0.2);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod fleet;
+mod navigator;
+mod route;
+mod vfh;
+
+pub use fleet::{Fleet, FleetStep};
+pub use navigator::{NavConfig, NavEvent, Navigator};
+pub use route::Route;
+pub use vfh::{Vfh, VfhConfig};

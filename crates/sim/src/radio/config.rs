@@ -1,12 +1,12 @@
 //! The radio's parameters, as the scenario's `[radio]` table spells them, and their checks.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// How the medium behaves (SPEC section 6). Parses straight from a scenario's `[radio]`
 /// table; unknown keys are an error, missing ones take the defaults (a perfect radio with
 /// 2 ms latency and unlimited range).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RadioConfig {
     /// Communication range in metres; `None` is unlimited.

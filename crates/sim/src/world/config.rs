@@ -1,11 +1,11 @@
 //! The world's parameters: body limits, laser, goal sensor and time step (SPEC section 6).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Everything the world needs to know besides the map and the starting poses. Defaults
 /// follow a Pioneer-class robot (SPEC section 6).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WorldConfig {
     /// Robot disc radius in metres.
@@ -45,7 +45,7 @@ impl Default for WorldConfig {
 }
 
 /// A planar laser range finder centred on the robot and facing its heading.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LaserConfig {
     /// Number of beams, evenly spread over the field of view (ends included).

@@ -1,0 +1,224 @@
+//! One robot's navigator: follows its route's lookahead point, avoids obstacles with VFH+,
+//! stops on arrival and says when it cannot get on.
+
+use super::{Route, Vfh, VfhConfig};
+use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
+use mrbp_cos::FreeSpace;
+use std::f64::consts::FRAC_PI_2;
+use std::sync::Arc;
+
+/// Navigation parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavConfig {
+    /// How many cells down the field the lookahead point lies.
+    pub lookahead_cells: usize,
+    /// Distance to the target that counts as arrived, metres.
+    pub arrive_tolerance_m: f64,
+    /// Seconds without `stuck_progress_m` of progress along the field before `Stuck`.
+    pub stuck_after_s: f64,
+    /// Progress that resets the stuck timer, metres of field distance.
+    pub stuck_progress_m: f64,
+    /// Seconds of backing off after `Stuck`.
+    pub backoff_s: f64,
+    /// Seconds to wait before retrying an unreachable target.
+    pub retry_after_s: f64,
+    /// Turn rate per radian of steering error, 1/s.
+    pub heading_gain: f64,
+    /// Distance to the target within which the robot slows down, metres.
+    pub slow_down_m: f64,
+    /// The local avoidance.
+    pub vfh: VfhConfig,
+}
+
+impl Default for NavConfig {
+    fn default() -> Self {
+        Self {
+            lookahead_cells: 12,
+            arrive_tolerance_m: 0.15,
+            stuck_after_s: 8.0,
+            stuck_progress_m: 0.2,
+            backoff_s: 1.0,
+            retry_after_s: 5.0,
+            heading_gain: 2.0,
+            slow_down_m: 0.6,
+            vfh: VfhConfig::default(),
+        }
+    }
+}
+
+/// Something the navigator wants its robot's node (or the trial log) to know.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NavEvent {
+    /// Within the tolerance of the target; the robot stops.
+    Arrived,
+    /// No path from here to the target; the robot waits and retries.
+    Unreachable,
+    /// No progress for a while; the robot backs off and tries again.
+    Stuck,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    Driving,
+    Arrived,
+    Waiting { until: f64 },
+    BackingOff { until: f64 },
+}
+
+/// Drives one robot to its target. Pure: time, pose and scan go in, a command comes out.
+#[derive(Debug, Clone)]
+pub struct Navigator {
+    free: Arc<FreeSpace>,
+    cfg: NavConfig,
+    radius: f64,
+    max_speed: f64,
+    max_turn_rate: f64,
+    route: Option<Route>,
+    vfh: Vfh,
+    mode: Mode,
+    best: f64,
+    best_at: f64,
+    last_v: f64,
+}
+
+impl Navigator {
+    /// A navigator over shared free space, for a body with the world's limits.
+    pub fn new(free: Arc<FreeSpace>, world: &WorldConfig, cfg: NavConfig) -> Self {
+        Self {
+            free,
+            vfh: Vfh::new(cfg.vfh.clone()),
+            cfg,
+            radius: world.radius_m,
+            max_speed: world.max_speed,
+            max_turn_rate: world.max_turn_rate,
+            route: None,
+            mode: Mode::Driving,
+            best: f64::INFINITY,
+            best_at: 0.0,
+            last_v: 0.0,
+        }
+    }
+
+    /// The current route, if any.
+    pub fn route(&self) -> Option<&Route> {
+        self.route.as_ref()
+    }
+
+    /// Follow `route` (or stop, for `None`). Replacing the route with one to the same target
+    /// keeps the navigator's progress state.
+    pub fn set_route(&mut self, route: Option<Route>, now_s: f64) {
+        let same = match (&self.route, &route) {
+            (Some(a), Some(b)) => a.target() == b.target(),
+            (None, None) => true,
+            _ => false,
+        };
+        self.route = route;
+        if !same {
+            self.mode = Mode::Driving;
+            self.best = f64::INFINITY;
+            self.best_at = now_s;
+        }
+    }
+
+    /// The command for this step from the robot's pose and latest laser scan.
+    pub fn command(
+        &mut self,
+        now_s: f64,
+        pose: Pose,
+        scan: &LaserScan,
+    ) -> (VelocityCommand, Option<NavEvent>) {
+        let (cmd, event) = self.decide(now_s, pose, scan);
+        self.last_v = cmd.v;
+        (cmd, event)
+    }
+
+    fn decide(
+        &mut self,
+        now: f64,
+        pose: Pose,
+        scan: &LaserScan,
+    ) -> (VelocityCommand, Option<NavEvent>) {
+        let Some(route) = self.route.clone() else {
+            return (VelocityCommand::STOP, None);
+        };
+        let p = pose.position();
+        let to_target = p.distance(route.target());
+        if to_target <= self.cfg.arrive_tolerance_m {
+            let event = (self.mode != Mode::Arrived).then_some(NavEvent::Arrived);
+            self.mode = Mode::Arrived;
+            return (VelocityCommand::STOP, event);
+        }
+        match self.mode {
+            Mode::Arrived if to_target <= 2.0 * self.cfg.arrive_tolerance_m => {
+                return (VelocityCommand::STOP, None)
+            }
+            Mode::Waiting { until } if now < until => return (VelocityCommand::STOP, None),
+            Mode::BackingOff { until } if now < until => {
+                return (VelocityCommand::new(-0.3 * self.max_speed, 0.5), None)
+            }
+            Mode::BackingOff { .. } | Mode::Waiting { .. } => {
+                self.best = f64::INFINITY;
+                self.best_at = now;
+            }
+            _ => {}
+        }
+        self.mode = Mode::Driving;
+        let Some(look) = route.lookahead(&self.free, p, self.cfg.lookahead_cells) else {
+            self.mode = Mode::Waiting {
+                until: now + self.cfg.retry_after_s,
+            };
+            return (VelocityCommand::STOP, Some(NavEvent::Unreachable));
+        };
+        // Progress along the field (straight-line distance while off it).
+        let field = route.distance_at(&self.free, p) as f64;
+        let progress = if field.is_finite() { field } else { to_target };
+        if progress < self.best - self.cfg.stuck_progress_m {
+            self.best = progress;
+            self.best_at = now;
+        } else if now - self.best_at > self.cfg.stuck_after_s {
+            self.mode = Mode::BackingOff {
+                until: now + self.cfg.backoff_s,
+            };
+            return (VelocityCommand::STOP, Some(NavEvent::Stuck));
+        }
+        (self.steer(pose, look, to_target, scan), None)
+    }
+
+    /// VFH+ toward `look`, or a turn on the spot when it lies outside the laser's view or
+    /// every direction is blocked.
+    fn steer(
+        &mut self,
+        pose: Pose,
+        look: mrbp_cos::Point,
+        to_target: f64,
+        scan: &LaserScan,
+    ) -> VelocityCommand {
+        let bearing = wrap_angle((look.y - pose.y).atan2(look.x - pose.x) - pose.theta);
+        let half_fov = scan.angle_increment * scan.ranges.len().saturating_sub(1) as f64 / 2.0;
+        let turn_on_spot =
+            |toward: f64| VelocityCommand::new(0.0, self.max_turn_rate * 0.6 * toward.signum());
+        if bearing.abs() > half_fov.min(FRAC_PI_2) * 0.9 {
+            return turn_on_spot(bearing);
+        }
+        let turn_radius = self.last_v.abs() / self.max_turn_rate;
+        let Some(dir) = self.vfh.steer(scan, bearing, self.radius, turn_radius) else {
+            return turn_on_spot(bearing);
+        };
+        let w = (self.cfg.heading_gain * dir).clamp(-self.max_turn_rate, self.max_turn_rate);
+        let front = nearest_within(scan, dir, 0.35);
+        let room = ((front - self.radius - 0.05) / 0.6).clamp(0.0, 1.0);
+        let near = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
+        let align = dir.cos().max(0.0).powi(2);
+        VelocityCommand::new(self.max_speed * align * room * near, w)
+    }
+}
+
+/// The shortest reading within `half_width` of direction `dir`.
+fn nearest_within(scan: &LaserScan, dir: f64, half_width: f64) -> f64 {
+    scan.ranges
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| (scan.angle(k) - dir).abs() <= half_width)
+        .map(|(_, &r)| r as f64)
+        .fold(scan.range_max, f64::min)
+}

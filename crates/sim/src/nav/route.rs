@@ -1,0 +1,143 @@
+//! The wavefront planner: a distance transform from the target over inflated free space, and
+//! the lookahead point found by descending it.
+
+use mrbp_cos::{Cell, DistanceField, FreeSpace, Point};
+use std::sync::Arc;
+
+/// How far around a robot outside free space (in the inflation margin, say after a push) the
+/// route looks for a cell to rejoin the field, in cells.
+const REJOIN_CELLS: i64 = 8;
+
+/// A plan to one target: the geodesic distance from the target to every free cell. Cheap to
+/// clone (the field is shared), so robots with the same target can share one.
+#[derive(Debug, Clone)]
+pub struct Route {
+    target: Point,
+    field: Arc<DistanceField>,
+}
+
+impl Route {
+    /// Plan to `target` over `free`; `None` when the target is off the map.
+    pub fn plan(free: &FreeSpace, target: Point) -> Option<Route> {
+        DistanceField::from_point(free, target).map(|f| Route {
+            target,
+            field: Arc::new(f),
+        })
+    }
+
+    /// A route from a field already computed for `target`.
+    pub fn from_field(target: Point, field: Arc<DistanceField>) -> Route {
+        Route { target, field }
+    }
+
+    /// The target.
+    pub fn target(&self) -> Point {
+        self.target
+    }
+
+    /// The shared distance field.
+    pub fn field(&self) -> &Arc<DistanceField> {
+        &self.field
+    }
+
+    /// Geodesic metres from `p`'s cell to the target (infinite when unreachable).
+    pub fn distance_at(&self, free: &FreeSpace, p: Point) -> f32 {
+        free.cell_of(p)
+            .map_or(f32::INFINITY, |c| self.field.distance(c))
+    }
+
+    /// The point to steer toward from `p`: the centre of the cell reached by descending the
+    /// field `cells` steps from `p`'s cell (or from the best reachable cell near it), or the
+    /// target itself once the descent reaches its cell. `None` when nothing near `p` reaches
+    /// the target.
+    pub fn lookahead(&self, free: &FreeSpace, p: Point, cells: usize) -> Option<Point> {
+        let mut cell = self.entry(free, p)?;
+        for _ in 0..cells {
+            if cell == self.field.source() {
+                return Some(self.target);
+            }
+            match self.downhill(cell) {
+                Some(next) => cell = next,
+                None => break,
+            }
+        }
+        if cell == self.field.source() {
+            return Some(self.target);
+        }
+        Some(free.center_of(cell))
+    }
+
+    /// `p`'s own cell if it reaches the target, else the nearby cell minimising field
+    /// distance plus the straight distance to it; ties go to the first in row-major order.
+    fn entry(&self, free: &FreeSpace, p: Point) -> Option<Cell> {
+        let here = free.cell_of(p)?;
+        if self.field.distance(here).is_finite() {
+            return Some(here);
+        }
+        let mut best: Option<(f64, Cell)> = None;
+        for dy in -REJOIN_CELLS..=REJOIN_CELLS {
+            for dx in -REJOIN_CELLS..=REJOIN_CELLS {
+                let (x, y) = (here.x as i64 + dx, here.y as i64 + dy);
+                if x < 0 || y < 0 {
+                    continue;
+                }
+                let c = Cell::new(x as u32, y as u32);
+                let d = self.field.distance(c) as f64;
+                if d.is_finite() {
+                    let cost = d + p.distance(free.center_of(c));
+                    if best.is_none_or(|(b, _)| cost < b) {
+                        best = Some((cost, c));
+                    }
+                }
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// The 8-neighbour with the smallest distance, if smaller than `cell`'s own.
+    fn downhill(&self, cell: Cell) -> Option<Cell> {
+        let mut best = (self.field.distance(cell), None);
+        for (dx, dy) in [
+            (1, 0),
+            (-1, 0),
+            (0, 1),
+            (0, -1),
+            (1, 1),
+            (-1, 1),
+            (1, -1),
+            (-1, -1),
+        ] {
+            let (x, y) = (cell.x as i64 + dx, cell.y as i64 + dy);
+            if x < 0 || y < 0 {
+                continue;
+            }
+            let c = Cell::new(x as u32, y as u32);
+            let d = self.field.distance(c);
+            if d < best.0 {
+                best = (d, Some(c));
+            }
+        }
+        best.1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mrbp_cos::GridMap;
+
+    #[test]
+    fn the_lookahead_goes_around_a_wall_not_through_it() {
+        // 4 m x 4 m, 0.1 m cells, a wall at x = 2 m from the bottom up to y = 3 m.
+        let (w, h) = (40, 40);
+        let cells = (0..w * h).map(|i| i % w == 20 && i / w < 30).collect();
+        let map = GridMap::new(w, h, 0.1, Point::new(0.0, 0.0), cells).unwrap();
+        let free = FreeSpace::inflate(&map, 0.25);
+        let route = Route::plan(&free, Point::new(3.0, 1.0)).unwrap();
+        let look = route.lookahead(&free, Point::new(1.0, 1.0), 6).unwrap();
+        assert!(look.y > 1.3, "heads up toward the gap: {look:?}");
+        assert!(route.distance_at(&free, Point::new(1.0, 1.0)) > 4.0);
+        let near = route.lookahead(&free, Point::new(2.9, 1.0), 6).unwrap();
+        assert_eq!(near, Point::new(3.0, 1.0));
+    }
+}
