@@ -1,8 +1,32 @@
 //! # mrbp-sim: the simulated world of MRBP
 //!
-//! Scenarios, bodies that drive and collide, sensors, navigation, the radio medium and the
-//! trial runner.
+//! Scenarios ([`Scenario`], TOML files), the planner that runs MRBP on fixed positions
+//! ([`plan()`]), bodies that drive and collide ([`world`]), navigation ([`nav`]), the radio
+//! medium ([`radio`]) and the trial runner.
+//!
+//! ```no_run
+//! use std::{path::Path, sync::Arc};
+//! use mrbp_sim::{plan, PlanOptions, Scenario};
+//!
+//! let scenario = Scenario::load(Path::new("scenarios/paper-1.toml"), Some(3))?;
+//! let model = Arc::new(scenario.model(None)?);
+//! let result = plan(&scenario, &model, PlanOptions::default())?;
+//! println!("first chain after {:?} messages", result.report.first_chain.map(|c| c.messages));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod nav;
+mod params;
+mod plan;
 pub mod radio;
+mod scenario;
+mod seed;
+pub mod trial;
 pub mod world;
+
+pub use params::{MrbpParams, PsiRuleName};
+pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot};
+pub use scenario::{
+    CutVertex, Fault, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
+};
+pub use seed::derive_seed;

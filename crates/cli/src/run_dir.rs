@@ -1,0 +1,54 @@
+//! A run's output folder: every file a subcommand writes goes through here, so that errors
+//! name the path and the layout stays in one place.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+
+/// An output folder that exists.
+#[derive(Debug, Clone)]
+pub struct RunDir {
+    root: PathBuf,
+}
+
+impl RunDir {
+    /// Creates the folder (and its parents) if needed.
+    pub fn create(root: &Path) -> anyhow::Result<Self> {
+        std::fs::create_dir_all(root)
+            .with_context(|| format!("cannot create the output folder {}", root.display()))?;
+        Ok(Self {
+            root: root.to_owned(),
+        })
+    }
+
+    /// The path of a file in the folder.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.root.join(name)
+    }
+
+    /// Writes a file whole.
+    pub fn write(&self, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
+        let path = self.path(name);
+        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    }
+
+    /// Writes a value as pretty JSON with a final newline.
+    pub fn write_json<T: serde::Serialize>(&self, name: &str, value: &T) -> anyhow::Result<()> {
+        let mut text = serde_json::to_string_pretty(value)?;
+        text.push('\n');
+        self.write(name, text.as_bytes())
+    }
+
+    /// Where `psi` is cached between runs: `MRBP_CACHE_DIR` if set, else `.psi-cache` beside
+    /// the output folder, so that every run under `runs/` shares one cache.
+    pub fn cache_dir(&self) -> PathBuf {
+        match std::env::var_os("MRBP_CACHE_DIR") {
+            Some(dir) => PathBuf::from(dir),
+            None => self
+                .root
+                .parent()
+                .unwrap_or(Path::new("."))
+                .join(".psi-cache"),
+        }
+    }
+}

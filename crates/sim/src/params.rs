@@ -1,0 +1,161 @@
+//! The `[mrbp]` table of a scenario: the model's and the protocol's parameters.
+
+use std::time::Duration;
+
+use mrbp_cos::{CosParams, PsiRule};
+use mrbp_node::NodeConfig;
+use serde::{Deserialize, Serialize};
+
+/// Which psi rule a run uses (SPEC section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PsiRuleName {
+    /// A location that sees the start advises nothing (SPEC's choice).
+    #[default]
+    SeesStartUniform,
+    /// The paper's literal rule: such a location's target is the start itself.
+    Paper,
+}
+
+/// MRBP's parameters; every key is optional and defaults to SPEC.md's value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MrbpParams {
+    /// Spacing of the location lattice, metres (SPEC: every `stride`-th free cell; 0.5 m).
+    pub spacing_m: f64,
+    /// Sight range, metres: how far a robot sees the goal and another location.
+    pub sight_range: f64,
+    /// Radius of a robot's body, metres.
+    pub robot_radius_m: f64,
+    /// Width of the goal attraction `G` around a robot that sees the goal, metres.
+    pub sigma_goal_m: f64,
+    /// Width of the compatibility `psi` around a location's target, metres.
+    pub sigma_psi_m: f64,
+    /// Floor `eps` of the travel-distance factor `D`.
+    pub distance_floor: f64,
+    /// The psi rule.
+    pub psi_rule: PsiRuleName,
+    /// Seconds between beacons.
+    pub beacon_period_s: f64,
+    /// Seconds between advice messages.
+    pub message_period_s: f64,
+    /// Seconds without hearing a neighbour before it is dropped.
+    pub neighbour_timeout_s: f64,
+    /// Uniform floor `eps_m` mixed into every received advice message.
+    pub advice_floor: f64,
+}
+
+impl Default for MrbpParams {
+    fn default() -> Self {
+        Self {
+            spacing_m: 0.5,
+            sight_range: 8.0,
+            robot_radius_m: 0.2,
+            sigma_goal_m: 0.5,
+            sigma_psi_m: 0.5,
+            distance_floor: 0.01,
+            psi_rule: PsiRuleName::SeesStartUniform,
+            beacon_period_s: 0.5,
+            message_period_s: 1.0,
+            neighbour_timeout_s: 1.5,
+            advice_floor: 1e-3,
+        }
+    }
+}
+
+impl MrbpParams {
+    /// Checks every value; the error names the key and says why.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        let positive = [
+            ("spacing_m", self.spacing_m),
+            ("sight_range", self.sight_range),
+            ("robot_radius_m", self.robot_radius_m),
+            ("sigma_goal_m", self.sigma_goal_m),
+            ("sigma_psi_m", self.sigma_psi_m),
+            ("beacon_period_s", self.beacon_period_s),
+            ("message_period_s", self.message_period_s),
+            ("neighbour_timeout_s", self.neighbour_timeout_s),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((name, format!("must be a positive number, got {value}")));
+            }
+        }
+        for (name, value) in [
+            ("distance_floor", self.distance_floor),
+            ("advice_floor", self.advice_floor),
+        ] {
+            if !(0.0..1.0).contains(&value) {
+                return Err((name, format!("must lie in [0, 1), got {value}")));
+            }
+        }
+        if self.neighbour_timeout_s < self.beacon_period_s {
+            return Err((
+                "neighbour_timeout_s",
+                format!(
+                    "{} s is shorter than the beacon period {} s: every neighbour would time out",
+                    self.neighbour_timeout_s, self.beacon_period_s
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl MrbpParams {
+    /// The chain-of-sight model's parameters.
+    pub fn cos_params(&self) -> CosParams {
+        CosParams {
+            spacing_m: self.spacing_m,
+            sight_range_m: self.sight_range,
+            robot_radius_m: self.robot_radius_m,
+            sigma_goal_m: self.sigma_goal_m,
+            sigma_psi_m: self.sigma_psi_m,
+            distance_floor: self.distance_floor,
+            psi_rule: match self.psi_rule {
+                PsiRuleName::SeesStartUniform => PsiRule::SeesStartUniform,
+                PsiRuleName::Paper => PsiRule::Paper,
+            },
+        }
+    }
+
+    /// A robot node's configuration, with its own seed.
+    pub fn node_config(&self, seed: u64) -> NodeConfig {
+        NodeConfig {
+            beacon_period: Duration::from_secs_f64(self.beacon_period_s),
+            neighbour_timeout: Duration::from_secs_f64(self.neighbour_timeout_s),
+            message_period: Duration::from_secs_f64(self.message_period_s),
+            advice_floor: self.advice_floor as f32,
+            seed,
+            ..NodeConfig::default()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_spec_values_and_pass_the_check() {
+        let p = MrbpParams::default();
+        assert_eq!(p.sight_range, 8.0);
+        assert_eq!(p.neighbour_timeout_s, 3.0 * p.beacon_period_s);
+        assert!(p.check().is_ok());
+    }
+
+    #[test]
+    fn a_negative_sight_range_is_named() {
+        let p = MrbpParams {
+            sight_range: -1.0,
+            ..MrbpParams::default()
+        };
+        assert_eq!(p.check().unwrap_err().0, "sight_range");
+    }
+
+    #[test]
+    fn unknown_keys_are_rejected() {
+        let err = toml::from_str::<MrbpParams>("sight_rang = 3.0").unwrap_err();
+        assert!(err.to_string().contains("sight_rang"), "{err}");
+    }
+}

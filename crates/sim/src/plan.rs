@@ -1,0 +1,261 @@
+//! `mrbp plan`: MRBP on the robots' initial positions, without motion.
+//!
+//! The robots' own [`Node`]s run on a simulated clock: every message period each sends its
+//! advice and belief to one random neighbour within radio range, and datagrams arrive at once
+//! and intact. This is the idealised half of the paper's experiment: it measures how many
+//! advice messages the allocations (each robot's argmax) need to first form a chain of sight
+//! (SPEC section 7), and whether they keep forming one.
+
+use std::sync::Arc;
+
+use mrbp_bp::AllocationModel;
+use mrbp_cos::{chain, minimal_chain, ChainOfSight, LocationId, Point};
+use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
+use serde::Serialize;
+
+use crate::seed::derive_seed;
+use crate::Scenario;
+
+/// How long a plan runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanOptions {
+    /// Message periods to run: in each, every robot sends one advice message.
+    pub rounds: u32,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self { rounds: 60 }
+    }
+}
+
+/// The result of a plan, as `plan.json` has it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanReport {
+    /// Number of locations `|L|`.
+    pub locations: usize,
+    /// Message periods run.
+    pub rounds: u32,
+    /// Advice messages delivered.
+    pub messages: u64,
+    /// Each robot's position and final allocation, in id order.
+    pub allocations: Vec<PlannedRobot>,
+    /// Whether the final allocations form a chain of sight.
+    pub chain_valid: bool,
+    /// The robots of the final allocations' chain, from start to goal (empty without one).
+    pub chain: Vec<u32>,
+    /// When the allocations first formed a chain, if they did.
+    pub first_chain: Option<FirstChain>,
+    /// Share of the messages after the first chain during which the allocations formed one.
+    pub held_fraction: f64,
+    /// Fewest robots on lattice locations that make a chain (`None`: no chain can reach).
+    pub minimal_chain_robots: Option<usize>,
+    /// Beliefs or messages that came out zero everywhere and fell back to uniform.
+    pub degenerate_updates: u64,
+}
+
+/// One robot of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannedRobot {
+    /// The robot's id.
+    pub robot: u32,
+    /// Where it stands, `[x, y]` metres.
+    pub position: [f64; 2],
+    /// The location it allocated itself to, `[x, y]` metres.
+    pub allocated: [f64; 2],
+}
+
+/// The moment the allocations first formed a chain.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FirstChain {
+    /// Advice messages delivered until then.
+    pub messages: u64,
+    /// Every robot's allocation then, in id order, `[x, y]` metres.
+    pub allocated: Vec<[f64; 2]>,
+}
+
+/// What one robot believed at the end: the parts of the paper's Fig. 4.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeliefSnapshot {
+    /// The robot.
+    pub robot: u32,
+    /// Its local evidence `phi` over the locations (unnormalised).
+    pub local_evidence: Vec<f32>,
+    /// The last advice message from each neighbour, by neighbour id.
+    pub incoming: Vec<(u32, Vec<f32>)>,
+    /// Its belief.
+    pub belief: Vec<f32>,
+}
+
+/// A finished plan: the report and every robot's final belief.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The summary.
+    pub report: PlanReport,
+    /// The robots' beliefs, in id order.
+    pub beliefs: Vec<BeliefSnapshot>,
+}
+
+/// Runs MRBP on the scenario's initial poses with its seed.
+pub fn plan(
+    scenario: &Scenario,
+    model: &Arc<ChainOfSight>,
+    options: PlanOptions,
+) -> Result<Plan, ConfigError> {
+    let params = &scenario.file.mrbp;
+    let positions: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
+    let t0 = Instant::ZERO;
+    let mut nodes = positions
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let seed = derive_seed(scenario.file.seed, "node", i as u64);
+            let mut node = Node::new(
+                RobotId(i as u32),
+                params.node_config(seed),
+                model.clone(),
+                t0,
+            )?;
+            let sees_goal = model.sees(p, scenario.goal);
+            node.observe(t0, model.observe(p, sees_goal, Vec::new()));
+            Ok(node)
+        })
+        .collect::<Result<Vec<Node<ChainOfSight, u32>>, ConfigError>>()?;
+    let in_range = |a: usize, b: usize| {
+        scenario
+            .file
+            .radio
+            .range_m
+            .is_none_or(|r| positions[a].distance(positions[b]) <= r)
+    };
+    let allocated_points = |nodes: &[Node<ChainOfSight, u32>]| -> Vec<Point> {
+        nodes
+            .iter()
+            .map(|n| {
+                model
+                    .lattice()
+                    .point(LocationId(n.allocation().unwrap_or(0) as u32))
+            })
+            .collect()
+    };
+    let forms_chain = |points: &[Point]| {
+        chain(
+            model.map(),
+            scenario.start,
+            scenario.goal,
+            points,
+            params.sight_range,
+        )
+        .is_some()
+    };
+
+    let end = t0 + params.node_config(0).message_period * options.rounds;
+    let mut now = t0;
+    let mut messages = 0u64;
+    let mut first_chain: Option<FirstChain> = None;
+    let (mut later, mut later_held) = (0u64, 0u64);
+    let mut degenerate_updates = 0u64;
+    while now <= end {
+        for i in 0..nodes.len() {
+            nodes[i].handle_timeout(now);
+            while let Some(t) = nodes[i].poll_transmit(now) {
+                match t.destination {
+                    Destination::Broadcast => {
+                        for j in (0..nodes.len()).filter(|&j| j != i && in_range(i, j)) {
+                            nodes[j].handle_datagram(now, i as u32, &t.payload);
+                        }
+                    }
+                    Destination::Unicast(j) => {
+                        let j = j as usize;
+                        if j >= nodes.len() || !in_range(i, j) {
+                            continue;
+                        }
+                        nodes[j].handle_datagram(now, i as u32, &t.payload);
+                        messages += 1;
+                        let points = allocated_points(&nodes);
+                        let standing = forms_chain(&points);
+                        match &first_chain {
+                            None if standing => {
+                                first_chain = Some(FirstChain {
+                                    messages,
+                                    allocated: points.iter().map(|p| [p.x, p.y]).collect(),
+                                })
+                            }
+                            None => {}
+                            Some(_) => {
+                                later += 1;
+                                later_held += standing as u64;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for node in &mut nodes {
+            while let Some(event) = node.poll_event() {
+                degenerate_updates += matches!(event, Event::DegenerateUpdate) as u64;
+            }
+        }
+        match nodes.iter().filter_map(|n| n.poll_timeout()).min() {
+            Some(next) if next > now => now = next,
+            _ => break,
+        }
+    }
+
+    let points = allocated_points(&nodes);
+    let final_chain = chain(
+        model.map(),
+        scenario.start,
+        scenario.goal,
+        &points,
+        params.sight_range,
+    );
+    let report = PlanReport {
+        locations: model.states(),
+        rounds: options.rounds,
+        messages,
+        allocations: positions
+            .iter()
+            .zip(&points)
+            .enumerate()
+            .map(|(i, (p, a))| PlannedRobot {
+                robot: i as u32,
+                position: [p.x, p.y],
+                allocated: [a.x, a.y],
+            })
+            .collect(),
+        chain_valid: final_chain.is_some(),
+        chain: final_chain
+            .unwrap_or_default()
+            .into_iter()
+            .map(|r| r as u32)
+            .collect(),
+        held_fraction: if later == 0 {
+            first_chain.is_some() as u8 as f64
+        } else {
+            later_held as f64 / later as f64
+        },
+        first_chain,
+        minimal_chain_robots: minimal_chain(model, scenario.goal).map(|c| c.len()),
+        degenerate_updates,
+    };
+    let beliefs = nodes.iter().map(snapshot).collect();
+    Ok(Plan { report, beliefs })
+}
+
+/// What a node believes now, for the paper's Fig. 4.
+pub(crate) fn snapshot(node: &Node<ChainOfSight, u32>) -> BeliefSnapshot {
+    BeliefSnapshot {
+        robot: node.id().0,
+        local_evidence: node
+            .local_evidence()
+            .map(<[f32]>::to_vec)
+            .unwrap_or_default(),
+        incoming: node
+            .neighbours()
+            .into_iter()
+            .filter_map(|j| Some((j.0, node.incoming_advice(j)?.as_slice().to_vec())))
+            .collect(),
+        belief: node.belief().as_slice().to_vec(),
+    }
+}

@@ -1,0 +1,431 @@
+//! Scenario files: one TOML file fixes a run (DESIGN.md "Files and formats").
+//!
+//! A file is parsed into [`ScenarioFile`] (the keys as written, unknown keys rejected), then
+//! resolved into a checked [`Scenario`]: the map loaded, every position checked against it,
+//! the random poses drawn from the seed. Positions are metres in the map frame.
+//!
+//! ```toml
+//! map = "../maps/floor.yaml"        # relative to this file
+//! start = [2.0, 3.5]
+//! goal = [31.0, 12.0]
+//! seed = 7
+//! duration_s = 300
+//! [team]
+//! robots = 5                        # random free poses from the seed ...
+//! poses = [[30.0, 11.0, 0.0]]       # ... after these fixed ones
+//! [mrbp]
+//! sight_range = 8.0
+//! [radio]
+//! loss = 0.1
+//! [[fault]]
+//! kill = "cut-vertex"
+//! after_chain_s = 5
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use mrbp_cos::{load_map, minimal_chain, ChainOfSight, FreeSpace, GridMap, MapError, Point};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::params::MrbpParams;
+use crate::radio::RadioConfig;
+use crate::world::Pose;
+
+/// A scenario could not be read or is impossible.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{file}: {source}")]
+    Read {
+        /// The scenario file.
+        file: PathBuf,
+        /// Why it could not be read.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML or does not have the scenario's keys (with line and column).
+    #[error("{file}: {message}")]
+    Syntax {
+        /// The scenario file.
+        file: PathBuf,
+        /// The parser's message, naming line, column and key.
+        message: String,
+    },
+    /// The map named by `map` could not be loaded.
+    #[error("{file}: field `map`: {source}")]
+    Map {
+        /// The scenario file.
+        file: PathBuf,
+        /// Why the map failed to load.
+        source: MapError,
+    },
+    /// A field has a value that cannot work on this map.
+    #[error("{file}: field `{field}`: {reason}")]
+    Field {
+        /// The scenario file.
+        file: PathBuf,
+        /// The offending key, e.g. `start` or `team.poses[2]`.
+        field: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+/// A scenario's keys as written in the file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// The map, relative to the scenario file.
+    pub map: PathBuf,
+    /// The start location `[x, y]`, metres.
+    pub start: [f64; 2],
+    /// The goal object `[x, y]`, metres.
+    pub goal: [f64; 2],
+    /// Seed of every random choice of the run.
+    #[serde(default)]
+    pub seed: u64,
+    /// Simulated time limit of a run, seconds.
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// The robots.
+    pub team: TeamFile,
+    /// MRBP's parameters (SPEC.md defaults for what is left out).
+    #[serde(default)]
+    pub mrbp: MrbpParams,
+    /// The radio medium.
+    #[serde(default)]
+    pub radio: RadioConfig,
+    /// Faults injected into the run.
+    #[serde(default, rename = "fault")]
+    pub faults: Vec<FaultFile>,
+}
+
+fn default_duration() -> f64 {
+    300.0
+}
+
+/// The `[team]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TeamFile {
+    /// Number of robots in all.
+    pub robots: usize,
+    /// Fixed poses `[x, y, theta]` of the first robots; the rest are drawn from the seed.
+    #[serde(default)]
+    pub poses: Vec<[f64; 3]>,
+}
+
+/// One `[[fault]]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultFile {
+    /// Which robot to kill: an id, or `"cut-vertex"` for the robot whose loss breaks the chain.
+    pub kill: KillTarget,
+    /// For a robot id: the simulated time of the kill, seconds.
+    #[serde(default)]
+    pub at_s: Option<f64>,
+    /// For `"cut-vertex"`: seconds after the chain first stands.
+    #[serde(default)]
+    pub after_chain_s: Option<f64>,
+}
+
+/// The robot a fault kills.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum KillTarget {
+    /// A robot by its id.
+    Robot(u32),
+    /// The cut vertex of the standing chain, written `"cut-vertex"`.
+    Named(CutVertex),
+}
+
+/// The literal `"cut-vertex"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CutVertex {
+    /// The robot whose loss breaks the standing chain.
+    CutVertex,
+}
+
+/// A fault, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fault {
+    /// Kill robot `robot` at `at_s` seconds.
+    KillRobot {
+        /// The robot's id (index into the team).
+        robot: u32,
+        /// Simulated time of the kill.
+        at_s: f64,
+    },
+    /// Kill the cut vertex of the chain `after_chain_s` seconds after the chain first stands.
+    KillCutVertex {
+        /// Delay after the chain first stands.
+        after_chain_s: f64,
+    },
+}
+
+/// A checked scenario: the map is loaded and every position fits on it.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The keys as written (with the seed as resolved), for the run folder.
+    pub file: ScenarioFile,
+    /// The map.
+    pub map: GridMap,
+    /// The start location.
+    pub start: Point,
+    /// The goal object.
+    pub goal: Point,
+    /// Every robot's initial pose, in id order.
+    pub poses: Vec<Pose>,
+    /// Checked faults.
+    pub faults: Vec<Fault>,
+}
+
+impl Scenario {
+    /// Reads, parses and checks a scenario file; `seed` overrides the file's seed.
+    pub fn load(path: &Path, seed: Option<u64>) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            file: path.to_owned(),
+            source,
+        })?;
+        let mut file: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Syntax {
+            file: path.to_owned(),
+            message: syntax_message(&text, &e),
+        })?;
+        if let Some(seed) = seed {
+            file.seed = seed;
+        }
+        let base = path.parent().unwrap_or(Path::new("."));
+        let map_path = base.join(&file.map);
+        let map = load_map(&map_path).map_err(|source| ScenarioError::Map {
+            file: path.to_owned(),
+            source,
+        })?;
+        Self::resolve(path.to_owned(), file, map)
+    }
+
+    /// Checks a parsed scenario against its map and draws the random poses.
+    pub fn resolve(path: PathBuf, file: ScenarioFile, map: GridMap) -> Result<Self, ScenarioError> {
+        let field = |field: &str, reason: String| ScenarioError::Field {
+            file: path.clone(),
+            field: field.to_owned(),
+            reason,
+        };
+        file.mrbp
+            .check()
+            .map_err(|(name, reason)| field(&format!("mrbp.{name}"), reason))?;
+        file.radio
+            .check()
+            .map_err(|e| field("radio", e.to_string()))?;
+        if !(file.duration_s.is_finite() && file.duration_s > 0.0) {
+            return Err(field(
+                "duration_s",
+                "must be a positive number of seconds".into(),
+            ));
+        }
+        let start = checked_point(&map, file.start, "start").map_err(|r| field("start", r))?;
+        let goal = checked_point(&map, file.goal, "goal").map_err(|r| field("goal", r))?;
+        if file.team.robots == 0 {
+            return Err(field(
+                "team.robots",
+                "a team needs at least one robot".into(),
+            ));
+        }
+        if file.team.poses.len() > file.team.robots {
+            return Err(field(
+                "team.poses",
+                format!(
+                    "{} fixed poses for a team of {} robots",
+                    file.team.poses.len(),
+                    file.team.robots
+                ),
+            ));
+        }
+        let radius = file.mrbp.robot_radius_m;
+        let free = FreeSpace::inflate(&map, radius);
+        let mut poses: Vec<Pose> = Vec::with_capacity(file.team.robots);
+        for (i, &[x, y, theta]) in file.team.poses.iter().enumerate() {
+            let name = format!("team.poses[{i}]");
+            let position = Point::new(x, y);
+            if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
+                return Err(field(
+                    &name,
+                    "must be three finite numbers [x, y, theta]".into(),
+                ));
+            }
+            if map.cell_of(position).is_none() {
+                return Err(field(&name, format!("({x}, {y}) is off the map")));
+            }
+            if !free.is_free_point(position) {
+                return Err(field(
+                    &name,
+                    format!("({x}, {y}) is inside a wall or closer to one than the robot radius {radius} m"),
+                ));
+            }
+            if let Some(j) = overlapping(&poses, position, radius) {
+                return Err(field(&name, format!("robot {i} overlaps robot {j}")));
+            }
+            poses.push(Pose::new(x, y, theta));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(file.seed);
+        let free_cells: Vec<usize> = (0..map.len())
+            .filter(|&i| free.is_free(map.cell_at(i)))
+            .collect();
+        if free_cells.is_empty() {
+            return Err(field(
+                "map",
+                "the map has no free space a robot fits in".into(),
+            ));
+        }
+        while poses.len() < file.team.robots {
+            let placed = (0..10_000).find_map(|_| {
+                let cell = map.cell_at(free_cells[rng.random_range(0..free_cells.len())]);
+                let position = map.center_of(cell);
+                let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+                overlapping(&poses, position, radius)
+                    .is_none()
+                    .then(|| Pose::new(position.x, position.y, theta))
+            });
+            match placed {
+                Some(pose) => poses.push(pose),
+                None => {
+                    return Err(field(
+                        "team.robots",
+                        format!(
+                            "no free pose left for robot {} of {}: more robots than free space",
+                            poses.len(),
+                            file.team.robots
+                        ),
+                    ))
+                }
+            }
+        }
+        let faults = file
+            .faults
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                checked_fault(f, file.team.robots).map_err(|r| field(&format!("fault[{i}]"), r))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Scenario {
+            path,
+            file,
+            map,
+            start,
+            goal,
+            poses,
+            faults,
+        })
+    }
+
+    /// Builds the chain-of-sight model of this scenario (reading or writing `psi` in
+    /// `cache_dir`) and checks that a chain can reach the goal at all.
+    pub fn model(&self, cache_dir: Option<&Path>) -> Result<ChainOfSight, ScenarioError> {
+        let field = |field: &str, reason: String| ScenarioError::Field {
+            file: self.path.clone(),
+            field: field.to_owned(),
+            reason,
+        };
+        let model = ChainOfSight::build(
+            self.map.clone(),
+            self.start,
+            self.file.mrbp.cos_params(),
+            cache_dir,
+        )
+        .map_err(|e| field("start", e.to_string()))?;
+        if minimal_chain(&model, self.goal).is_none() {
+            return Err(field(
+                "goal",
+                format!(
+                    "no chain of sight from the start can reach the goal ({}, {}) with sight range {} m",
+                    self.goal.x, self.goal.y, self.file.mrbp.sight_range
+                ),
+            ));
+        }
+        Ok(model)
+    }
+
+    /// The scenario as TOML, with the seed as resolved: the run folder keeps it.
+    pub fn to_toml(&self) -> String {
+        // A ScenarioFile holds only strings, numbers, arrays and tables: it always serialises.
+        toml::to_string_pretty(&self.file).unwrap_or_default()
+    }
+}
+
+fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, String> {
+    let p = Point::new(x, y);
+    if !(x.is_finite() && y.is_finite()) {
+        return Err("must be two finite numbers [x, y]".into());
+    }
+    if map.cell_of(p).is_none() {
+        let o = map.origin();
+        let w = map.width() as f64 * map.resolution();
+        let h = map.height() as f64 * map.resolution();
+        return Err(format!(
+            "the {what} ({x}, {y}) is off the map, which spans x {} to {} and y {} to {}",
+            o.x,
+            o.x + w,
+            o.y,
+            o.y + h
+        ));
+    }
+    if !map.is_free_point(p) {
+        return Err(format!("the {what} ({x}, {y}) is inside a wall"));
+    }
+    Ok(p)
+}
+
+fn overlapping(poses: &[Pose], p: Point, radius: f64) -> Option<usize> {
+    poses
+        .iter()
+        .position(|q| q.position().distance(p) < 2.0 * radius + 1e-9)
+}
+
+fn checked_fault(f: &FaultFile, robots: usize) -> Result<Fault, String> {
+    match (f.kill, f.at_s, f.after_chain_s) {
+        (KillTarget::Robot(id), Some(at_s), None) => {
+            if id as usize >= robots {
+                return Err(format!(
+                    "kill = {id}, but the team has robots 0 to {}",
+                    robots - 1
+                ));
+            }
+            if !(at_s.is_finite() && at_s >= 0.0) {
+                return Err("at_s must be a non-negative number of seconds".into());
+            }
+            Ok(Fault::KillRobot { robot: id, at_s })
+        }
+        (KillTarget::Named(CutVertex::CutVertex), None, Some(after)) => {
+            if !(after.is_finite() && after >= 0.0) {
+                return Err("after_chain_s must be a non-negative number of seconds".into());
+            }
+            Ok(Fault::KillCutVertex {
+                after_chain_s: after,
+            })
+        }
+        (KillTarget::Robot(_), _, _) => {
+            Err("a kill by robot id needs `at_s` (and no `after_chain_s`)".into())
+        }
+        (KillTarget::Named(_), _, _) => {
+            Err("kill = \"cut-vertex\" needs `after_chain_s` (and no `at_s`)".into())
+        }
+    }
+}
+
+/// The parser's message with the line and column of the error, when it knows them.
+fn syntax_message(text: &str, err: &toml::de::Error) -> String {
+    match err.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("line {line}, column {column}: {}", err.message())
+        }
+        None => err.message().to_owned(),
+    }
+}

@@ -1,0 +1,104 @@
+//! What a run leaves behind besides its summary: poses over time, events, animation frames.
+
+use std::fmt::Write as _;
+
+use mrbp_cos::Point;
+use serde::Serialize;
+
+use crate::world::Pose;
+
+/// Every robot's pose at the sensor rate, as `poses.csv` has it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PoseLog {
+    csv: String,
+}
+
+impl PoseLog {
+    /// An empty log with the CSV header.
+    pub fn new() -> Self {
+        Self {
+            csv: "t,robot,x,y,theta\n".to_owned(),
+        }
+    }
+
+    /// Appends one robot's pose at `t`. Fixed precision keeps the file byte-identical for the
+    /// same run (millimetres and milliradians are finer than any sensor here).
+    pub fn push(&mut self, t: f64, robot: usize, pose: Pose) {
+        // Writing to a String cannot fail.
+        let _ = writeln!(
+            self.csv,
+            "{t:.2},{robot},{:.4},{:.4},{:.4}",
+            pose.x, pose.y, pose.theta
+        );
+    }
+
+    /// The CSV text.
+    pub fn as_csv(&self) -> &str {
+        &self.csv
+    }
+}
+
+/// Something that happened during a run, one line of `events.jsonl`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunEvent {
+    /// Simulated time, seconds.
+    pub t: f64,
+    /// The robot it concerns, if one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<u32>,
+    /// What happened.
+    #[serde(flatten)]
+    pub what: What,
+}
+
+/// The kinds of [`RunEvent`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum What {
+    /// The robot's allocation moved to a location.
+    Allocation {
+        /// The location, `[x, y]` metres.
+        to: [f64; 2],
+    },
+    /// The robot heard a new neighbour.
+    NeighbourUp {
+        /// The neighbour.
+        neighbour: u32,
+    },
+    /// The robot dropped a silent neighbour.
+    NeighbourDown {
+        /// The neighbour.
+        neighbour: u32,
+    },
+    /// The robot reached its allocation.
+    Arrived,
+    /// The robot's allocation cannot be reached from where it is; it keeps trying.
+    Unreachable,
+    /// The robot made no progress toward its allocation for a while; it keeps trying.
+    Stuck,
+    /// The robot's positions formed a chain that stood for the hold time (from `t`).
+    ChainFormed {
+        /// The chain's robots from start to goal.
+        chain: Vec<u32>,
+    },
+    /// A chain stood again after a kill, for the hold time (from `t`).
+    ChainRecovered {
+        /// The chain's robots from start to goal.
+        chain: Vec<u32>,
+    },
+    /// A fault killed the robot.
+    Killed,
+}
+
+/// One frame of the run's animation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Simulated time, seconds.
+    pub t: f64,
+    /// Every robot's position and heading.
+    pub poses: Vec<(Point, f64)>,
+    /// Which robots are alive.
+    pub alive: Vec<bool>,
+    /// The chain of the positions then, robot indices from start to goal.
+    pub chain: Option<Vec<usize>>,
+}
