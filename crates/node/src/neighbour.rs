@@ -1,0 +1,31 @@
+//! What a node keeps about one neighbour.
+
+use mrbp_bp::Distribution;
+
+use crate::Instant;
+
+/// One entry of the neighbour table: where the robot is reached, when it was last heard, and
+/// the last advice and shared belief it sent.
+#[derive(Debug, Clone)]
+pub(crate) struct Neighbour<A> {
+    /// The driver's address its last datagram came from.
+    pub address: A,
+    /// When it was last heard, by beacon or advice.
+    pub last_heard: Instant,
+    /// Its last advice to this node `m_ji`, already mixed with the uniform floor.
+    pub advice: Option<Distribution>,
+    /// The last belief it shared about itself `b_j`.
+    pub belief: Option<Distribution>,
+}
+
+impl<A> Neighbour<A> {
+    /// A neighbour just heard from, with nothing received yet.
+    pub fn new(address: A, now: Instant) -> Self {
+        Self {
+            address,
+            last_heard: now,
+            advice: None,
+            belief: None,
+        }
+    }
+}

@@ -1,0 +1,404 @@
+//! One robot's MRBP node as a sans-IO state machine.
+
+use std::collections::{BTreeMap, VecDeque};
+use std::sync::Arc;
+
+use mrbp_bp::{advice, belief, cavity, AllocationModel, Distribution, Normalisation};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::neighbour::Neighbour;
+use crate::wire::{self, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
+use crate::{
+    ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Transmit,
+};
+
+/// A message waiting to be encoded by [`Node::poll_transmit`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pending {
+    Beacon,
+    Advice(RobotId),
+}
+
+/// One robot's MRBP node (SPEC section 5): neighbours from beacons, advice to one random
+/// neighbour every message period, belief and allocation from what arrives.
+///
+/// `M` is the allocation problem; `A` is the driver's address of a peer (a robot id in the
+/// simulator, a socket address over UDP). The node does no I/O and reads no clock.
+///
+/// # Call order
+///
+/// 1. Feed inputs as they happen: [`handle_datagram`](Self::handle_datagram) for every
+///    datagram received, [`observe`](Self::observe) for every new observation, and
+///    [`handle_timeout`](Self::handle_timeout) when the time given by
+///    [`poll_timeout`](Self::poll_timeout) has come (calling it early is harmless).
+/// 2. After each input, drain the outputs: [`poll_transmit`](Self::poll_transmit) until
+///    `None` (send each datagram), [`poll_event`](Self::poll_event) until `None`.
+/// 3. Ask [`poll_timeout`](Self::poll_timeout) again and sleep until then or the next input.
+///
+/// The times passed in must not decrease.
+///
+/// # Choices the SPEC leaves open
+///
+/// * An advice message addressed to another robot (overheard on a broadcast medium) is not
+///   used as advice, but its sender's shared belief is: that belief is the sender's own and
+///   meant for everyone. It also counts as hearing the sender.
+/// * Replay windows are kept per sender for the node's lifetime, also after a neighbour is
+///   dropped, so that its old datagrams cannot be replayed once it is gone.
+/// * A degenerate advice message (zero everywhere, sent as uniform) also counts as a
+///   [`Event::DegenerateUpdate`].
+pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
+    id: RobotId,
+    config: NodeConfig,
+    key: Option<TeamKey>,
+    model: Arc<M>,
+    rng: ChaCha8Rng,
+    neighbours: BTreeMap<RobotId, Neighbour<A>>,
+    replay: BTreeMap<RobotId, ReplayWindow>,
+    observation: Option<M::Observation>,
+    evidence: Vec<f32>,
+    belief: Distribution,
+    allocation: Option<usize>,
+    next_beacon: Instant,
+    startup_beacons_left: u32,
+    next_message: Instant,
+    sequence: u64,
+    pending: VecDeque<Pending>,
+    events: VecDeque<Event>,
+    counters: Counters,
+}
+
+impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
+    /// A node that starts at `now`: its first beacon is due at once, its first advice after a
+    /// random fraction of the message period.
+    pub fn new(
+        id: RobotId,
+        config: NodeConfig,
+        model: Arc<M>,
+        now: Instant,
+    ) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let states = model.states();
+        if states == 0 {
+            return Err(ConfigError::NoStates);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let period = u64::try_from(config.message_period.as_micros()).unwrap_or(u64::MAX);
+        let phase = rng.random_range(0..period.max(1));
+        let belief = match model.allowed() {
+            Some(allowed) => Distribution::uniform_over(allowed),
+            None => Distribution::uniform(states),
+        };
+        Ok(Self {
+            id,
+            key: config.team_key.map(TeamKey::new),
+            startup_beacons_left: config.startup_beacons,
+            config,
+            model,
+            rng,
+            neighbours: BTreeMap::new(),
+            replay: BTreeMap::new(),
+            observation: None,
+            evidence: vec![0.0; states],
+            belief,
+            allocation: None,
+            next_beacon: now,
+            next_message: Instant::from_micros(now.as_micros().saturating_add(phase)),
+            sequence: 0,
+            pending: VecDeque::new(),
+            events: VecDeque::new(),
+            counters: Counters::default(),
+        })
+    }
+
+    // ----- getters -----
+
+    /// This robot's id.
+    pub fn id(&self) -> RobotId {
+        self.id
+    }
+
+    /// The configuration the node runs with.
+    pub fn config(&self) -> &NodeConfig {
+        &self.config
+    }
+
+    /// The model the node allocates on.
+    pub fn model(&self) -> &Arc<M> {
+        &self.model
+    }
+
+    /// The current belief `b_self` (uniform before the first observation).
+    pub fn belief(&self) -> &Distribution {
+        &self.belief
+    }
+
+    /// The state the node allocates itself to (argmax of the belief), `None` before the first
+    /// observation.
+    pub fn allocation(&self) -> Option<usize> {
+        self.allocation
+    }
+
+    /// The current neighbours, sorted by id.
+    pub fn neighbours(&self) -> Vec<RobotId> {
+        self.neighbours.keys().copied().collect()
+    }
+
+    /// The last advice `m_ji` from neighbour `j` (with the uniform floor mixed in).
+    pub fn incoming_advice(&self, j: RobotId) -> Option<&Distribution> {
+        self.neighbours.get(&j).and_then(|n| n.advice.as_ref())
+    }
+
+    /// The last belief neighbour `j` shared about itself.
+    pub fn shared_belief(&self, j: RobotId) -> Option<&Distribution> {
+        self.neighbours.get(&j).and_then(|n| n.belief.as_ref())
+    }
+
+    /// The local evidence `phi` the belief was last computed from, `None` before the first
+    /// observation. Unnormalised.
+    pub fn local_evidence(&self) -> Option<&[f32]> {
+        self.observation.as_ref().map(|_| self.evidence.as_slice())
+    }
+
+    /// What the node sent, received and dropped so far.
+    pub fn counters(&self) -> &Counters {
+        &self.counters
+    }
+
+    // ----- inputs -----
+
+    /// Takes one datagram that arrived at `now` from the peer at `from`. Anything that does
+    /// not decode exactly, replays an old sequence number or claims this node's id is dropped
+    /// and counted.
+    pub fn handle_datagram(&mut self, now: Instant, from: A, bytes: &[u8]) {
+        self.expire(now);
+        let datagram = match wire::decode(bytes, self.key.as_ref(), self.model.states()) {
+            Ok(d) => d,
+            Err(e) => return self.counters.drop_one(DropReason::of_decode(&e)),
+        };
+        let h = datagram.header;
+        if h.sender == self.id {
+            return self.counters.drop_one(DropReason::OwnId);
+        }
+        let full = self.replay.len() >= self.config.max_senders;
+        match self.replay.get_mut(&h.sender) {
+            Some(window) => match window.check(h.epoch, h.sequence) {
+                Ok(()) => window.accept(h.epoch, h.sequence),
+                Err(e) => return self.counters.drop_one(DropReason::of_replay(&e)),
+            },
+            None if full => return self.counters.drop_one(DropReason::TooManySenders),
+            None => {
+                self.replay
+                    .insert(h.sender, ReplayWindow::first(h.epoch, h.sequence));
+            }
+        }
+        let neighbour = match self.neighbours.entry(h.sender) {
+            std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::btree_map::Entry::Vacant(e) => {
+                self.events.push_back(Event::NeighbourUp(h.sender));
+                e.insert(Neighbour::new(from, now))
+            }
+        };
+        neighbour.address = from;
+        neighbour.last_heard = now;
+        match datagram.message {
+            Message::Beacon => self.counters.beacons_received += 1,
+            Message::Advice(m) => {
+                if m.recipient == self.id {
+                    let mut advice = m.advice;
+                    advice.mix_uniform(self.config.advice_floor);
+                    neighbour.advice = Some(advice);
+                    self.counters.advice_received += 1;
+                } else {
+                    self.counters.advice_overheard += 1;
+                }
+                neighbour.belief = Some(m.belief);
+                self.refresh();
+            }
+        }
+    }
+
+    /// Takes a new observation of the robot (its position and what it senses) made at `now`
+    /// and recomputes the belief.
+    pub fn observe(&mut self, now: Instant, observation: M::Observation) {
+        self.expire(now);
+        self.observation = Some(observation);
+        self.refresh();
+    }
+
+    /// Runs what is due at `now`: drops neighbours not heard for the timeout, queues the
+    /// beacon and the advice message whose time has come.
+    pub fn handle_timeout(&mut self, now: Instant) {
+        self.expire(now);
+        while self.next_beacon <= now {
+            self.pending.push_back(Pending::Beacon);
+            let gap = if self.startup_beacons_left > 1 {
+                self.config.startup_beacon_interval
+            } else {
+                self.config.beacon_period
+            };
+            self.startup_beacons_left = self.startup_beacons_left.saturating_sub(1);
+            self.next_beacon = next_due(self.next_beacon, gap, now);
+        }
+        if self.next_message <= now {
+            if self.observation.is_some() && !self.neighbours.is_empty() {
+                let pick = self.rng.random_range(0..self.neighbours.len());
+                // `pick` is below the table's length, so `nth` finds an entry.
+                if let Some(&j) = self.neighbours.keys().nth(pick) {
+                    self.pending.push_back(Pending::Advice(j));
+                }
+            }
+            self.next_message = next_due(self.next_message, self.config.message_period, now);
+        }
+    }
+
+    // ----- outputs -----
+
+    /// The next datagram to send, encoded at `now` from the node's current state.
+    pub fn poll_transmit(&mut self, now: Instant) -> Option<Transmit<A>> {
+        while let Some(pending) = self.pending.pop_front() {
+            let (destination, outgoing) = match pending {
+                Pending::Beacon => (Destination::Broadcast, None),
+                Pending::Advice(j) => match self.neighbours.get(&j) {
+                    Some(n) if now < n.last_heard + self.config.neighbour_timeout => (
+                        Destination::Unicast(n.address),
+                        Some((j, self.advice_to(j))),
+                    ),
+                    _ => {
+                        self.counters.drop_one(DropReason::RecipientGone);
+                        continue;
+                    }
+                },
+            };
+            let body = match &outgoing {
+                None => Outgoing::Beacon,
+                Some((j, m)) => Outgoing::Advice {
+                    recipient: *j,
+                    advice: m,
+                    belief: &self.belief,
+                },
+            };
+            let stamp = Stamp {
+                sender: self.id,
+                epoch: self.config.epoch,
+                sequence: self.sequence,
+            };
+            match wire::encode(stamp, &body, self.key.as_ref(), self.config.payload_budget) {
+                Ok(encoded) => {
+                    self.sequence += 1;
+                    if outgoing.is_some() {
+                        self.counters.advice_sent += 1;
+                        self.counters.mass_dropped +=
+                            f64::from(encoded.advice_dropped) + f64::from(encoded.belief_dropped);
+                    } else {
+                        self.counters.beacons_sent += 1;
+                    }
+                    return Some(Transmit {
+                        destination,
+                        payload: encoded.bytes,
+                    });
+                }
+                Err(_) => self.counters.drop_one(DropReason::EncodeFailed),
+            }
+        }
+        None
+    }
+
+    /// When [`handle_timeout`](Self::handle_timeout) is next due.
+    pub fn poll_timeout(&self) -> Option<Instant> {
+        let expiry = self
+            .neighbours
+            .values()
+            .map(|n| n.last_heard + self.config.neighbour_timeout)
+            .min();
+        let next = self.next_beacon.min(self.next_message);
+        Some(expiry.map_or(next, |e| e.min(next)))
+    }
+
+    /// The next event, oldest first.
+    pub fn poll_event(&mut self) -> Option<Event> {
+        self.events.pop_front()
+    }
+
+    // ----- helpers -----
+
+    /// Drops every neighbour not heard for the timeout at `now`.
+    fn expire(&mut self, now: Instant) {
+        let timeout = self.config.neighbour_timeout;
+        let gone: Vec<RobotId> = self
+            .neighbours
+            .iter()
+            .filter(|(_, n)| n.last_heard + timeout <= now)
+            .map(|(&id, _)| id)
+            .collect();
+        for id in &gone {
+            self.neighbours.remove(id);
+            self.events.push_back(Event::NeighbourDown(*id));
+        }
+        if !gone.is_empty() {
+            self.refresh();
+        }
+    }
+
+    /// Recomputes the local evidence, the belief and the allocation from the observation and
+    /// what the neighbours sent (paper Eq. 1, 3, 4).
+    fn refresh(&mut self) {
+        let Some(observation) = &self.observation else {
+            return;
+        };
+        let shared: Vec<&Distribution> = self
+            .neighbours
+            .values()
+            .filter_map(|n| n.belief.as_ref())
+            .collect();
+        self.model
+            .local_evidence(observation, &shared, &mut self.evidence);
+        let messages = self.neighbours.values().filter_map(|n| n.advice.as_ref());
+        let (b, how) = belief(&self.evidence, messages, self.model.allowed());
+        if how == Normalisation::Degenerate {
+            self.degenerate();
+        }
+        self.belief = b;
+        let to = self.belief.argmax();
+        if self.allocation != Some(to) {
+            self.events.push_back(Event::AllocationChanged {
+                from: self.allocation,
+                to,
+            });
+            self.allocation = Some(to);
+        }
+    }
+
+    /// The advice `m_{self, j}` (Eq. 2): the cavity product of the local evidence and every
+    /// other neighbour's advice, through the compatibility kernel.
+    fn advice_to(&mut self, j: RobotId) -> Distribution {
+        let others = self
+            .neighbours
+            .iter()
+            .filter(|(&k, _)| k != j)
+            .filter_map(|(_, n)| n.advice.as_ref());
+        let h = cavity(&self.evidence, others, usize::MAX);
+        let (m, how) = advice(&h, self.model.compatibility(), self.model.allowed());
+        if how == Normalisation::Degenerate {
+            self.degenerate();
+        }
+        m
+    }
+
+    fn degenerate(&mut self) {
+        self.counters.degenerate_updates += 1;
+        self.events.push_back(Event::DegenerateUpdate);
+    }
+}
+
+/// The due time one `gap` after `due`; if that is already past (the driver slept through
+/// several periods), one `gap` after `now`, so that a late wake-up gives one message, not a
+/// burst.
+fn next_due(due: Instant, gap: std::time::Duration, now: Instant) -> Instant {
+    let next = due + gap;
+    if next <= now {
+        now + gap
+    } else {
+        next
+    }
+}

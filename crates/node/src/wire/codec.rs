@@ -1,0 +1,376 @@
+//! Whole datagrams: header, postcard payload and tag, in and out.
+//!
+//! `encode` never writes more than the byte budget: the two distributions of an advice
+//! message share it (each gets what it needs if both fit; otherwise the smaller need is met
+//! when it is under half and the other takes the rest; otherwise each gets half) and the
+//! mass each had to leave out is reported. `decode` verifies the tag before it parses a byte,
+//! then the header, then the payload, and accepts only distributions over the model's states.
+
+use mrbp_bp::Distribution;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::auth::{TeamKey, TAG_LEN};
+use super::header::{Header, HeaderError, Kind, HEADER_LEN};
+use super::sparse::{unpack, Packed, RankedMasses, SparseError, SparseWire};
+use super::varint;
+use crate::RobotId;
+
+/// Who sends, in which epoch, with which sequence number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stamp {
+    /// The sender.
+    pub sender: RobotId,
+    /// The sender's epoch.
+    pub epoch: u32,
+    /// The sender's sequence number.
+    pub sequence: u64,
+}
+
+/// A message to send, borrowing its distributions.
+#[derive(Debug, Clone, Copy)]
+pub enum Outgoing<'a> {
+    /// A beacon.
+    Beacon,
+    /// Advice `m_{sender, recipient}` and the sender's belief.
+    Advice {
+        /// Whom the advice is for.
+        recipient: RobotId,
+        /// The advice message.
+        advice: &'a Distribution,
+        /// The sender's own belief, shared.
+        belief: &'a Distribution,
+    },
+}
+
+/// A decoded message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Message {
+    /// A beacon.
+    Beacon,
+    /// An advice message.
+    Advice(AdviceMessage),
+}
+
+/// The content of an advice datagram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdviceMessage {
+    /// Whom the advice is for.
+    pub recipient: RobotId,
+    /// The advice, normalised (before the receiver's uniform floor).
+    pub advice: Distribution,
+    /// The sender's shared belief.
+    pub belief: Distribution,
+}
+
+/// A datagram that decoded in full.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Datagram {
+    /// Its header.
+    pub header: Header,
+    /// Its message.
+    pub message: Message,
+}
+
+/// Bytes ready to send, and what the budget cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Encoded {
+    /// The datagram.
+    pub bytes: Vec<u8>,
+    /// Probability mass of the advice that did not fit (0 for a beacon).
+    pub advice_dropped: f32,
+    /// Probability mass of the belief that did not fit (0 for a beacon).
+    pub belief_dropped: f32,
+}
+
+/// Why a message could not be encoded.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum EncodeError {
+    /// The budget cannot hold the header, the tag and one entry of each distribution.
+    #[error("a budget of {budget} bytes cannot hold this message")]
+    BudgetTooSmall {
+        /// The budget.
+        budget: usize,
+    },
+    /// The budget is beyond what the header's 16-bit payload length can describe.
+    #[error("a budget of {budget} bytes exceeds the {max} a datagram may have")]
+    BudgetTooLarge {
+        /// The budget.
+        budget: usize,
+        /// The largest budget allowed.
+        max: usize,
+    },
+}
+
+/// Why a datagram was dropped.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum DecodeError {
+    /// Too short to hold a header and the tag the team key requires.
+    #[error("{len} bytes cannot hold a header and a tag")]
+    TooShortForTag {
+        /// Bytes received.
+        len: usize,
+    },
+    /// The tag does not match the team key.
+    #[error("the authentication tag does not match")]
+    BadTag,
+    /// The header is malformed.
+    #[error("header: {0}")]
+    Header(#[from] HeaderError),
+    /// The postcard payload does not parse.
+    #[error("{kind:?} payload: {source}")]
+    Payload {
+        /// Kind of the datagram.
+        kind: Kind,
+        /// What postcard found.
+        source: postcard::Error,
+    },
+    /// Bytes are left after the payload.
+    #[error("{extra} bytes after the {kind:?} payload")]
+    TrailingBytes {
+        /// Kind of the datagram.
+        kind: Kind,
+        /// Bytes left over.
+        extra: usize,
+    },
+    /// A distribution of the payload is malformed.
+    #[error("field `{field}`: {source}")]
+    Distribution {
+        /// Which distribution: `advice` or `belief`.
+        field: &'static str,
+        /// What is wrong with it.
+        source: SparseError,
+    },
+}
+
+/// Largest budget: the header's payload length is a `u16`.
+pub const MAX_BUDGET: usize = HEADER_LEN + TAG_LEN + u16::MAX as usize;
+
+#[derive(Serialize, Deserialize)]
+struct AdviceWire<'a> {
+    recipient: u32,
+    #[serde(borrow)]
+    advice: SparseWire<'a>,
+    #[serde(borrow)]
+    belief: SparseWire<'a>,
+}
+
+/// Encodes `body` into one datagram of at most `budget` bytes, tagged under `key` if given.
+pub fn encode(
+    stamp: Stamp,
+    body: &Outgoing<'_>,
+    key: Option<&TeamKey>,
+    budget: usize,
+) -> Result<Encoded, EncodeError> {
+    if budget > MAX_BUDGET {
+        return Err(EncodeError::BudgetTooLarge {
+            budget,
+            max: MAX_BUDGET,
+        });
+    }
+    let tag_len = if key.is_some() { TAG_LEN } else { 0 };
+    let room = budget
+        .checked_sub(HEADER_LEN + tag_len)
+        .ok_or(EncodeError::BudgetTooSmall { budget })?;
+    let (kind, payload, advice_dropped, belief_dropped) = match *body {
+        Outgoing::Beacon => (Kind::Beacon, Vec::new(), 0.0, 0.0),
+        Outgoing::Advice {
+            recipient,
+            advice,
+            belief,
+        } => {
+            let room = room
+                .checked_sub(varint::len(recipient.0))
+                .ok_or(EncodeError::BudgetTooSmall { budget })?;
+            let (a, b) =
+                pack_pair(advice, belief, room).ok_or(EncodeError::BudgetTooSmall { budget })?;
+            let wire = AdviceWire {
+                recipient: recipient.0,
+                advice: a.as_wire(),
+                belief: b.as_wire(),
+            };
+            // Serialising into a Vec cannot fail: the types hold no maps or unsized sequences.
+            let payload = postcard::to_allocvec(&wire).expect("postcard writes into a Vec");
+            (Kind::Advice, payload, a.dropped_mass, b.dropped_mass)
+        }
+    };
+    // `room` bounds the payload and the budget bounds `room` by `u16::MAX`.
+    let payload_len =
+        u16::try_from(payload.len()).map_err(|_| EncodeError::BudgetTooSmall { budget })?;
+    let header = Header {
+        kind,
+        sender: stamp.sender,
+        epoch: stamp.epoch,
+        sequence: stamp.sequence,
+    };
+    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len() + tag_len);
+    header.write(payload_len, &mut bytes);
+    bytes.extend_from_slice(&payload);
+    if let Some(key) = key {
+        let tag = key.tag(&bytes);
+        bytes.extend_from_slice(&tag);
+    }
+    debug_assert!(bytes.len() <= budget);
+    Ok(Encoded {
+        bytes,
+        advice_dropped,
+        belief_dropped,
+    })
+}
+
+/// Decodes one datagram: tag first (when `key` is given), then header, then payload, whose
+/// distributions must range over exactly `states` states.
+pub fn decode(bytes: &[u8], key: Option<&TeamKey>, states: usize) -> Result<Datagram, DecodeError> {
+    let signed = match key {
+        Some(key) => {
+            if bytes.len() < HEADER_LEN + TAG_LEN {
+                return Err(DecodeError::TooShortForTag { len: bytes.len() });
+            }
+            let (signed, tag) = bytes.split_at(bytes.len() - TAG_LEN);
+            if !key.verify(signed, tag) {
+                return Err(DecodeError::BadTag);
+            }
+            signed
+        }
+        None => bytes,
+    };
+    let (header, payload) = Header::parse(signed)?;
+    let message = match header.kind {
+        Kind::Beacon if payload.is_empty() => Message::Beacon,
+        Kind::Beacon => {
+            return Err(DecodeError::TrailingBytes {
+                kind: Kind::Beacon,
+                extra: payload.len(),
+            })
+        }
+        Kind::Advice => Message::Advice(decode_advice(payload, states)?),
+    };
+    Ok(Datagram { header, message })
+}
+
+fn decode_advice(payload: &[u8], states: usize) -> Result<AdviceMessage, DecodeError> {
+    let kind = Kind::Advice;
+    let (wire, rest) = postcard::take_from_bytes::<AdviceWire<'_>>(payload)
+        .map_err(|source| DecodeError::Payload { kind, source })?;
+    if !rest.is_empty() {
+        return Err(DecodeError::TrailingBytes {
+            kind,
+            extra: rest.len(),
+        });
+    }
+    let field = |field| move |source| DecodeError::Distribution { field, source };
+    Ok(AdviceMessage {
+        recipient: RobotId(wire.recipient),
+        advice: unpack(&wire.advice, states).map_err(field("advice"))?,
+        belief: unpack(&wire.belief, states).map_err(field("belief"))?,
+    })
+}
+
+/// Packs two distributions into `room` bytes between them (see the module docs).
+fn pack_pair(a: &Distribution, b: &Distribution, room: usize) -> Option<(Packed, Packed)> {
+    let ranked_a = RankedMasses::new(a, room);
+    let ranked_b = RankedMasses::new(b, room);
+    let (need_a, need_b) = (ranked_a.full_len(), ranked_b.full_len());
+    let half = room / 2;
+    let (limit_a, limit_b) = if need_a + need_b <= room {
+        (need_a, need_b)
+    } else if need_a <= half {
+        (need_a, room - need_a)
+    } else if need_b <= half {
+        (room - need_b, need_b)
+    } else {
+        (room - half, half)
+    };
+    Some((ranked_a.pack(limit_a)?, ranked_b.pack(limit_b)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A belief as MRBP makes them: a 2-D Gaussian bump (sigma 1.5 lattice cells) on a
+    /// 316-wide lattice of `states` locations, over a uniform floor holding 0.1% of the mass.
+    pub(crate) fn peaked_2d(states: usize) -> Distribution {
+        let width = 316usize;
+        let (cx, cy) = (150.0f32, 100.0f32);
+        let floor = 1e-3 / states as f32;
+        let mut w: Vec<f32> = (0..states)
+            .map(|i| {
+                let (x, y) = ((i % width) as f32, (i / width) as f32);
+                let d2 = (x - cx).powi(2) + (y - cy).powi(2);
+                (-d2 / (2.0 * 1.5 * 1.5)).exp()
+            })
+            .collect();
+        let sum: f32 = w.iter().sum();
+        for v in &mut w {
+            *v = *v / sum * (1.0 - 1e-3) + floor;
+        }
+        Distribution::from_weights(w, None).unwrap().0
+    }
+
+    fn stamp() -> Stamp {
+        Stamp {
+            sender: RobotId(3),
+            epoch: 1,
+            sequence: 9,
+        }
+    }
+
+    #[test]
+    fn a_peaked_belief_over_100k_states_loses_under_one_percent_in_1200_bytes() {
+        let d = peaked_2d(100_000);
+        let body = Outgoing::Advice {
+            recipient: RobotId(4),
+            advice: &d,
+            belief: &d,
+        };
+        let key = TeamKey::new([1; 32]);
+        let e = encode(stamp(), &body, Some(&key), 1200).unwrap();
+        assert!(e.bytes.len() <= 1200);
+        assert!(
+            e.advice_dropped <= 0.01,
+            "advice dropped {}",
+            e.advice_dropped
+        );
+        assert!(
+            e.belief_dropped <= 0.01,
+            "belief dropped {}",
+            e.belief_dropped
+        );
+        let back = decode(&e.bytes, Some(&key), 100_000).unwrap();
+        let Message::Advice(m) = back.message else {
+            panic!("an advice datagram decoded as {:?}", back.message);
+        };
+        assert_eq!(m.advice.argmax(), d.argmax());
+    }
+
+    #[test]
+    fn a_small_need_is_met_in_full_and_the_other_takes_the_rest() {
+        let narrow = Distribution::from_weights(vec![0.0, 1.0, 0.0, 0.0], None)
+            .unwrap()
+            .0;
+        let broad = peaked_2d(100_000);
+        let body = Outgoing::Advice {
+            recipient: RobotId(4),
+            advice: &narrow,
+            belief: &broad,
+        };
+        let e = encode(stamp(), &body, None, 400).unwrap();
+        assert_eq!(e.advice_dropped, 0.0);
+        assert!(
+            e.bytes.len() > 380 && e.bytes.len() <= 400,
+            "{}",
+            e.bytes.len()
+        );
+    }
+
+    #[test]
+    fn a_beacon_is_a_bare_header_plus_tag() {
+        let key = TeamKey::new([2; 32]);
+        let e = encode(stamp(), &Outgoing::Beacon, Some(&key), 1200).unwrap();
+        assert_eq!(e.bytes.len(), HEADER_LEN + TAG_LEN);
+        let d = decode(&e.bytes, Some(&key), 10).unwrap();
+        assert_eq!(d.message, Message::Beacon);
+        assert_eq!(d.header.sequence, 9);
+    }
+}
