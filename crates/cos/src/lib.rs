@@ -20,6 +20,8 @@ mod baseline;
 mod chain;
 mod clearance;
 mod distance_field;
+mod floor;
+mod format;
 mod free_space;
 mod grid;
 mod lattice;
@@ -36,6 +38,10 @@ pub use baseline::{greedy_assignment, optimal_assignment, Assignment, Assignment
 pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
 pub use distance_field::DistanceField;
+pub use floor::{floor, FLOOR_HEIGHT, FLOOR_RESOLUTION, FLOOR_WIDTH};
+pub use format::{
+    load_bitmap, load_map, load_movingai, load_ros, parse_movingai, save_ros, MapError,
+};
 pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point};
 pub use lattice::{Lattice, LocationId};
