@@ -151,8 +151,8 @@ impl GifRecorder {
         }
         let m = style.margin as i64;
         canvas.label(
-            m + 2,
-            m + 2,
+            m + 6,
+            m + 6,
             &time_stamp(t_s),
             style.font,
             Rgb::BLACK,

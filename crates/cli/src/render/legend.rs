@@ -46,15 +46,15 @@ pub fn draw_legend(canvas: &mut Canvas, x: i64, y: i64, items: &[LegendItem], st
                 text
             }
             LegendItem::Line(color, width, text) => {
-                let half = swatch / 2.0;
+                let half = swatch / 2.0 - 2.0;
                 canvas.line((at.0 - half, mid), (at.0 + half, mid), *width, *color);
                 text
             }
         };
-        let tx = (left + swatch + 4.0).round() as i64;
+        let tx = (left + swatch + 8.0).round() as i64;
         let ty = (mid - text_height(style.font) as f64 / 2.0).round() as i64;
         canvas.text(tx, ty, text, style.font, Rgb::BLACK);
-        left += swatch + 4.0 + text_width(text, style.font) as f64 + 3.0 * swatch / 2.0;
+        left += swatch + 8.0 + text_width(text, style.font) as f64 + 3.0 * swatch / 2.0;
     }
 }
 
