@@ -128,11 +128,25 @@ impl SparseKernel {
             }
             let start = self.row_starts[row] as usize;
             let end = self.row_starts[row + 1] as usize;
-            for (&col, &w) in self.cols[start..end].iter().zip(&self.weights[start..end]) {
-                // Columns were checked against `columns` at construction.
-                out[col as usize] += weight * w;
-            }
+            scatter_row(
+                weight,
+                &self.cols[start..end],
+                &self.weights[start..end],
+                out,
+            );
         }
+    }
+}
+
+/// `out[cols[k]] += weight * weights[k]` for every `k`.
+///
+/// Columns were checked against `out.len()` at construction, so indexing cannot fail.
+/// A four-way unrolled version measured no faster (within the noise of a shared machine),
+/// so the plain loop stays.
+#[inline]
+fn scatter_row(weight: f32, cols: &[u32], weights: &[f32], out: &mut [f32]) {
+    for (&col, &w) in cols.iter().zip(weights) {
+        out[col as usize] += weight * w;
     }
 }
 
@@ -161,5 +175,35 @@ mod tests {
         assert_eq!(out, vec![0.125, 0.75, 0.125]);
         assert_eq!(k.row(0), (&[0u32, 2][..], &[0.5f32, 0.5][..]));
         assert_eq!(k.memory_bytes(), 3 * 4 + 3 * 8);
+    }
+
+    #[test]
+    fn memory_is_at_most_eight_bytes_per_nonzero_plus_row_pointers() {
+        let states = 10_000usize;
+        let rows = (0..states).map(|r| {
+            (0..100u32).map(move |k| ((r as u32 + 7 * k) % states as u32, 0.5 + k as f32))
+        });
+        let k = SparseKernel::from_rows(states, rows).unwrap();
+        assert_eq!(k.nonzeros(), 1_000_000);
+        assert!(k.memory_bytes() <= 8 * k.nonzeros() + 4 * (k.rows() + 1));
+    }
+
+    #[test]
+    fn scatter_matches_a_plain_sum_on_rows_of_every_length() {
+        // Rows of 0 to 9 entries against a sum written out per entry.
+        let rows: Vec<Vec<(u32, f32)>> = (0..10u32)
+            .map(|n| (0..n).map(|c| (c, 1.0 + c as f32 * n as f32)).collect())
+            .collect();
+        let k = SparseKernel::from_rows(10, rows.clone()).unwrap();
+        let h: Vec<f32> = (0..10).map(|i| 0.1 * i as f32).collect();
+        let mut out = vec![0.0f32; 10];
+        k.accumulate_transposed(&h, &mut out);
+        let mut expected = vec![0.0f32; 10];
+        for (row, entries) in rows.iter().enumerate() {
+            for &(c, w) in entries {
+                expected[c as usize] += h[row] * w;
+            }
+        }
+        assert_eq!(out, expected);
     }
 }
