@@ -66,9 +66,9 @@ fn local_evidence_is_the_product_of_its_parts() {
     let mut out = vec![0.0; m.states()];
     m.local_evidence(&obs, &[&b], &mut out);
     let parts = obs.local_evidence_parts(m.lattice(), m.params(), &[&b]);
-    for i in 0..out.len() {
+    for (i, &o) in out.iter().enumerate() {
         let p = parts.distance[i] * parts.goal[i] * parts.occupancy[i];
-        assert!((out[i] - p).abs() <= 1e-6 * p.max(1e-30), "state {i}");
+        assert!((o - p).abs() <= 1e-6 * p.max(1e-30), "state {i}");
     }
     assert_eq!(out[5], 0.0);
     let here = m.lattice().nearest(Point::new(10.0, 10.0)).unwrap();

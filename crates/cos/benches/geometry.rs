@@ -1,0 +1,99 @@
+//! Benchmarks: cell Dijkstra on 1000 x 1000, 8 m sight lines, lattice geodesic, psi builds.
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use mrbp_cos::{
+    build_psi, floor, sees, Cell, ChainOfSight, CosParams, DistanceField, FreeSpace, GridMap,
+    Lattice, LatticeGraph, Point,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A `side x side` map at 0.05 m per cell with random 1 m blocks on a `density` of it.
+fn blocks(side: usize, density: f64, seed: u64) -> GridMap {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut cells = vec![false; side * side];
+    for by in 0..side / 20 {
+        for bx in 0..side / 20 {
+            if rng.random_bool(density) {
+                for y in by * 20..by * 20 + 20 {
+                    for x in bx * 20..bx * 20 + 20 {
+                        cells[y * side + x] = true;
+                    }
+                }
+            }
+        }
+    }
+    GridMap::new(side, side, 0.05, Point::default(), cells).expect("valid size")
+}
+
+fn dijkstra(c: &mut Criterion) {
+    let map = blocks(1000, 0.1, 1);
+    let free = FreeSpace::inflate(&map, 0.2);
+    let source = (0..map.len())
+        .map(|i| map.cell_at(i))
+        .find(|&c| free.is_free(c) && c.x > 400 && c.y > 400)
+        .unwrap_or(Cell::new(500, 500));
+    c.bench_function("dijkstra 1000x1000", |b| {
+        b.iter(|| DistanceField::from_cell(black_box(&free), source))
+    });
+}
+
+fn line_of_sight(c: &mut Criterion) {
+    let map = floor();
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let segs: Vec<(Point, Point)> = (0..1000)
+        .map(|_| {
+            let a = Point::new(rng.random_range(1.0..39.0), rng.random_range(1.0..19.0));
+            let t: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+            (a, Point::new(a.x + 8.0 * t.cos(), a.y + 8.0 * t.sin()))
+        })
+        .collect();
+    c.bench_function("sees 8 m x1000 (floor)", |b| {
+        b.iter(|| segs.iter().filter(|(a, p)| sees(&map, *a, *p, 8.0)).count())
+    });
+}
+
+fn lattice_geodesic(c: &mut Criterion) {
+    let model = ChainOfSight::build(floor(), Point::new(2.0, 10.0), CosParams::default(), None)
+        .expect("the floor's start is valid");
+    c.bench_function("observe (lattice geodesic, floor)", |b| {
+        b.iter(|| model.observe(black_box(Point::new(20.0, 10.0)), false, Vec::new()))
+    });
+}
+
+fn psi(c: &mut Criterion) {
+    let params = CosParams::default();
+    let prep = |map: &GridMap, start: Point| {
+        let free = FreeSpace::inflate(map, params.robot_radius_m);
+        let lattice = Lattice::new(&free, params.spacing_m);
+        let field = DistanceField::from_point(&free, start).expect("start on the map");
+        let d: Vec<f32> = lattice
+            .ids()
+            .map(|id| field.distance(lattice.cell(id)))
+            .collect();
+        let _ = LatticeGraph::new(&lattice, &free);
+        (lattice, d)
+    };
+    let map = floor();
+    let start = Point::new(2.0, 10.0);
+    let (lattice, d) = prep(&map, start);
+    let mut group = c.benchmark_group("psi");
+    group.sample_size(10);
+    group.bench_function("floor", |b| {
+        b.iter(|| build_psi(&map, &lattice, start, &d, &params))
+    });
+    let big = blocks(2000, 0.35, 3);
+    let start = Point::new(50.5, 50.5);
+    let (lattice, d) = prep(&big, start);
+    eprintln!("2000x2000: {} locations", lattice.len());
+    group.bench_function("2000x2000", |b| {
+        b.iter(|| build_psi(&big, &lattice, start, &d, &params))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, dijkstra, line_of_sight, lattice_geodesic, psi);
+criterion_main!(benches);
