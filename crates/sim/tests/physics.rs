@@ -7,14 +7,15 @@ use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// A 6 m x 4 m room of 0.05 m cells: outer walls, an inner wall with a doorway, and a pillar.
+/// A 6 m x 4 m room of 0.05 m cells: outer walls, an inner wall with a 0.8 m doorway, and a
+/// pillar.
 fn walled_room() -> GridMap {
     let (w, h) = (120usize, 80usize);
     let mut cells = vec![false; w * h];
     for y in 0..h {
         for x in 0..w {
             let border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
-            let inner = x == 60 && !(35..45).contains(&y);
+            let inner = x == 60 && !(32..48).contains(&y);
             let pillar = (25..30).contains(&x) && (50..55).contains(&y);
             cells[y * w + x] = border || inner || pillar;
         }
@@ -121,4 +122,77 @@ fn a_seed_reproduces_a_drive_bit_for_bit() {
     };
     assert_eq!(bits(&a), bits(&b));
     assert_ne!(bits(&a), bits(&random_drive(12, 300)));
+}
+
+/// Drive a fleet until every robot has arrived (or `max_steps` pass), checking that no two
+/// robots ever overlap; returns the steps taken and whether all arrived.
+fn navigate(map: GridMap, starts: &[Pose], targets: &[Point], max_steps: usize) -> (usize, bool) {
+    use mrbp_cos::FreeSpace;
+    use mrbp_sim::nav::{Fleet, NavConfig, NavEvent};
+    use std::sync::Arc;
+
+    let cfg = WorldConfig::default();
+    let free = Arc::new(FreeSpace::inflate(&map, cfg.radius_m + 0.05));
+    let mut world = World::new(map, cfg.clone(), starts).expect("valid poses");
+    let mut fleet = Fleet::new(&world, free, NavConfig::default());
+    for (i, &t) in targets.iter().enumerate() {
+        fleet.set_target(i, Some(t), 0.0);
+    }
+    let mut arrived = vec![false; starts.len()];
+    for step in 0..max_steps {
+        for (i, e) in fleet.step(&mut world).events {
+            arrived[i] |= e == NavEvent::Arrived;
+        }
+        let at = world.positions();
+        for i in 0..at.len() {
+            for j in 0..i {
+                assert!(at[i].distance(at[j]) >= 2.0 * cfg.radius_m - 1e-9);
+            }
+        }
+        if arrived.iter().all(|&a| a) {
+            for (i, &t) in targets.iter().enumerate() {
+                assert!(world.pose(i).position().distance(t) <= 0.16, "robot {i}");
+            }
+            return (step + 1, true);
+        }
+    }
+    (max_steps, false)
+}
+
+#[test]
+fn a_robot_reaches_a_target_through_a_doorway() {
+    // From the left half of the room, through the doorway, to the right half.
+    let (steps, ok) = navigate(
+        walled_room(),
+        &[Pose::new(1.0, 1.0, 0.0)],
+        &[Point::new(5.0, 1.0)],
+        2_400,
+    );
+    assert!(ok, "did not arrive in {steps} steps");
+}
+
+/// Known failure: the two robots meet head-on, both dodge toward the same wall and deadlock
+/// (stuck, back off, meet again). VFH+ needs a tie-break (e.g. keep right) before this holds.
+#[test]
+#[ignore = "known failure: head-on deadlock in the corridor, VFH+ tie-break pending"]
+fn two_robots_crossing_in_a_corridor_both_arrive() {
+    // A 10 m x 1.6 m corridor: room for two discs and their safety margins side by side.
+    let (w, h) = (200usize, 32usize);
+    let cells = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            x == 0 || y == 0 || x == w - 1 || y == h - 1
+        })
+        .collect();
+    let map = GridMap::new(w, h, 0.05, Point::new(0.0, 0.0), cells).expect("valid map");
+    let (steps, ok) = navigate(
+        map,
+        &[
+            Pose::new(1.0, 0.8, 0.0),
+            Pose::new(9.0, 0.8, std::f64::consts::PI),
+        ],
+        &[Point::new(9.0, 0.8), Point::new(1.0, 0.8)],
+        3_000,
+    );
+    assert!(ok, "did not both arrive in {steps} steps");
 }

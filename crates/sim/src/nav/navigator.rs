@@ -197,7 +197,13 @@ impl Navigator {
         let half_fov = scan.angle_increment * scan.ranges.len().saturating_sub(1) as f64 / 2.0;
         let turn_on_spot =
             |toward: f64| VelocityCommand::new(0.0, self.max_turn_rate * 0.6 * toward.signum());
-        if bearing.abs() > half_fov.min(FRAC_PI_2) * 0.9 {
+        // Near the target, or with the target outside the laser's view, face it first.
+        let face_first = if to_target < 1.0 {
+            0.5
+        } else {
+            half_fov.min(FRAC_PI_2) * 0.9
+        };
+        if bearing.abs() > face_first {
             return turn_on_spot(bearing);
         }
         let turn_radius = self.last_v.abs() / self.max_turn_rate;
@@ -208,7 +214,13 @@ impl Navigator {
         let front = nearest_within(scan, dir, 0.35);
         let room = ((front - self.radius - 0.05) / 0.6).clamp(0.0, 1.0);
         let near = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
-        let align = dir.cos().max(0.0).powi(2);
+        // Turn first when far off course: a unicycle that drives while turning hard near its
+        // target orbits it instead of arriving.
+        let align = if dir.abs() > 0.5 && to_target < 1.0 {
+            0.0
+        } else {
+            dir.cos().max(0.0).powi(2)
+        };
         VelocityCommand::new(self.max_speed * align * room * near, w)
     }
 }

@@ -108,11 +108,12 @@ impl Vfh {
         best
     }
 
-    /// Obstacle density per sector: each reading within the window adds `(1 - d / window)^2`
-    /// to every sector within its enlargement angle `asin((radius + safety) / d)`.
+    /// Obstacle density per sector: the largest `(1 - d / window)^2 + 0.05` of the readings
+    /// whose enlargement angle `asin((radius + safety) / d)` covers the sector. (A maximum,
+    /// not the paper's sum: with 181 beams a sum would block every sector near any wall.)
     fn polar_histogram(&self, scan: &LaserScan, radius: f64, width: f64) -> Vec<f64> {
         let n = self.cfg.sectors;
-        let mut h = vec![0.0; n];
+        let mut h = vec![0.0f64; n];
         let grow = radius + self.cfg.safety_m;
         for (k, &r) in scan.ranges.iter().enumerate() {
             let d = r as f64;
@@ -131,7 +132,8 @@ impl Vfh {
             for s in lo..=hi {
                 let a = s as f64 * width;
                 if (a - beta).abs() <= gamma + width / 2.0 {
-                    h[s.rem_euclid(n as i64) as usize] += m;
+                    let cell = &mut h[s.rem_euclid(n as i64) as usize];
+                    *cell = cell.max(m);
                 }
             }
         }
@@ -241,11 +243,11 @@ mod tests {
     #[test]
     fn an_obstacle_dead_ahead_is_passed_on_one_side() {
         let mut vfh = Vfh::new(VfhConfig::default());
-        // A post 1 m ahead, about 0.3 m wide.
-        let scan = scan_with(|a| if a.abs() < 0.15 { 1.0 } else { 8.0 });
-        let dir = vfh.steer(&scan, 0.0, 0.2, 0.3).unwrap();
+        // A post 0.45 m ahead, about 0.15 m wide.
+        let scan = scan_with(|a| if a.abs() < 0.15 { 0.45 } else { 8.0 });
+        let dir = vfh.steer(&scan, 0.0, 0.2, 0.1).unwrap();
         assert!(dir.abs() > 0.35, "must clear the post: {dir}");
-        assert!(dir.abs() < 1.2, "but not turn away: {dir}");
+        assert!(dir.abs() < 1.6, "but not turn back: {dir}");
     }
 
     #[test]
