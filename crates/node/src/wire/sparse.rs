@@ -93,6 +93,8 @@ pub(crate) struct RankedMasses {
     states: u32,
     /// `(state, quantised mass, mass)`, by decreasing mass then increasing state.
     ranked: Vec<(u32, u16, f32)>,
+    /// `lens[k]`: encoded bytes of the first `k` ranked states.
+    lens: Vec<usize>,
 }
 
 /// One distribution packed into a limit.
@@ -129,13 +131,16 @@ impl RankedMasses {
         let states = u32::try_from(p.len()).unwrap_or(u32::MAX);
         let p_max = p.iter().copied().fold(0.0f32, f32::max);
         let scale = if p_max > 0.0 { LEVELS / p_max } else { 0.0 };
+        // Masses below half a level round to zero: skip them before rounding anything.
+        let threshold = p_max * (0.5 / LEVELS);
         let mut ranked: Vec<(u32, u16, f32)> = p
             .iter()
             .enumerate()
-            .filter_map(|(i, &w)| {
-                let q = (w * scale).round();
-                // `q` is at most LEVELS because `w <= p_max`, so the cast cannot truncate.
-                (q >= 1.0).then(|| (i as u32, q.min(LEVELS) as u16, w))
+            .filter(|&(_, &w)| w >= threshold && w > 0.0)
+            .map(|(i, &w)| {
+                // `w <= p_max`, so `q` is in [1, LEVELS] and the cast cannot truncate.
+                let q = (w * scale).round().clamp(1.0, LEVELS);
+                (i as u32, q as u16, w)
             })
             .collect();
         let by_mass =
@@ -148,28 +153,27 @@ impl RankedMasses {
             ranked.clear();
         }
         ranked.sort_unstable_by(by_mass);
-        Self { states, ranked }
+        let lens = prefix_lens(states, &ranked);
+        Self {
+            states,
+            ranked,
+            lens,
+        }
     }
 
     /// Bytes needed to send every ranked state.
     pub fn full_len(&self) -> usize {
-        self.len_of(self.ranked.len())
+        self.lens[self.ranked.len()]
     }
 
     /// Packs the largest prefix of the ranking whose encoding takes at most `limit` bytes;
     /// `None` if not even one entry fits.
     pub fn pack(&self, limit: usize) -> Option<Packed> {
-        // Encoded length grows with the prefix (a split delta never takes fewer bytes than
-        // the whole), so the longest prefix that fits is found by bisection.
-        let (mut lo, mut hi) = (0usize, self.ranked.len());
-        while lo < hi {
-            let mid = (lo + hi).div_ceil(2);
-            if self.len_of(mid) <= limit {
-                lo = mid;
-            } else {
-                hi = mid - 1;
-            }
-        }
+        // `lens` grows with the prefix (a split gap never takes fewer bytes than the whole).
+        let lo = self
+            .lens
+            .partition_point(|&len| len <= limit)
+            .saturating_sub(1);
         if lo == 0 {
             return None;
         }
@@ -191,19 +195,27 @@ impl RankedMasses {
             dropped_mass: (1.0 - sent).max(0.0) as f32,
         })
     }
+}
 
-    /// Encoded bytes of the first `k` ranked states.
-    fn len_of(&self, k: usize) -> usize {
-        let mut indices: Vec<u32> = self.ranked[..k].iter().map(|e| e.0).collect();
-        indices.sort_unstable();
-        let mut previous = None;
-        let mut bytes = 0;
-        for &index in &indices {
-            bytes += varint::len(delta(previous, index)) + 2;
-            previous = Some(index);
+/// Encoded bytes of every prefix of `ranked`, adding one state at a time: a new state splits
+/// the gap between its neighbours in index order, so only their costs change.
+fn prefix_lens(states: u32, ranked: &[(u32, u16, f32)]) -> Vec<usize> {
+    let gap_len = |before: Option<u32>, after: u32| varint::len(delta(before, after));
+    let mut placed = std::collections::BTreeSet::new();
+    let mut bytes = 0usize;
+    let mut lens = Vec::with_capacity(ranked.len() + 1);
+    lens.push(wire_len(states, 0, 0));
+    for (k, &(index, _, _)) in ranked.iter().enumerate() {
+        let before = placed.range(..index).next_back().copied();
+        let after = placed.range(index..).next().copied();
+        bytes += 2 + gap_len(before, index);
+        if let Some(after) = after {
+            bytes = bytes + gap_len(Some(index), after) - gap_len(before, after);
         }
-        wire_len(self.states, k as u32, bytes)
+        placed.insert(index);
+        lens.push(wire_len(states, k as u32 + 1, bytes));
     }
+    lens
 }
 
 /// Gap to the previous index, minus one (indices strictly increase); the first index as is.

@@ -1,0 +1,64 @@
+//! Encode and decode of an advice datagram with peaked distributions; the mass a peaked
+//! 100,000-state belief loses to the 1200-byte budget.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use mrbp_bp::Distribution;
+use mrbp_node::wire::{decode, encode, Outgoing, Stamp, TeamKey};
+use mrbp_node::RobotId;
+
+/// A 2-D Gaussian bump (sigma 1.5 cells) on a 100-wide lattice, over a uniform floor of 0.1%.
+fn peaked(states: usize, width: usize) -> Distribution {
+    let floor = 1e-3 / states as f32;
+    let (cx, cy) = ((width / 2) as f32, ((states / width) / 2) as f32);
+    let w: Vec<f32> = (0..states)
+        .map(|i| {
+            let (x, y) = ((i % width) as f32, (i / width) as f32);
+            (-((x - cx).powi(2) + (y - cy).powi(2)) / 4.5).exp()
+        })
+        .collect();
+    let sum: f32 = w.iter().sum();
+    let w = w.into_iter().map(|v| v / sum * 0.999 + floor).collect();
+    Distribution::from_weights(w, None)
+        .expect("finite weights")
+        .0
+}
+
+fn bench(c: &mut Criterion) {
+    let key = TeamKey::new([7; 32]);
+    let stamp = Stamp {
+        sender: RobotId(1),
+        epoch: 0,
+        sequence: 0,
+    };
+    let d = peaked(10_000, 100);
+    let body = Outgoing::Advice {
+        recipient: RobotId(2),
+        advice: &d,
+        belief: &d,
+    };
+    c.bench_function("encode+decode advice, L = 10,000, 1200 B, tagged", |b| {
+        b.iter(|| {
+            let e = encode(stamp, black_box(&body), Some(&key), 1200).expect("fits");
+            decode(black_box(&e.bytes), Some(&key), 10_000).expect("decodes")
+        })
+    });
+    let big = peaked(100_000, 316);
+    let body = Outgoing::Advice {
+        recipient: RobotId(2),
+        advice: &big,
+        belief: &big,
+    };
+    let e = encode(stamp, &body, Some(&key), 1200).expect("fits");
+    println!(
+        "L = 100,000 peaked belief in 1200 bytes ({} used): advice dropped {:.4}%, belief dropped {:.4}%",
+        e.bytes.len(),
+        100.0 * e.advice_dropped,
+        100.0 * e.belief_dropped
+    );
+    c.bench_function("encode advice, L = 100,000, 1200 B, tagged", |b| {
+        b.iter(|| encode(stamp, black_box(&body), Some(&key), 1200).expect("fits"))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
