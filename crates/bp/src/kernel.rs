@@ -25,6 +25,22 @@ pub enum KernelError {
         /// The offending value.
         value: f32,
     },
+    /// A row marked uniform also has explicit entries.
+    #[error("row {row} is marked uniform but has {entries} explicit entries")]
+    UniformRowNotEmpty {
+        /// The row.
+        row: usize,
+        /// Its explicit entries.
+        entries: usize,
+    },
+    /// A row marked uniform is not a row of the kernel.
+    #[error("row {row} is marked uniform, but the kernel has {rows} rows")]
+    UniformRowOutOfRange {
+        /// The row.
+        row: usize,
+        /// Rows of the kernel.
+        rows: usize,
+    },
     /// The kernel would have more nonzeros than a `u32` offset can address.
     #[error("more than {} nonzeros", u32::MAX)]
     TooLarge,
@@ -35,12 +51,18 @@ pub enum KernelError {
 ///
 /// Memory is 8 bytes per nonzero (a `u32` column and an `f32` weight) plus 4 bytes per row.
 /// It is never densified.
+///
+/// A row may also be *uniform*: `psi(x_j, x_i) = 1 / columns()` for every `x_i`, a sender
+/// state that advises nothing. Such a row is stored as its index alone (4 bytes), not as a
+/// dense row, and costs one addition per message instead of `columns()`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SparseKernel {
     columns: usize,
     row_starts: Vec<u32>,
     cols: Vec<u32>,
     weights: Vec<f32>,
+    /// Rows that are uniform over all columns, ascending.
+    uniform_rows: Vec<u32>,
 }
 
 impl SparseKernel {
@@ -56,6 +78,7 @@ impl SparseKernel {
             row_starts: vec![0],
             cols: Vec::new(),
             weights: Vec::new(),
+            uniform_rows: Vec::new(),
         };
         let mut row_buf: Vec<(u32, f32)> = Vec::new();
         for (row, entries) in rows.into_iter().enumerate() {
@@ -84,6 +107,41 @@ impl SparseKernel {
         Ok(kernel)
     }
 
+    /// Marks `rows` as uniform (they must have no explicit entries): a sender in such a
+    /// state recommends every recipient state alike.
+    pub fn with_uniform_rows(
+        mut self,
+        rows: impl IntoIterator<Item = usize>,
+    ) -> Result<Self, KernelError> {
+        for row in rows {
+            if row >= self.rows() {
+                return Err(KernelError::UniformRowOutOfRange {
+                    row,
+                    rows: self.rows(),
+                });
+            }
+            let entries = self.row(row).0.len();
+            if entries > 0 {
+                return Err(KernelError::UniformRowNotEmpty { row, entries });
+            }
+            // rows() fits a u32: it is bounded by the u32 row offsets.
+            self.uniform_rows.push(row as u32);
+        }
+        self.uniform_rows.sort_unstable();
+        self.uniform_rows.dedup();
+        Ok(self)
+    }
+
+    /// The rows that are uniform over all columns, ascending.
+    pub fn uniform_rows(&self) -> &[u32] {
+        &self.uniform_rows
+    }
+
+    /// Whether a row is uniform over all columns.
+    pub fn is_uniform_row(&self, row: usize) -> bool {
+        self.uniform_rows.binary_search(&(row as u32)).is_ok()
+    }
+
     /// Number of rows (states of the sender `x_j`).
     pub fn rows(&self) -> usize {
         self.row_starts.len() - 1
@@ -101,7 +159,7 @@ impl SparseKernel {
 
     /// Bytes held by the kernel's arrays.
     pub fn memory_bytes(&self) -> usize {
-        self.row_starts.len() * 4 + self.cols.len() * 4 + self.weights.len() * 4
+        (self.row_starts.len() + self.cols.len() + self.weights.len() + self.uniform_rows.len()) * 4
     }
 
     /// The columns and weights of one row.
@@ -134,6 +192,18 @@ impl SparseKernel {
                 &self.weights[start..end],
                 out,
             );
+        }
+        // Uniform rows have no explicit entries: their mass spreads evenly over all columns.
+        let uniform_mass: f64 = self
+            .uniform_rows
+            .iter()
+            .map(|&row| f64::from(h[row as usize]))
+            .sum();
+        if uniform_mass > 0.0 {
+            let share = (uniform_mass / self.columns as f64) as f32;
+            for o in out.iter_mut() {
+                *o += share;
+            }
         }
     }
 }
@@ -175,6 +245,27 @@ mod tests {
         assert_eq!(out, vec![0.125, 0.75, 0.125]);
         assert_eq!(k.row(0), (&[0u32, 2][..], &[0.5f32, 0.5][..]));
         assert_eq!(k.memory_bytes(), 3 * 4 + 3 * 8);
+    }
+
+    #[test]
+    fn a_uniform_row_spreads_its_sender_mass_over_every_column() {
+        let k = SparseKernel::from_rows(4, vec![vec![(0, 1.0)], vec![]])
+            .unwrap()
+            .with_uniform_rows([1])
+            .unwrap();
+        assert!(k.is_uniform_row(1) && !k.is_uniform_row(0));
+        let mut out = vec![0.0; 4];
+        k.accumulate_transposed(&[1.0, 2.0], &mut out);
+        assert_eq!(out, vec![1.5, 0.5, 0.5, 0.5]);
+    }
+
+    #[test]
+    fn a_uniform_row_with_entries_is_refused() {
+        let k = SparseKernel::from_rows(2, vec![vec![(0, 1.0)]]).unwrap();
+        assert_eq!(
+            k.with_uniform_rows([0]).unwrap_err(),
+            KernelError::UniformRowNotEmpty { row: 0, entries: 1 }
+        );
     }
 
     #[test]
