@@ -4,8 +4,8 @@
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum PsiRule {
     /// SPEC's deviation: such a location has no predecessor to ask for, so its row advises
-    /// nothing but staying in sight: it is uniform over the locations it sees (uniform over all
-    /// of `L` would be a dense row; restricted to what it sees it stays sparse).
+    /// nothing: it is uniform over all of `L`, stored as a uniform kernel row (an index, not
+    /// `|L|` entries).
     #[default]
     SeesStartUniform,
     /// The paper's literal rule: its target is the start itself.

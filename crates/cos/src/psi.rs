@@ -21,11 +21,26 @@ pub fn build_psi(
     params: &CosParams,
 ) -> Result<SparseKernel, KernelError> {
     let ids: Vec<LocationId> = lattice.ids().collect();
-    let rows: Vec<Vec<(u32, f32)>> = ids
+    let rows: Vec<Row> = ids
         .par_iter()
         .map(|&l| row(map, lattice, start, start_distance, params, l))
         .collect();
-    SparseKernel::from_rows(lattice.len(), rows)
+    let uniform: Vec<usize> = (0..rows.len())
+        .filter(|&r| matches!(rows[r], Row::Uniform))
+        .collect();
+    let entries = rows.into_iter().map(|r| match r {
+        Row::Uniform => Vec::new(),
+        Row::Sparse(entries) => entries,
+    });
+    SparseKernel::from_rows(lattice.len(), entries)?.with_uniform_rows(uniform)
+}
+
+/// One row of `psi`.
+enum Row {
+    /// A location that advises nothing: uniform over every location.
+    Uniform,
+    /// The weights of the locations it recommends, normalised.
+    Sparse(Vec<(u32, f32)>),
 }
 
 /// One row of `psi`, normalised to sum 1.
@@ -36,7 +51,7 @@ fn row(
     start_distance: &[f32],
     params: &CosParams,
     l: LocationId,
-) -> Vec<(u32, f32)> {
+) -> Row {
     let p = lattice.point(l);
     let range = params.sight_range_m;
     let rings = (range / lattice.spacing_m()).ceil() as i64;
@@ -48,13 +63,7 @@ fn row(
     let mut entries = Vec::new();
     if sees(map, p, start, range) {
         match params.psi_rule {
-            PsiRule::SeesStartUniform => {
-                entries = in_range
-                    .iter()
-                    .filter(|&&x| sees(map, p, lattice.point(x), range))
-                    .map(|&x| (x.0, 1.0f32))
-                    .collect();
-            }
+            PsiRule::SeesStartUniform => return Row::Uniform,
             PsiRule::Paper => entries = around_target(map, lattice, params, p, start, &in_range),
         }
     }
@@ -70,7 +79,7 @@ fn row(
     for e in &mut entries {
         e.1 /= sum;
     }
-    entries
+    Row::Sparse(entries)
 }
 
 /// `t(l)`: among the locations in range that `p` sees, the one nearest to the start by
@@ -146,7 +155,7 @@ mod tests {
         let (map, lattice, d, start) = corridor();
         let params = CosParams::default();
         let psi = build_psi(&map, &lattice, start, &d, &params).unwrap();
-        for r in 0..psi.rows() {
+        for r in (0..psi.rows()).filter(|&r| !psi.is_uniform_row(r)) {
             let (_, w) = psi.row(r);
             assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
         }
@@ -174,8 +183,8 @@ mod tests {
         };
         let paper = build_psi(&map, &lattice, start, &d, &paper).unwrap();
         let near = lattice.nearest(Point::new(3.25, 1.55)).unwrap();
-        let (cols, w) = uniform.row(near.index());
-        assert!(w.iter().all(|&v| (v - w[0]).abs() < 1e-7) && cols.len() > 20);
+        assert!(uniform.is_uniform_row(near.index()));
+        assert!(uniform.row(near.index()).0.is_empty());
         let (cols, _) = paper.row(near.index());
         assert!(cols
             .iter()

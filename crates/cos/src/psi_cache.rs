@@ -17,12 +17,12 @@ use sha2::{Digest, Sha256};
 
 use crate::{CosParams, GridMap, Point, PsiRule};
 
-const MAGIC: &[u8; 8] = b"MRBPPSI1";
+const MAGIC: &[u8; 8] = b"MRBPPSI2";
 
 /// The cache key of a `psi`: every input it depends on.
 pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
     let mut h = Sha256::new();
-    h.update(b"mrbp-cos psi v1");
+    h.update(b"mrbp-cos psi v2");
     h.update((map.width() as u64).to_le_bytes());
     h.update((map.height() as u64).to_le_bytes());
     h.update(map.resolution().to_le_bytes());
@@ -64,7 +64,8 @@ pub fn store(path: &Path, key: &[u8; 32], kernel: &SparseKernel) -> io::Result<(
     let mut buf = Vec::with_capacity(64 + kernel.memory_bytes() + 32);
     buf.extend_from_slice(MAGIC);
     buf.extend_from_slice(key);
-    for v in [rows, kernel.columns(), kernel.nonzeros()] {
+    let uniform = kernel.uniform_rows();
+    for v in [rows, kernel.columns(), kernel.nonzeros(), uniform.len()] {
         buf.extend_from_slice(&(v as u64).to_le_bytes());
     }
     let mut start = 0u32;
@@ -82,6 +83,9 @@ pub fn store(path: &Path, key: &[u8; 32], kernel: &SparseKernel) -> io::Result<(
         for w in kernel.row(r).1 {
             buf.extend_from_slice(&w.to_le_bytes());
         }
+    }
+    for r in uniform {
+        buf.extend_from_slice(&r.to_le_bytes());
     }
     let sum = Sha256::digest(&buf);
     buf.extend_from_slice(&sum);
@@ -112,7 +116,10 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
     let rows = usize::try_from(r.u64()?).ok()?;
     let columns = usize::try_from(r.u64()?).ok()?;
     let nnz = usize::try_from(r.u64()?).ok()?;
-    let expected = 8 + 32 + 24 + 4 * (rows.checked_add(1)?) + nnz.checked_mul(8)?;
+    let uniform = usize::try_from(r.u64()?).ok()?;
+    let expected = (8 + 32 + 32 + 4 * (rows.checked_add(1)?))
+        .checked_add(nnz.checked_mul(8)?)?
+        .checked_add(uniform.checked_mul(4)?)?;
     if body.len() != expected {
         return None;
     }
@@ -120,6 +127,9 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
     let cols: Vec<u32> = (0..nnz).map(|_| r.u32()).collect::<Option<_>>()?;
     let weights: Vec<f32> = (0..nnz)
         .map(|_| r.u32().map(f32::from_bits))
+        .collect::<Option<_>>()?;
+    let uniform_rows: Vec<usize> = (0..uniform)
+        .map(|_| r.u32().map(|row| row as usize))
         .collect::<Option<_>>()?;
     if starts.first() != Some(&0) || starts.last() != Some(&(nnz as u32)) {
         return None;
@@ -134,7 +144,10 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
             .copied()
             .zip(weights[a..b].iter().copied())
     });
-    let kernel = SparseKernel::from_rows(columns, rows_iter).ok()?;
+    let kernel = SparseKernel::from_rows(columns, rows_iter)
+        .ok()?
+        .with_uniform_rows(uniform_rows)
+        .ok()?;
     (kernel.nonzeros() == nnz).then_some(kernel)
 }
 
