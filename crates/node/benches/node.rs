@@ -1,6 +1,9 @@
 //! A node with 20 neighbours at L = 10,000 handling one advice message (decode, floor, store,
 //! local evidence with 20 shared beliefs, belief over 20 messages, allocation).
 
+// criterion_group! generates an undocumented function.
+#![allow(missing_docs)]
+
 use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};

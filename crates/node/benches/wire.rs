@@ -1,6 +1,9 @@
 //! Encode and decode of an advice datagram with peaked distributions; the mass a peaked
 //! 100,000-state belief loses to the 1200-byte budget.
 
+// criterion_group! generates an undocumented function.
+#![allow(missing_docs)]
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use mrbp_bp::Distribution;
 use mrbp_node::wire::{decode, encode, Outgoing, Stamp, TeamKey};
