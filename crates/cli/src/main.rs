@@ -8,7 +8,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod fig4;
 mod infer;
+mod plan;
+mod run_dir;
+mod sim;
 // Not yet called: the plan, sim and demo subcommands will draw their pictures with it.
 #[allow(dead_code, unused_imports)]
 mod render;
@@ -25,12 +29,21 @@ struct Cli {
 enum Command {
     /// Loopy belief propagation on a UAI MARKOV model; writes its marginals in MAR format.
     Infer(infer::InferArgs),
+    /// MRBP on a scenario's initial positions, without motion; writes plan.json and pictures.
+    Plan(plan::PlanArgs),
+    /// A scenario played out in the simulated world; writes a run folder.
+    Sim(sim::SimArgs),
+    /// The main job: the shipped scenario `scenarios/paper-3.toml` on the shipped floor.
+    Demo(sim::DemoArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Infer(args) => infer::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Sim(args) => sim::run(args),
+        Command::Demo(args) => sim::demo(args),
     };
     match result {
         Ok(code) => code,

@@ -7,7 +7,8 @@ use std::sync::Arc;
 use mrbp_cos::{optimal_assignment, Assignment, Point};
 use mrbp_sim::{plan, PlanOptions, Scenario};
 
-use crate::render::{render_beliefs, render_plan};
+use crate::fig4::save_beliefs;
+use crate::render::render_plan;
 use crate::run_dir::RunDir;
 
 /// Arguments of `mrbp plan`.
@@ -78,27 +79,15 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             result.report.chain_valid.then_some(&chain[..]),
         );
         picture.save_png(&dir.path("plan.png"))?;
-        let lattice = model.lattice();
         for snapshot in &result.beliefs {
-            let mut panels = vec![("local evidence".to_owned(), snapshot.local_evidence.clone())];
-            for (from, message) in &snapshot.incoming {
-                panels.push((format!("message from robot {from}"), message.clone()));
-            }
-            panels.push(("belief".to_owned(), snapshot.belief.clone()));
             let others: Vec<Point> = robots
                 .iter()
                 .enumerate()
                 .filter(|&(i, _)| i as u32 != snapshot.robot)
                 .map(|(_, &p)| p)
                 .collect();
-            render_beliefs(
-                &scenario.map,
-                lattice.points(),
-                lattice.spacing_m(),
-                &panels,
-                &others,
-            )
-            .save_png(&dir.path(&format!("beliefs-{}.png", snapshot.robot)))?;
+            let name = format!("beliefs-{}.png", snapshot.robot);
+            save_beliefs(&model, snapshot, &others, &dir.path(&name))?;
         }
     }
     let report = &result.report;

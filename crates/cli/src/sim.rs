@@ -1,0 +1,182 @@
+//! `mrbp sim` and `mrbp demo`: a scenario played out in the simulated world.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use mrbp_cos::Point;
+use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
+use mrbp_sim::Scenario;
+
+use crate::fig4::save_beliefs;
+use crate::render::{render_run, GifRecorder};
+use crate::run_dir::RunDir;
+
+/// Arguments of `mrbp sim`.
+#[derive(Debug, clap::Args)]
+pub struct SimArgs {
+    /// The scenario, a TOML file.
+    pub scenario: PathBuf,
+    /// Overrides the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Where to write the run folder.
+    #[arg(long, default_value = "runs/sim")]
+    pub out: PathBuf,
+    /// Skip the pictures (run.png, run.gif, beliefs.png).
+    #[arg(long)]
+    pub no_render: bool,
+}
+
+/// Arguments of `mrbp demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Where to write the run folder.
+    #[arg(long, default_value = "runs/demo")]
+    pub out: PathBuf,
+}
+
+/// The scenario the demo runs: the project's, found from the working directory or from
+/// where the project was built.
+const DEMO_SCENARIO: &str = "scenarios/paper-3.toml";
+
+/// Runs `mrbp demo`.
+pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
+    let local = PathBuf::from(DEMO_SCENARIO);
+    let scenario = if local.exists() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(DEMO_SCENARIO)
+    };
+    let code = run(SimArgs {
+        scenario,
+        seed: None,
+        out: args.out.clone(),
+        no_render: false,
+    })?;
+    eprintln!(
+        "pictures: {} (the run), {} (animated), {} (robot 0's belief, as the paper's Fig. 4)",
+        args.out.join("run.png").display(),
+        args.out.join("run.gif").display(),
+        args.out.join("beliefs.png").display()
+    );
+    Ok(code)
+}
+
+/// Runs `mrbp sim`.
+pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let dir = RunDir::create(&args.out)?;
+    let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
+    let options = TrialOptions {
+        frame_period_s: (!args.no_render).then_some(1.0),
+        ..TrialOptions::default()
+    };
+    let bar = progress_bar(scenario.file.duration_s);
+    let outcome = run_trial(&scenario, &model, &options, |t| bar.set_position(t as u64))?;
+    bar.finish_and_clear();
+
+    dir.write("scenario.toml", scenario.to_toml().as_bytes())?;
+    dir.write_json("run.json", &outcome.report)?;
+    dir.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
+    let mut events = String::new();
+    for e in &outcome.events {
+        events.push_str(&serde_json::to_string(e)?);
+        events.push('\n');
+    }
+    dir.write("events.jsonl", events.as_bytes())?;
+    if !args.no_render {
+        render(&scenario, &model, &outcome, &dir)?;
+    }
+
+    let r = &outcome.report;
+    let formed = r
+        .chain_formed_at_s
+        .map_or("never".to_owned(), |t| format!("at {t:.1} s"));
+    let recovery = match (r.killed, r.recovered_at_s) {
+        (Some(k), Some(t)) => format!("; robot {k} killed, chain re-formed at {t:.1} s"),
+        (Some(k), None) => format!("; robot {k} killed, chain did not re-form"),
+        _ => String::new(),
+    };
+    eprintln!(
+        "{}: {} (seed {}): chain formed {formed}, after {} advice messages ({} until the allocations formed one); robots in chain {} (minimal {}); held {:.0}%, standing at end: {}{recovery}; wrote {}",
+        if r.success { "success" } else { "failure" },
+        r.scenario,
+        r.seed,
+        r.messages_until_position_chain.map_or("-".into(), |m| m.to_string()),
+        r.messages_until_allocation_chain.map_or("-".into(), |m| m.to_string()),
+        r.chain.len(),
+        r.minimal_chain_robots.map_or("-".into(), |k| k.to_string()),
+        100.0 * r.chain_held_fraction,
+        if r.chain_at_end { "yes" } else { "no" },
+        args.out.display(),
+    );
+    Ok(if r.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn render(
+    scenario: &Scenario,
+    model: &mrbp_cos::ChainOfSight,
+    outcome: &TrialOutcome,
+    dir: &RunDir,
+) -> anyhow::Result<()> {
+    let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
+    let final_chain = outcome.frames.last().and_then(|f| f.chain.clone());
+    render_run(
+        &scenario.map,
+        scenario.start,
+        scenario.goal,
+        &outcome.trajectories,
+        &alive,
+        final_chain.as_deref(),
+    )
+    .save_png(&dir.path("run.png"))?;
+
+    let mut gif = GifRecorder::new(
+        &scenario.map,
+        scenario.start,
+        scenario.goal,
+        Duration::from_millis(100),
+    )?;
+    for frame in &outcome.frames {
+        gif.add_frame(frame.t, &frame.poses, &frame.alive, frame.chain.as_deref())
+            .context("cannot draw the animation")?;
+    }
+    gif.finish(&dir.path("run.gif"))?;
+
+    if let Some(snapshot) = &outcome.belief {
+        let others: Vec<Point> = outcome
+            .report
+            .robots
+            .iter()
+            .filter(|r| r.id != snapshot.robot)
+            .map(|r| Point::new(r.final_pose[0], r.final_pose[1]))
+            .collect();
+        save_beliefs(model, snapshot, &others, &dir.path("beliefs.png"))?;
+    }
+    Ok(())
+}
+
+/// A progress bar in simulated seconds on a terminal; hidden elsewhere, so logs stay clean.
+fn progress_bar(duration_s: f64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(duration_s.ceil() as u64);
+    // The template is a constant known to be valid.
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} s simulated ({elapsed})")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
