@@ -10,6 +10,7 @@
 //! chain check and the records.
 
 mod chain_watch;
+mod method;
 mod record;
 mod report;
 
@@ -27,6 +28,7 @@ use crate::world::{LaserScan, World, WorldConfig, WorldError};
 use crate::{Fault, Scenario};
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
+pub use method::{Method, UnknownMethod};
 pub use record::{Frame, PoseLog, RunEvent, What};
 pub use report::{Counts, RobotReport, RunReport};
 
@@ -54,6 +56,8 @@ pub struct TrialOptions {
     pub frame_period_s: Option<f64>,
     /// The robot whose belief is kept at the end (the paper's Fig. 4).
     pub belief_robot: usize,
+    /// Who allocates the robots: MRBP, or a centralised baseline (no nodes run then).
+    pub method: Method,
 }
 
 impl Default for TrialOptions {
@@ -62,6 +66,7 @@ impl Default for TrialOptions {
             observe_period_s: 0.5,
             frame_period_s: Some(1.0),
             belief_robot: 0,
+            method: Method::Mrbp,
         }
     }
 }
@@ -147,15 +152,24 @@ impl<'a> Trial<'a> {
             &scenario.map,
             params.robot_radius_m + 0.05,
         ));
-        let fleet = Fleet::new(&world, nav_free, NavConfig::default());
+        let mut fleet = Fleet::new(&world, nav_free, NavConfig::default());
         let n = scenario.poses.len();
+        let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
+        let baseline = options
+            .method
+            .baseline_targets(model, scenario.goal, &starts);
+        for (i, target) in baseline.iter().flatten().enumerate() {
+            fleet.set_target(i, *target, 0.0);
+        }
         let radio = Radio::new(
             scenario.file.radio.clone(),
             n,
             derive_seed(scenario.file.seed, "radio", 0),
         )?;
         let t0 = Instant::ZERO;
-        let nodes = (0..n)
+        // A baseline runs no nodes: its robots drive to their assigned targets.
+        let node_count = if baseline.is_some() { 0 } else { n };
+        let nodes = (0..node_count)
             .map(|i| {
                 let seed = derive_seed(scenario.file.seed, "node", i as u64);
                 Node::new(
@@ -485,7 +499,7 @@ impl<'a> Trial<'a> {
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
             seed: s.file.seed,
-            variant: "mrbp".to_owned(),
+            variant: self.options.method.name().to_owned(),
             duration_s: t_end,
             success,
             chain_formed_at_s: formed.as_ref().map(|f| f.at_s),

@@ -1,0 +1,118 @@
+//! Which method allocates the robots of a trial: MRBP, or a centralised baseline.
+//!
+//! A baseline runs in the same world with the same navigation, so its distance, time and
+//! robots compare with MRBP's: at t = 0 every robot is handed its target from an assignment
+//! of the minimal chain's locations computed centrally ([`mrbp_cos::optimal_assignment`] or
+//! [`mrbp_cos::greedy_assignment`]), and no MRBP message is sent.
+
+use std::fmt;
+use std::str::FromStr;
+
+use mrbp_cos::{greedy_assignment, optimal_assignment, ChainOfSight, Point};
+use serde::{Deserialize, Serialize};
+
+/// How the robots of a trial are allocated.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Every robot runs its MRBP node and decides for itself.
+    #[default]
+    Mrbp,
+    /// The minimal chain's locations assigned by the Hungarian method (least total travel).
+    Optimal,
+    /// Each chain location, from the start side, takes the nearest robot still free.
+    Greedy,
+}
+
+impl Method {
+    /// Every method, in the order reports list them.
+    pub const ALL: [Method; 3] = [Method::Mrbp, Method::Optimal, Method::Greedy];
+
+    /// The name used in files: `mrbp`, `optimal` or `greedy`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Mrbp => "mrbp",
+            Method::Optimal => "optimal",
+            Method::Greedy => "greedy",
+        }
+    }
+
+    /// Whether this is a centralised baseline (no MRBP nodes run).
+    pub fn is_baseline(self) -> bool {
+        self != Method::Mrbp
+    }
+
+    /// A baseline's target per robot for robots standing at `positions`: `None` for MRBP,
+    /// `Some(targets)` for a baseline, where a robot without a target stays where it is.
+    /// An assignment that cannot be made (too few robots, no chain) gives no robot a target,
+    /// so the trial runs and fails as MRBP would.
+    pub fn baseline_targets(
+        self,
+        model: &ChainOfSight,
+        goal: Point,
+        positions: &[Point],
+    ) -> Option<Vec<Option<Point>>> {
+        let assignment = match self {
+            Method::Mrbp => return None,
+            Method::Optimal => optimal_assignment(model, goal, positions),
+            Method::Greedy => greedy_assignment(model, goal, positions),
+        };
+        let targets = match assignment {
+            Ok(a) => a
+                .targets
+                .iter()
+                .map(|t| t.map(|id| model.lattice().point(id)))
+                .collect(),
+            Err(_) => vec![None; positions.len()],
+        };
+        Some(targets)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A method name that is none of `mrbp`, `optimal`, `greedy`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown method `{0}`: expected mrbp, optimal or greedy")]
+pub struct UnknownMethod(pub String);
+
+impl FromStr for Method {
+    type Err = UnknownMethod;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| UnknownMethod(s.to_owned()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_through_from_str() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+        }
+        assert!("hungarian".parse::<Method>().is_err());
+    }
+
+    #[test]
+    fn serde_spells_methods_as_their_names() {
+        #[derive(Deserialize)]
+        struct W {
+            m: Method,
+        }
+        let w: W = toml::from_str("m = \"greedy\"").expect("a method name parses");
+        assert_eq!(w.m, Method::Greedy);
+        assert_eq!(Method::default(), Method::Mrbp);
+    }
+}
