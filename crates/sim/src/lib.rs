@@ -15,6 +15,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod experiment;
 pub mod nav;
 mod params;
 mod plan;

@@ -1,0 +1,185 @@
+//! One row of `results.csv`: a trial's parameters and metrics, or why it has none.
+
+use super::spec::{kill_label, TrialSpec};
+use crate::trial::{Method, RunReport};
+use crate::Scenario;
+
+/// How a trial ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// It ran to its time limit; the metrics are its own.
+    Ok,
+    /// Its scenario or model could not be set up (see `error`).
+    Error,
+    /// It panicked (see `error`).
+    Crashed,
+    /// It ran out of its wall-clock budget.
+    TimedOut,
+}
+
+impl Status {
+    /// The spelling in `results.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Error => "error",
+            Status::Crashed => "crashed",
+            Status::TimedOut => "timed-out",
+        }
+    }
+
+    /// The status spelled `s`, if any.
+    pub fn parse(s: &str) -> Option<Status> {
+        [Status::Ok, Status::Error, Status::Crashed, Status::TimedOut]
+            .into_iter()
+            .find(|st| st.name() == s)
+    }
+}
+
+/// A trial's row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResultRow {
+    /// The trial's id (its run folder's name).
+    pub id: String,
+    /// `base`, a grid's name, or `fault`.
+    pub group: String,
+    /// The method.
+    pub method: Method,
+    /// The scenario's file stem.
+    pub scenario: String,
+    /// The seed.
+    pub seed: u64,
+    /// Grid overrides, `key=value` joined by `;`.
+    pub overrides: String,
+    /// The fault injected (`cut-vertex`, `robot3`), empty for none.
+    pub fault: String,
+    /// Robots in the team (when the scenario resolved).
+    pub robots: Option<usize>,
+    /// Radio loss probability.
+    pub radio_loss: Option<f64>,
+    /// Radio range in metres; empty for unlimited.
+    pub radio_range_m: Option<f64>,
+    /// Simulated time limit, seconds.
+    pub duration_s: Option<f64>,
+    /// How it ended.
+    pub status: Status,
+    /// Why it did not run, for a status other than `ok`.
+    pub error: String,
+    /// A chain stood for the hold time; in a fault trial, a chain stood again after the kill.
+    pub success: bool,
+    /// When the positions' chain began to stand, seconds.
+    pub chain_formed_at_s: Option<f64>,
+    /// Advice messages until the allocations first formed a chain (the paper's measure).
+    pub messages_until_allocation_chain: Option<u64>,
+    /// Advice messages until the positions' chain began to stand.
+    pub messages_until_position_chain: Option<u64>,
+    /// Advice messages in the whole run.
+    pub messages_total: Option<u64>,
+    /// Robots in the chain at formation (0 when none formed).
+    pub chain_robots: Option<usize>,
+    /// Robots in the minimal chain.
+    pub minimal_chain_robots: Option<usize>,
+    /// Metres driven by the whole team.
+    pub distance_m: Option<f64>,
+    /// Share of the time after formation during which a chain stood.
+    pub chain_held_fraction: Option<f64>,
+    /// Whether a chain stands at the end.
+    pub chain_at_end: Option<bool>,
+    /// The robot killed, empty when none was.
+    pub killed: Option<u32>,
+    /// When it was killed, seconds.
+    pub killed_at_s: Option<f64>,
+    /// When a chain stood again after the kill, seconds.
+    pub recovered_at_s: Option<f64>,
+    /// Motions cut short at contact.
+    pub collisions: Option<u64>,
+    /// Wall-clock seconds the trial took.
+    pub wall_s: f64,
+}
+
+impl ResultRow {
+    /// The row of a trial that did not produce a report.
+    pub fn failed(spec: &TrialSpec, status: Status, error: &str, wall_s: f64) -> Self {
+        Self {
+            id: spec.id.clone(),
+            group: spec.group.clone(),
+            method: spec.method,
+            scenario: stem(&spec.scenario.to_string_lossy()),
+            seed: spec.seed,
+            overrides: spec.overrides_label(),
+            fault: spec.fault.as_ref().map(kill_label).unwrap_or_default(),
+            robots: None,
+            radio_loss: None,
+            radio_range_m: None,
+            duration_s: None,
+            status,
+            error: error.replace(['\n', '\r'], " "),
+            success: false,
+            chain_formed_at_s: None,
+            messages_until_allocation_chain: None,
+            messages_until_position_chain: None,
+            messages_total: None,
+            chain_robots: None,
+            minimal_chain_robots: None,
+            distance_m: None,
+            chain_held_fraction: None,
+            chain_at_end: None,
+            killed: None,
+            killed_at_s: None,
+            recovered_at_s: None,
+            collisions: None,
+            wall_s,
+        }
+    }
+
+    /// The row of a trial that ran: `scenario` is the resolved scenario it ran on.
+    pub fn from_report(spec: &TrialSpec, scenario: &Scenario, r: &RunReport, wall_s: f64) -> Self {
+        let success = if spec.fault.is_some() {
+            r.recovered_at_s.is_some()
+        } else {
+            r.success
+        };
+        Self {
+            robots: Some(scenario.poses.len()),
+            radio_loss: Some(scenario.file.radio.loss),
+            radio_range_m: scenario.file.radio.range_m,
+            duration_s: Some(scenario.file.duration_s),
+            status: Status::Ok,
+            error: String::new(),
+            success,
+            chain_formed_at_s: r.chain_formed_at_s,
+            messages_until_allocation_chain: r.messages_until_allocation_chain,
+            messages_until_position_chain: r.messages_until_position_chain,
+            messages_total: Some(r.messages_total),
+            chain_robots: Some(r.chain.len()),
+            minimal_chain_robots: r.minimal_chain_robots,
+            distance_m: Some(r.robots.iter().map(|b| b.distance_m).sum()),
+            chain_held_fraction: Some(r.chain_held_fraction),
+            chain_at_end: Some(r.chain_at_end),
+            killed: r.killed,
+            killed_at_s: r.killed_at_s,
+            recovered_at_s: r.recovered_at_s,
+            collisions: Some(r.counts.collisions),
+            ..Self::failed(spec, Status::Ok, "", wall_s)
+        }
+    }
+
+    /// Seconds from the kill until a chain stood again.
+    pub fn recovery_s(&self) -> Option<f64> {
+        Some(self.recovered_at_s? - self.killed_at_s?)
+    }
+
+    /// Robots in the chain beyond the minimal chain, for a trial whose chain formed.
+    pub fn extra_robots(&self) -> Option<f64> {
+        self.chain_formed_at_s?;
+        Some(self.chain_robots? as f64 - self.minimal_chain_robots? as f64)
+    }
+}
+
+/// A file name without its folder and extension.
+fn stem(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
