@@ -3,7 +3,7 @@
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use mrbp_cos::{
     build_psi, floor, sees, Cell, ChainOfSight, CosParams, DistanceField, FreeSpace, GridMap,
     Lattice, LatticeGraph, Point,
@@ -36,9 +36,19 @@ fn dijkstra(c: &mut Criterion) {
         .map(|i| map.cell_at(i))
         .find(|&c| free.is_free(c) && c.x > 400 && c.y > 400)
         .unwrap_or(Cell::new(500, 500));
-    c.bench_function("dijkstra 1000x1000", |b| {
+    // Every reachable cell is settled: the throughput is settled cells per second.
+    let settled = DistanceField::from_cell(&free, source)
+        .as_slice()
+        .iter()
+        .filter(|d| d.is_finite())
+        .count();
+    eprintln!("dijkstra 1000x1000: {settled} settled cells");
+    let mut group = c.benchmark_group("dijkstra");
+    group.throughput(Throughput::Elements(settled as u64));
+    group.bench_function("1000x1000", |b| {
         b.iter(|| DistanceField::from_cell(black_box(&free), source))
     });
+    group.finish();
 }
 
 fn line_of_sight(c: &mut Criterion) {

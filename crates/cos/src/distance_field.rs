@@ -2,11 +2,8 @@
 //!
 //! Dijkstra on the flat cell array, 8-connected: a straight step costs one resolution, a
 //! diagonal one `sqrt 2` resolutions, and a diagonal step needs both side cells free (no
-//! cutting of corners). The queue is a binary heap of packed `u64` keys: the distance's
-//! `f32` bits (which order like the numbers for non-negative values) above the cell index.
-
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+//! cutting of corners). The queue is a ring of buckets one straight step wide (Dial's
+//! algorithm): pushing and popping cost O(1), against O(log n) for a binary heap.
 
 use crate::{Cell, FreeSpace, Point};
 
@@ -73,62 +70,95 @@ impl DistanceField {
     }
 }
 
-fn pack(d: f32, index: usize) -> Reverse<u64> {
-    Reverse(((d.to_bits() as u64) << 32) | index as u64)
-}
-
+/// Dijkstra with a bucket queue (Dial's algorithm): bucket `k` holds the cells whose
+/// tentative distance lies in `[k, k + 1)` straight steps. A relaxation adds at least one
+/// straight step, so no cell can improve another of its own bucket, and a bucket can be
+/// drained in any order; steps are at most `sqrt 2`, so four buckets in a ring hold every
+/// live entry. Entries carry the distance they were pushed with and are skipped when the
+/// cell has improved since (lazy deletion), and every improvement is pushed again: the
+/// search is label-correcting, so the result is the least fixed point of the relaxation
+/// (the minimum over paths of the summed steps) whatever the order within a bucket, and
+/// equal bit for bit to a binary-heap Dijkstra's.
+///
+/// The grid is padded with one blocked cell on every side, so neighbours need no bounds
+/// checks and no division by the width.
 fn dijkstra(free: &FreeSpace, source: Cell, dist: &mut [f32]) {
     let (w, h) = (free.width(), free.height());
-    let ok = free.as_slice();
+    let pw = w + 2;
+    let mut ok = vec![false; pw * (h + 2)];
+    for (y, row) in free.as_slice().chunks_exact(w).enumerate() {
+        let at = (y + 1) * pw + 1;
+        ok[at..at + w].copy_from_slice(row);
+    }
+    let mut pd = vec![f32::INFINITY; ok.len()];
     let straight = free.resolution() as f32;
     let diagonal = straight * std::f32::consts::SQRT_2;
-    let mut heap = BinaryHeap::with_capacity(1024);
-    let s = source.y as usize * w + source.x as usize;
-    dist[s] = 0.0;
-    heap.push(pack(0.0, s));
-    while let Some(Reverse(key)) = heap.pop() {
-        let d = f32::from_bits((key >> 32) as u32);
-        let i = (key & 0xffff_ffff) as usize;
-        if d > dist[i] {
-            continue;
-        }
-        let (x, y) = (i % w, i / w);
-        let left = x > 0 && ok[i - 1];
-        let right = x + 1 < w && ok[i + 1];
-        let down = y > 0 && ok[i - w];
-        let up = y + 1 < h && ok[i + w];
-        let mut relax = |j: usize, step: f32, heap: &mut BinaryHeap<Reverse<u64>>| {
-            let nd = d + step;
-            if nd < dist[j] {
-                dist[j] = nd;
-                heap.push(pack(nd, j));
+    let per_bucket = 1.0 / straight;
+    let bucket = |d: f32| (d * per_bucket) as usize;
+    let mut ring: [Vec<u64>; RING] = Default::default();
+    let s = (source.y as usize + 1) * pw + source.x as usize + 1;
+    pd[s] = 0.0;
+    ring[0].push(pack(0.0, s));
+    let mut live = 1usize;
+    let mut current = 0usize;
+    while live > 0 {
+        let slot = current % RING;
+        while let Some(key) = ring[slot].pop() {
+            live -= 1;
+            let d = f32::from_bits((key >> 32) as u32);
+            let i = (key & 0xffff_ffff) as usize;
+            if d > pd[i] {
+                continue;
             }
-        };
-        if left {
-            relax(i - 1, straight, &mut heap);
-        }
-        if right {
-            relax(i + 1, straight, &mut heap);
-        }
-        if down {
-            relax(i - w, straight, &mut heap);
-            if left && ok[i - w - 1] {
-                relax(i - w - 1, diagonal, &mut heap);
+            let mut relax = |j: usize, step: f32| {
+                let nd = d + step;
+                if nd < pd[j] {
+                    pd[j] = nd;
+                    ring[bucket(nd) % RING].push(pack(nd, j));
+                    live += 1;
+                }
+            };
+            let (left, right, down, up) = (ok[i - 1], ok[i + 1], ok[i - pw], ok[i + pw]);
+            if left {
+                relax(i - 1, straight);
             }
-            if right && ok[i - w + 1] {
-                relax(i - w + 1, diagonal, &mut heap);
+            if right {
+                relax(i + 1, straight);
+            }
+            if down {
+                relax(i - pw, straight);
+                if left && ok[i - pw - 1] {
+                    relax(i - pw - 1, diagonal);
+                }
+                if right && ok[i - pw + 1] {
+                    relax(i - pw + 1, diagonal);
+                }
+            }
+            if up {
+                relax(i + pw, straight);
+                if left && ok[i + pw - 1] {
+                    relax(i + pw - 1, diagonal);
+                }
+                if right && ok[i + pw + 1] {
+                    relax(i + pw + 1, diagonal);
+                }
             }
         }
-        if up {
-            relax(i + w, straight, &mut heap);
-            if left && ok[i + w - 1] {
-                relax(i + w - 1, diagonal, &mut heap);
-            }
-            if right && ok[i + w + 1] {
-                relax(i + w + 1, diagonal, &mut heap);
-            }
-        }
+        current += 1;
     }
+    for (y, row) in dist.chunks_exact_mut(w).enumerate() {
+        let at = (y + 1) * pw + 1;
+        row.copy_from_slice(&pd[at..at + w]);
+    }
+}
+
+/// Buckets in the ring: a step of at most `sqrt 2` bucket widths, plus rounding, lands at
+/// most three buckets ahead of the one being drained.
+const RING: usize = 4;
+
+/// A queue entry: the distance's `f32` bits above the padded cell index.
+fn pack(d: f32, index: usize) -> u64 {
+    ((d.to_bits() as u64) << 32) | index as u64
 }
 
 #[cfg(test)]
@@ -172,5 +202,83 @@ mod tests {
         let f = DistanceField::from_cell(&free, Cell::new(9, 9));
         assert!(f.as_slice().iter().all(|d| d.is_infinite()));
         assert!(DistanceField::from_point(&free, Point::new(-1.0, 0.0)).is_none());
+    }
+
+    /// The textbook search the bucket queue replaced: a binary heap, exact order.
+    fn heap_dijkstra(free: &FreeSpace, source: Cell) -> Vec<f32> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let (w, h) = (free.width() as i64, free.height() as i64);
+        let ok = |x: i64, y: i64| free.is_free_xy(x, y);
+        let straight = free.resolution() as f32;
+        let mut dist = vec![f32::INFINITY; (w * h) as usize];
+        let mut heap = BinaryHeap::new();
+        let s = (source.y as i64 * w + source.x as i64) as usize;
+        dist[s] = 0.0;
+        heap.push(Reverse(pack(0.0, s)));
+        while let Some(Reverse(key)) = heap.pop() {
+            let d = f32::from_bits((key >> 32) as u32);
+            let i = (key & 0xffff_ffff) as usize;
+            if d > dist[i] {
+                continue;
+            }
+            let (x, y) = (i as i64 % w, i as i64 / w);
+            for (dx, dy) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (-1, 1),
+                (1, -1),
+                (-1, -1),
+            ] {
+                let (nx, ny) = (x + dx, y + dy);
+                let diagonal = dx != 0 && dy != 0;
+                if !ok(nx, ny) || (diagonal && !(ok(x + dx, y) && ok(x, y + dy))) {
+                    continue;
+                }
+                let step = if diagonal {
+                    straight * std::f32::consts::SQRT_2
+                } else {
+                    straight
+                };
+                let j = (ny * w + nx) as usize;
+                if d + step < dist[j] {
+                    dist[j] = d + step;
+                    heap.push(Reverse(pack(d + step, j)));
+                }
+            }
+        }
+        dist
+    }
+
+    #[test]
+    fn the_bucket_queue_gives_the_binary_heaps_distances_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        use rand_chacha::ChaCha8Rng;
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for (w, h, res) in [(60, 40, 0.05), (33, 71, 0.1), (50, 50, 0.037)] {
+            let cells = (0..w * h).map(|_| rng.random_bool(0.25)).collect();
+            let map = GridMap::new(w, h, res, Point::default(), cells).unwrap();
+            let free = FreeSpace::inflate(&map, 0.0);
+            for _ in 0..5 {
+                let source = loop {
+                    let c = Cell::new(rng.random_range(0..w as u32), rng.random_range(0..h as u32));
+                    if free.is_free(c) {
+                        break c;
+                    }
+                };
+                let fast = DistanceField::from_cell(&free, source);
+                let slow = heap_dijkstra(&free, source);
+                let bits = |v: &[f32]| v.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(fast.as_slice()),
+                    bits(&slow),
+                    "{w} x {h}, from {source:?}"
+                );
+                assert!(slow.iter().filter(|d| d.is_finite()).count() > 1);
+            }
+        }
     }
 }
