@@ -12,7 +12,8 @@ use thiserror::Error;
 
 use super::auth::{TeamKey, TAG_LEN};
 use super::header::{Header, HeaderError, Kind, HEADER_LEN};
-use super::sparse::{unpack, Packed, RankedMasses, SparseError, SparseWire};
+use super::pack::{Packed, Packing};
+use super::sparse::{unpack, SparseError, SparseWire};
 use super::varint;
 use crate::RobotId;
 
@@ -268,9 +269,9 @@ fn decode_advice(payload: &[u8], states: usize) -> Result<AdviceMessage, DecodeE
 
 /// Packs two distributions into `room` bytes between them (see the module docs).
 fn pack_pair(a: &Distribution, b: &Distribution, room: usize) -> Option<(Packed, Packed)> {
-    let ranked_a = RankedMasses::new(a, room);
-    let ranked_b = RankedMasses::new(b, room);
-    let (need_a, need_b) = (ranked_a.full_len(), ranked_b.full_len());
+    let packing_a = Packing::new(a, room);
+    let packing_b = Packing::new(b, room);
+    let (need_a, need_b) = (packing_a.full_len(), packing_b.full_len());
     let half = room / 2;
     let (limit_a, limit_b) = if need_a + need_b <= room {
         (need_a, need_b)
@@ -281,7 +282,7 @@ fn pack_pair(a: &Distribution, b: &Distribution, room: usize) -> Option<(Packed,
     } else {
         (room - half, half)
     };
-    Some((ranked_a.pack(limit_a)?, ranked_b.pack(limit_b)?))
+    Some((packing_a.pack(limit_a)?, packing_b.pack(limit_b)?))
 }
 
 #[cfg(test)]

@@ -6,7 +6,9 @@
 mod auth;
 mod codec;
 mod header;
+mod pack;
 mod replay;
+mod select;
 mod sparse;
 mod varint;
 

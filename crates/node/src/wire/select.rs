@@ -1,0 +1,191 @@
+//! Choosing which states of a distribution are worth sending, in one pass.
+//!
+//! A datagram holds a few hundred entries while a distribution ranges over up to `10^5`
+//! states, so the encoder must not sort, or even copy, every state. [`largest`] keeps the
+//! `capacity` largest masses with a buffer of twice that size: states stream in index order
+//! past a bar, and whenever the buffer fills, a partial selection keeps the best half and
+//! raises the bar to the smallest mass kept. Blocks of states entirely below the bar are
+//! skipped with one vectorisable comparison each.
+//!
+//! "Largest" is a total order: by decreasing mass, ties to the lower index ([`ranks_before`]),
+//! so the choice is deterministic. A state whose mass would quantise to level 0 (below
+//! `p_max / 131070`, see the sparse module) is never a candidate.
+
+use std::cmp::Ordering;
+
+use super::sparse::LEVELS;
+
+/// States examined together by the skip test.
+const BLOCK: usize = 16;
+/// Independent lanes of the maximum search: enough running maxima (eight SSE registers of
+/// four) that the loop is bound by loads, not by the latency of one maximum after another.
+const LANES: usize = 32;
+
+/// One state that may be sent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Candidate {
+    /// The state.
+    pub index: u32,
+    /// Its probability.
+    pub mass: f32,
+}
+
+/// The candidates of one distribution, in increasing index order, and its largest mass.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Selected {
+    /// At most `capacity` candidates, the largest masses, by increasing index.
+    pub candidates: Vec<Candidate>,
+    /// The largest mass of the whole distribution (0 when every mass is 0).
+    pub p_max: f32,
+}
+
+/// Whether `a` ranks before `b`: a larger mass, or an equal mass at a lower index.
+pub(crate) fn ranks_before(a: &Candidate, b: &Candidate) -> Ordering {
+    b.mass.total_cmp(&a.mass).then(a.index.cmp(&b.index))
+}
+
+/// The `capacity` largest sendable masses of `p` (finite and non-negative, as a
+/// [`mrbp_bp::Distribution`] guarantees), by increasing index.
+pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
+    let p_max = max(p);
+    let mut candidates = Vec::new();
+    if p_max <= 0.0 || capacity == 0 {
+        return Selected { candidates, p_max };
+    }
+    // Masses below half a quantisation level round to zero; the smallest positive `f32`
+    // keeps zeros out when `p_max` is so small that the half level underflows.
+    let mut bar = (p_max * (0.5 / LEVELS)).max(f32::from_bits(1));
+    let full = capacity.saturating_mul(2).min(p.len());
+    candidates.reserve_exact(full);
+    let mut pruned = false;
+    for (block, chunk) in p.chunks(BLOCK).enumerate() {
+        if !chunk.iter().fold(false, |any, &w| any | (w >= bar)) {
+            continue;
+        }
+        let base = block * BLOCK;
+        for (offset, &mass) in chunk.iter().enumerate() {
+            if mass < bar {
+                continue;
+            }
+            // `p.len()` fits a `u32`: the caller checked it against the wire's state count.
+            let index = (base + offset) as u32;
+            candidates.push(Candidate { index, mass });
+            if candidates.len() == full && full > capacity {
+                bar = prune(&mut candidates, capacity);
+                pruned = true;
+            }
+        }
+    }
+    if candidates.len() > capacity {
+        prune(&mut candidates, capacity);
+        pruned = true;
+    }
+    if pruned {
+        candidates.sort_unstable_by_key(|c| c.index);
+    }
+    Selected { candidates, p_max }
+}
+
+/// Keeps the `capacity` best of `candidates` (more than `capacity`, `capacity > 0`) and
+/// returns the bar a later state must reach to rank among them: later states have higher
+/// indices, so a mass equal to the smallest one kept ranks after it and must be strictly
+/// larger.
+fn prune(candidates: &mut Vec<Candidate>, capacity: usize) -> f32 {
+    candidates.select_nth_unstable_by(capacity - 1, ranks_before);
+    candidates.truncate(capacity);
+    // After the selection, position `capacity - 1` holds the worst candidate kept.
+    let worst = candidates[capacity - 1].mass;
+    next_up(worst)
+}
+
+/// The smallest `f32` above a positive finite `x` (`f32::next_up`, stable only since 1.86).
+fn next_up(x: f32) -> f32 {
+    f32::from_bits(x.to_bits() + 1)
+}
+
+/// The largest element of `p` (0 for an empty or all-zero slice), in independent lanes so
+/// that the loop vectorises.
+fn max(p: &[f32]) -> f32 {
+    let mut lanes = [0.0f32; LANES];
+    let mut chunks = p.chunks_exact(LANES);
+    for chunk in &mut chunks {
+        for (lane, &w) in lanes.iter_mut().zip(chunk) {
+            *lane = if w > *lane { w } else { *lane };
+        }
+    }
+    chunks
+        .remainder()
+        .iter()
+        .chain(&lanes)
+        .fold(0.0f32, |m, &w| if w > m { w } else { m })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference: every sendable state ranked, the first `capacity` kept.
+    fn by_sorting(p: &[f32], capacity: usize) -> Vec<Candidate> {
+        let p_max = p.iter().copied().fold(0.0f32, f32::max);
+        let floor = p_max * (0.5 / LEVELS);
+        let mut all: Vec<Candidate> = p
+            .iter()
+            .enumerate()
+            .filter(|&(_, &w)| w >= floor && w > 0.0)
+            .map(|(i, &mass)| Candidate {
+                index: i as u32,
+                mass,
+            })
+            .collect();
+        all.sort_by(ranks_before);
+        all.truncate(capacity);
+        all.sort_by_key(|c| c.index);
+        all
+    }
+
+    /// Deterministic pseudo-random masses with many ties (a xorshift over few levels).
+    fn masses(len: usize, seed: u32, levels: u32) -> Vec<f32> {
+        let mut s = seed | 1;
+        (0..len)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 17;
+                s ^= s << 5;
+                (s % levels) as f32 / levels as f32
+            })
+            .collect()
+    }
+
+    #[test]
+    fn one_pass_selection_equals_sorting_everything() {
+        for (len, levels) in [(1, 3), (15, 2), (17, 5), (1000, 4), (10_000, 1000)] {
+            for capacity in [0, 1, 2, 7, 16, 333, 20_000] {
+                let p = masses(len, len as u32 + capacity as u32, levels);
+                let got = largest(&p, capacity).candidates;
+                assert_eq!(got, by_sorting(&p, capacity), "len {len} cap {capacity}");
+            }
+        }
+    }
+
+    #[test]
+    fn masses_below_half_a_level_and_zeros_are_never_candidates() {
+        let mut p = vec![0.0f32; 40];
+        p[3] = 1.0;
+        p[5] = 0.4 / LEVELS;
+        p[9] = 0.6 / LEVELS;
+        let s = largest(&p, 100);
+        let kept: Vec<u32> = s.candidates.iter().map(|c| c.index).collect();
+        assert_eq!(kept, vec![3, 9]);
+        assert_eq!(s.p_max, 1.0);
+    }
+
+    #[test]
+    fn the_maximum_is_found_in_the_remainder_and_in_every_lane() {
+        for at in 0..21 {
+            let mut p = vec![0.25f32; 21];
+            p[at] = 0.5;
+            assert_eq!(max(&p), 0.5, "at {at}");
+        }
+        assert_eq!(max(&[]), 0.0);
+    }
+}
