@@ -8,9 +8,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod experiment;
 mod fig4;
 mod infer;
 mod plan;
+mod report;
 mod run_dir;
 mod sim;
 // Not yet called: the plan, sim and demo subcommands will draw their pictures with it.
@@ -35,6 +37,11 @@ enum Command {
     Sim(sim::SimArgs),
     /// The main job: the shipped scenario `scenarios/paper-3.toml` on the shipped floor.
     Demo(sim::DemoArgs),
+    /// Every trial of a suite (scenarios x seeds x grids x methods, fault trials) in
+    /// parallel; writes results.csv, summary.json and report.md with plots.
+    Experiment(experiment::ExperimentArgs),
+    /// Rebuilds an experiment's summary.json, report.md and plots from its results.csv.
+    Report(report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +51,8 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Demo(args) => sim::demo(args),
+        Command::Experiment(args) => experiment::run(args),
+        Command::Report(args) => report::run(args),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,352 @@
+//! `mrbp experiment`: every trial of a suite, in parallel, into one folder with a report.
+//!
+//! The folder holds `suite.toml` (a copy), `results.csv` (a row appended and flushed as each
+//! trial finishes), `trials/<id>/` (each trial's run folder), `summary.json`, `report.md`
+//! and `plots/`. Trial ids already in `results.csv` are skipped, so an interrupted suite
+//! resumes where it stopped. A trial that panics or overruns its wall-clock budget is a row
+//! saying so; the others go on.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs::{File, OpenOptions};
+use std::io::{IsTerminal, Write};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex, Once};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use mrbp_cos::ChainOfSight;
+use mrbp_sim::experiment::{csv, expand, ResultRow, Status, Suite, TrialSpec};
+use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
+use mrbp_sim::Scenario;
+use rayon::prelude::*;
+
+use crate::render::render_run;
+use crate::report::{read_results, write_report, RESULTS, SUITE_COPY};
+use crate::run_dir::RunDir;
+
+/// Arguments of `mrbp experiment`.
+#[derive(Debug, clap::Args)]
+pub struct ExperimentArgs {
+    /// The suite, a TOML file.
+    pub suite: PathBuf,
+    /// Trials run at once; default: the machine's cores.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// The output folder; default `runs/<suite file stem>`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw each trial's picture (`run.png`); off by default for speed.
+    #[arg(long)]
+    pub pictures: bool,
+    /// Wall-clock seconds a trial may take before it is recorded as timed out.
+    #[arg(long, default_value_t = 600.0)]
+    pub trial_timeout_s: f64,
+}
+
+/// The panic payload that stops a trial over its wall-clock budget.
+struct TimedOut;
+
+/// Runs `mrbp experiment`.
+pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    let started = Instant::now();
+    let suite = Suite::load(&args.suite)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let stem = args.suite.file_stem().unwrap_or_default();
+        Path::new("runs").join(stem)
+    });
+    let dir = RunDir::create(&out)?;
+    let text = std::fs::read(&args.suite)
+        .with_context(|| format!("cannot read {}", args.suite.display()))?;
+    dir.write(SUITE_COPY, &text)?;
+
+    let specs = expand(&suite);
+    let done: BTreeSet<String> = if dir.path(RESULTS).exists() {
+        read_results(&out)?.into_iter().map(|r| r.id).collect()
+    } else {
+        BTreeSet::new()
+    };
+    let pending: Vec<&TrialSpec> = specs.iter().filter(|s| !done.contains(&s.id)).collect();
+    eprintln!(
+        "{}: {} trials, {} already in {}, {} to run",
+        suite.file.name,
+        specs.len(),
+        specs.len() - pending.len(),
+        dir.path(RESULTS).display(),
+        pending.len()
+    );
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .context("cannot start the worker threads")?;
+    let results = Mutex::new(open_results(&dir.path(RESULTS))?);
+    let cache = dir.cache_dir();
+    let prepared = pool.install(|| prepare(&pending, &cache));
+    let bar = progress(pending.len());
+    let budget = Duration::from_secs_f64(args.trial_timeout_s.max(0.001));
+    quiet_timeouts();
+    let failures: Vec<String> = pool.install(|| {
+        prepared
+            .par_iter()
+            .filter_map(|(spec, ready)| {
+                let row = run_one(spec, ready, &dir, args.pictures, budget);
+                let line = csv::line(&row);
+                let written = results
+                    .lock()
+                    .map_err(|_| anyhow::anyhow!("a writer of results.csv panicked"))
+                    .and_then(|mut f| {
+                        f.write_all(line.as_bytes())?;
+                        f.flush()?;
+                        Ok(())
+                    });
+                bar.inc(1);
+                report_line(&bar, &row);
+                written.err().map(|e| format!("{}: {e:#}", row.id))
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    if let Some(first) = failures.first() {
+        anyhow::bail!("cannot append to {}: {first}", dir.path(RESULTS).display());
+    }
+    let rows = read_results(&out)?;
+    let summary = write_report(&out, &suite.file.name, &rows)?;
+    eprintln!(
+        "{} trials in {:.0} s wall time ({jobs} jobs); MRBP {} successes (paper {}), {} fault recoveries (paper {}); wrote {}",
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        summary.ours.successes,
+        summary.paper.successes,
+        summary.ours.recoveries,
+        summary.paper.recoveries,
+        out.join("report.md").display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A trial's scenario and model, or why it has none.
+type Ready = Result<(Scenario, Arc<ChainOfSight>), String>;
+
+/// Resolves every pending trial's scenario and builds each distinct model once (in parallel).
+fn prepare<'a>(pending: &[&'a TrialSpec], cache: &Path) -> Vec<(&'a TrialSpec, Ready)> {
+    let mut bases: BTreeMap<&Path, Result<Scenario, String>> = BTreeMap::new();
+    for spec in pending {
+        bases
+            .entry(spec.scenario.as_path())
+            .or_insert_with(|| Scenario::load(&spec.scenario, None).map_err(|e| e.to_string()));
+    }
+    let resolved: Vec<(&TrialSpec, Result<Scenario, String>)> = pending
+        .iter()
+        .map(|&spec| {
+            let scenario = match &bases[spec.scenario.as_path()] {
+                Ok(base) => spec.resolve(base).map_err(|e| e.to_string()),
+                Err(e) => Err(e.clone()),
+            };
+            (spec, scenario)
+        })
+        .collect();
+    let mut keys: Vec<(String, &Scenario)> = resolved
+        .iter()
+        .filter_map(|(_, s)| s.as_ref().ok())
+        .map(|s| (model_key(s), s))
+        .collect();
+    keys.sort_by(|a, b| a.0.cmp(&b.0));
+    keys.dedup_by(|a, b| a.0 == b.0);
+    let models: BTreeMap<String, Result<Arc<ChainOfSight>, String>> = keys
+        .par_iter()
+        .map(|(key, s)| {
+            let model = s
+                .model(Some(cache))
+                .map(Arc::new)
+                .map_err(|e| e.to_string());
+            (key.clone(), model)
+        })
+        .collect();
+    resolved
+        .into_iter()
+        .map(|(spec, scenario)| {
+            let ready = scenario.and_then(|s| {
+                let model = models
+                    .get(&model_key(&s))
+                    .cloned()
+                    .unwrap_or_else(|| Err("no model was built for this scenario".into()))?;
+                Ok((s, model))
+            });
+            (spec, ready)
+        })
+        .collect()
+}
+
+/// What a model depends on: the map (one per scenario file), the start and MRBP's parameters.
+fn model_key(s: &Scenario) -> String {
+    format!(
+        "{}|{}|{}|{}",
+        s.path.display(),
+        s.start.x,
+        s.start.y,
+        serde_json::to_string(&s.file.mrbp).unwrap_or_default()
+    )
+}
+
+/// Runs one trial and writes its run folder; never fails: a failure is the row's status.
+fn run_one(
+    spec: &TrialSpec,
+    ready: &Ready,
+    dir: &RunDir,
+    pictures: bool,
+    budget: Duration,
+) -> ResultRow {
+    let started = Instant::now();
+    let (scenario, model) = match ready {
+        Ok(r) => r,
+        Err(e) => return ResultRow::failed(spec, Status::Error, e, 0.0),
+    };
+    let options = TrialOptions {
+        frame_period_s: None,
+        method: spec.method,
+        ..TrialOptions::default()
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        run_trial(scenario, model, &options, |_| {
+            if started.elapsed() > budget {
+                std::panic::panic_any(TimedOut);
+            }
+        })
+    }));
+    let wall_s = started.elapsed().as_secs_f64();
+    let outcome = match result {
+        Ok(Ok(outcome)) => outcome,
+        Ok(Err(e)) => return ResultRow::failed(spec, Status::Error, &e.to_string(), wall_s),
+        Err(payload) if payload.is::<TimedOut>() => {
+            let why = format!("over the budget of {:.0} s wall time", budget.as_secs_f64());
+            return ResultRow::failed(spec, Status::TimedOut, &why, wall_s);
+        }
+        Err(payload) => {
+            let why = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".into());
+            return ResultRow::failed(spec, Status::Crashed, &why, wall_s);
+        }
+    };
+    let row = ResultRow::from_report(spec, scenario, &outcome.report, wall_s);
+    if let Err(e) = write_trial(dir, spec, scenario, &outcome, pictures) {
+        return ResultRow {
+            error: format!("the run folder is incomplete: {e:#}"),
+            ..row
+        };
+    }
+    row
+}
+
+/// `trials/<id>/`: the resolved scenario, run.json, events and poses, and the picture.
+fn write_trial(
+    dir: &RunDir,
+    spec: &TrialSpec,
+    scenario: &Scenario,
+    outcome: &TrialOutcome,
+    pictures: bool,
+) -> anyhow::Result<()> {
+    let trial = RunDir::create(&dir.path("trials").join(&spec.id))?;
+    trial.write("scenario.toml", scenario.to_toml().as_bytes())?;
+    trial.write_json("run.json", &outcome.report)?;
+    trial.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
+    let mut events = String::new();
+    for e in &outcome.events {
+        events.push_str(&serde_json::to_string(e)?);
+        events.push('\n');
+    }
+    trial.write("events.jsonl", events.as_bytes())?;
+    if pictures {
+        let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
+        let chain = (!outcome.report.chain.is_empty()).then(|| {
+            outcome
+                .report
+                .chain
+                .iter()
+                .map(|&r| r as usize)
+                .collect::<Vec<_>>()
+        });
+        render_run(
+            &scenario.map,
+            scenario.start,
+            scenario.goal,
+            &outcome.trajectories,
+            &alive,
+            chain.as_deref(),
+        )
+        .save_png(&trial.path("run.png"))?;
+    }
+    Ok(())
+}
+
+/// `results.csv` opened for appending, with the header written if the file is new.
+fn open_results(path: &Path) -> anyhow::Result<File> {
+    let mut file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .with_context(|| format!("cannot open {}", path.display()))?;
+    let empty = file.metadata().map(|m| m.len() == 0).unwrap_or(true);
+    if empty {
+        file.write_all(csv::header().as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(file)
+}
+
+/// A bar over trials on a terminal; plain lines (see [`report_line`]) elsewhere.
+fn progress(trials: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(trials as u64);
+    // The template is a constant known to be valid.
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials ({elapsed}, {eta} left)")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// One line per finished trial: above the bar on a terminal, on stderr elsewhere.
+fn report_line(bar: &ProgressBar, r: &ResultRow) {
+    let what = match r.status {
+        Status::Ok => format!(
+            "{}: chain at {}, {} messages",
+            if r.success { "success" } else { "failure" },
+            r.chain_formed_at_s
+                .map_or("-".into(), |t| format!("{t:.1} s")),
+            r.messages_until_allocation_chain
+                .map_or("-".into(), |m| m.to_string()),
+        ),
+        other => format!("{}: {}", other.name(), r.error),
+    };
+    let line = format!("{} {what} ({:.1} s)", r.id, r.wall_s);
+    if bar.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        bar.println(line);
+    }
+}
+
+/// Keeps the panic hook from printing the payload that stops a trial over its budget.
+fn quiet_timeouts() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !info.payload().is::<TimedOut>() {
+                default(info);
+            }
+        }));
+    });
+}

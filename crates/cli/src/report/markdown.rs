@@ -1,0 +1,134 @@
+//! `report.md`: the suite's figures as tables beside the paper's, and its plots.
+
+use std::fmt::Write;
+
+use mrbp_sim::experiment::{Figures, GroupFigures, ResultRow, Stats, Status, Summary};
+
+use super::plots::Plot;
+
+/// The report's text. `plots` are linked as `plots/<name>.svg` (a PNG of each sits beside).
+pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String {
+    let mut md = String::new();
+    // Writing to a String cannot fail: the results of write! are ignored below.
+    let _ = writeln!(md, "# Experiment `{}`\n", summary.suite);
+    let _ = writeln!(
+        md,
+        "{} trials. Rebuild this report from `results.csv` with `mrbp report <this folder>`.\n",
+        summary.trials
+    );
+    let _ = writeln!(md, "## Against the paper\n");
+    let _ = writeln!(md, "| | paper | ours (MRBP) |\n|---|---|---|");
+    let [lo, hi] = summary.paper.messages_until_chain;
+    let ours_msgs = summary
+        .ours
+        .messages_until_chain
+        .map_or("-".to_owned(), |[a, b]| format!("{a:.0} to {b:.0}"));
+    let _ = writeln!(
+        md,
+        "| successes | {} | {} |",
+        summary.paper.successes, summary.ours.successes
+    );
+    let _ = writeln!(
+        md,
+        "| messages until the allocations form a chain | {lo} to {hi} | {ours_msgs} |"
+    );
+    let _ = writeln!(
+        md,
+        "| fault trials recovered | {} | {} |\n",
+        summary.paper.recoveries, summary.ours.recoveries
+    );
+
+    if !summary.methods.is_empty() {
+        let _ = writeln!(md, "## Per method (trials without a fault)\n");
+        table(&mut md, &summary.methods, false);
+    }
+    if !summary.faults.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Fault trials (the cut-vertex robot killed once the chain stands)\n"
+        );
+        let _ = writeln!(
+            md,
+            "Success here means that a chain stood again after the kill.\n"
+        );
+        table(&mut md, &summary.faults, true);
+    }
+    if summary.groups.iter().any(|g| !g.overrides.is_empty()) {
+        let _ = writeln!(md, "## Per grid point\n");
+        table(&mut md, &summary.groups, false);
+    }
+    let _ = writeln!(md, "## Plots\n");
+    for p in plots {
+        let _ = writeln!(
+            md,
+            "![{}](plots/{}.svg)\n\n{} ([PNG](plots/{}.png))\n",
+            p.chart.title, p.name, p.caption, p.name
+        );
+    }
+    let failed: Vec<&ResultRow> = rows.iter().filter(|r| r.status != Status::Ok).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Trials that did not complete\n\n| trial | status | why |\n|---|---|---|"
+        );
+        for r in failed {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} |",
+                r.id,
+                r.status.name(),
+                r.error.replace('|', "\\|")
+            );
+        }
+    }
+    md
+}
+
+fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
+    let _ = writeln!(
+        md,
+        "| group | grid point | method | trials | successes | messages (median, min-max) | time to chain, s | robots beyond minimal | distance, m | held | {} |",
+        if fault { "recovery, s" } else { "not completed" }
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for g in groups {
+        let f: &Figures = &g.figures;
+        let last = if fault {
+            median(&f.recovery_s, 1)
+        } else {
+            f.not_completed.to_string()
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {last} |",
+            g.group,
+            if g.overrides.is_empty() {
+                "-"
+            } else {
+                &g.overrides
+            },
+            g.method,
+            f.trials,
+            f.successes,
+            f.trials,
+            100.0 * f.success_rate,
+            range(&f.messages_until_allocation_chain),
+            median(&f.time_to_chain_s, 1),
+            median(&f.extra_robots, 1),
+            median(&f.distance_m, 1),
+            median(&f.chain_held_fraction, 2),
+        );
+    }
+    let _ = writeln!(md);
+}
+
+fn median(s: &Option<Stats>, digits: usize) -> String {
+    s.as_ref()
+        .map_or("-".into(), |s| format!("{:.*}", digits, s.median))
+}
+
+fn range(s: &Option<Stats>) -> String {
+    s.as_ref().map_or("-".into(), |s| {
+        format!("{:.0} ({:.0}-{:.0})", s.median, s.min, s.max)
+    })
+}
