@@ -1,5 +1,6 @@
-//! Encode and decode of an advice datagram with peaked distributions; the mass a peaked
-//! 100,000-state belief loses to the 1200-byte budget.
+//! Encode and decode of an advice datagram with peaked distributions, and with a broad one
+//! (every state a candidate, so the selection has to prune and the packing to search); the
+//! mass a peaked 100,000-state belief loses to the 1200-byte budget.
 
 // criterion_group! generates an undocumented function.
 #![allow(missing_docs)]
@@ -26,6 +27,16 @@ fn peaked(states: usize, width: usize) -> Distribution {
         .0
 }
 
+/// Masses between 1 and 2 in a fixed scrambled order: no state is negligible.
+fn broad(states: usize) -> Distribution {
+    let w = (0..states)
+        .map(|i| 1.0 + ((i * 7919) % 1000) as f32 / 1000.0)
+        .collect();
+    Distribution::from_weights(w, None)
+        .expect("finite weights")
+        .0
+}
+
 fn bench(c: &mut Criterion) {
     let key = TeamKey::new([7; 32]);
     let stamp = Stamp {
@@ -45,6 +56,21 @@ fn bench(c: &mut Criterion) {
             decode(black_box(&e.bytes), Some(&key), 10_000).expect("decodes")
         })
     });
+    let broad = broad(10_000);
+    let body = Outgoing::Advice {
+        recipient: RobotId(2),
+        advice: &broad,
+        belief: &broad,
+    };
+    c.bench_function(
+        "encode+decode broad advice, L = 10,000, 1200 B, tagged",
+        |b| {
+            b.iter(|| {
+                let e = encode(stamp, black_box(&body), Some(&key), 1200).expect("fits");
+                decode(black_box(&e.bytes), Some(&key), 10_000).expect("decodes")
+            })
+        },
+    );
     let big = peaked(100_000, 316);
     let body = Outgoing::Advice {
         recipient: RobotId(2),

@@ -38,6 +38,12 @@ proptest! {
             let sum: f32 = got.as_slice().iter().sum();
             prop_assert!((sum - 1.0).abs() < 1e-4);
             prop_assert!((0.0..=1.0).contains(&dropped));
+            // The mass reported dropped is the mass of the states that did not arrive.
+            let missing: f64 = sent.as_slice().iter().zip(got.as_slice())
+                .filter(|&(_, &g)| g == 0.0)
+                .map(|(&p, _)| f64::from(p))
+                .sum();
+            prop_assert!((f64::from(dropped) - missing).abs() < 1e-5, "dropped {} missing {}", dropped, missing);
             if dropped < 1e-6 {
                 // Nothing but sub-quantum masses dropped: every state within quantisation.
                 prop_assert!(sent.max_abs_diff(got) < 1e-3, "diff {}", sent.max_abs_diff(got));

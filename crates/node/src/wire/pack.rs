@@ -10,7 +10,7 @@
 
 use mrbp_bp::Distribution;
 
-use super::select::{largest, ranks_before, Candidate};
+use super::select::{largest, Candidate};
 use super::sparse::{delta, wire_len, SparseWire, LEVELS, MIN_ENTRY_BYTES};
 use super::varint;
 
@@ -86,12 +86,12 @@ impl Packing {
         if self.full_len <= limit {
             return self.write(self.candidates.len(), |_| true);
         }
-        let mut order: Vec<&Candidate> = self.candidates.iter().collect();
-        order.sort_unstable_by(|a, b| ranks_before(a, b));
-        // The `m` best are those that rank no later than the `m`-th best.
+        let mut order: Vec<u64> = self.candidates.iter().map(Candidate::rank_key).collect();
+        order.sort_unstable();
+        // The `m` best are those whose key is at most the `m`-th best key.
         let within = |m: usize| {
             let last = order[m - 1];
-            move |c: &Candidate| ranks_before(c, last).is_le()
+            move |c: &Candidate| c.rank_key() <= last
         };
         let fits = |m: usize| {
             let bytes = entry_bytes(&self.candidates, within(m));
@@ -233,10 +233,10 @@ mod tests {
     impl Packing {
         /// The `m` best candidates, whatever their length.
         fn pack_exactly(&self, m: usize) -> Packed {
-            let mut order: Vec<&Candidate> = self.candidates.iter().collect();
-            order.sort_unstable_by(|a, b| ranks_before(a, b));
-            let last = *order[m - 1];
-            self.write(m, |c| ranks_before(c, &last).is_le()).unwrap()
+            let mut order: Vec<u64> = self.candidates.iter().map(Candidate::rank_key).collect();
+            order.sort_unstable();
+            let last = order[m - 1];
+            self.write(m, |c| c.rank_key() <= last).unwrap()
         }
     }
 }

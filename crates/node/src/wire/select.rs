@@ -7,11 +7,10 @@
 //! raises the bar to the smallest mass kept. Blocks of states entirely below the bar are
 //! skipped with one vectorisable comparison each.
 //!
-//! "Largest" is a total order: by decreasing mass, ties to the lower index ([`ranks_before`]),
-//! so the choice is deterministic. A state whose mass would quantise to level 0 (below
+//! "Largest" is a total order: by decreasing mass, ties to the lower index, so the choice is
+//! deterministic. It is the order of one integer, [`Candidate::rank_key`], so that selections
+//! and sorts compare integers. A state whose mass would quantise to level 0 (below
 //! `p_max / 131070`, see the sparse module) is never a candidate.
-
-use std::cmp::Ordering;
 
 use super::sparse::LEVELS;
 
@@ -39,9 +38,12 @@ pub(crate) struct Selected {
     pub p_max: f32,
 }
 
-/// Whether `a` ranks before `b`: a larger mass, or an equal mass at a lower index.
-pub(crate) fn ranks_before(a: &Candidate, b: &Candidate) -> Ordering {
-    b.mass.total_cmp(&a.mass).then(a.index.cmp(&b.index))
+impl Candidate {
+    /// A key that orders candidates best first: by decreasing mass, ties to the lower index.
+    /// Masses are positive and finite, and the bits of such an `f32` grow with its value.
+    pub fn rank_key(&self) -> u64 {
+        (u64::from(u32::MAX - self.mass.to_bits()) << 32) | u64::from(self.index)
+    }
 }
 
 /// The `capacity` largest sendable masses of `p` (finite and non-negative, as a
@@ -91,7 +93,7 @@ pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
 /// indices, so a mass equal to the smallest one kept ranks after it and must be strictly
 /// larger.
 fn prune(candidates: &mut Vec<Candidate>, capacity: usize) -> f32 {
-    candidates.select_nth_unstable_by(capacity - 1, ranks_before);
+    candidates.select_nth_unstable_by_key(capacity - 1, Candidate::rank_key);
     candidates.truncate(capacity);
     // After the selection, position `capacity - 1` holds the worst candidate kept.
     let worst = candidates[capacity - 1].mass;
@@ -137,7 +139,7 @@ mod tests {
                 mass,
             })
             .collect();
-        all.sort_by(ranks_before);
+        all.sort_by(|a, b| b.mass.total_cmp(&a.mass).then(a.index.cmp(&b.index)));
         all.truncate(capacity);
         all.sort_by_key(|c| c.index);
         all
