@@ -11,10 +11,13 @@ use clap::{Parser, Subcommand};
 mod experiment;
 mod fig4;
 mod infer;
+mod launch;
 mod plan;
 mod report;
+mod robot;
 mod run_dir;
 mod sim;
+mod world;
 // Not yet called: the plan, sim and demo subcommands will draw their pictures with it.
 #[allow(dead_code, unused_imports)]
 mod render;
@@ -37,6 +40,12 @@ enum Command {
     Sim(sim::SimArgs),
     /// The main job: the shipped scenario `scenarios/paper-3.toml` on the shipped floor.
     Demo(sim::DemoArgs),
+    /// The world server robot processes connect to over UDP (bodies, sensing, radio relay).
+    World(world::WorldArgs),
+    /// One robot as its own process: its MRBP node and navigation over UDP.
+    Robot(robot::RobotArgs),
+    /// The world and one process per robot on loopback; writes the same run folder as `sim`.
+    Launch(launch::LaunchArgs),
     /// Every trial of a suite (scenarios x seeds x grids x methods, fault trials) in
     /// parallel; writes results.csv, summary.json and report.md with plots.
     Experiment(experiment::ExperimentArgs),
@@ -51,6 +60,9 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Demo(args) => sim::demo(args),
+        Command::World(args) => world::run(args),
+        Command::Robot(args) => robot::run(args),
+        Command::Launch(args) => launch::run(args),
         Command::Experiment(args) => experiment::run(args),
         Command::Report(args) => report::run(args),
     };

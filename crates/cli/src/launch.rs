@@ -1,0 +1,400 @@
+//! `mrbp launch`: the world server and one process per robot on loopback, as in the paper
+//! ("each robot was controlled by its own process and communicated ... through UDP/IP").
+//!
+//! It starts `mrbp world` and `mrbp robot` (this executable) as children, reads the world's
+//! progress lines, kills robot processes (SIGKILL) when `--kill` or the scenario's faults say
+//! so and tells the world, and, when the world has written the run folder, adds each robot
+//! process's id to `run.json`. Every child is killed and reaped on the way out, whatever the
+//! way (Ctrl-C reaches the children too: they share the terminal's process group).
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::net::{SocketAddr, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+use std::str::FromStr;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context as _};
+use mrbp_net::progress::{Tick, WorldLine};
+use mrbp_net::protocol::{encode, ToWorld};
+use mrbp_net::Children;
+use mrbp_sim::{Fault, Scenario};
+use serde_json::Value;
+
+use crate::run_dir::RunDir;
+use crate::world::RadioArg;
+
+/// Arguments of `mrbp launch`.
+#[derive(Debug, clap::Args)]
+pub struct LaunchArgs {
+    /// The scenario, a TOML file.
+    pub scenario: PathBuf,
+    /// Where to write the run folder (and the processes' logs).
+    #[arg(long, default_value = "runs/launch")]
+    pub out: PathBuf,
+    /// Kill a robot process: `ID@SECONDS` (sim time) or `cut-vertex@SECONDS` (after the chain
+    /// first stands). Repeatable; without it, the scenario's faults.
+    #[arg(long)]
+    pub kill: Vec<KillSpec>,
+    /// How MRBP datagrams travel.
+    #[arg(long, value_enum, default_value_t = RadioArg::Relay)]
+    pub radio: RadioArg,
+    /// Sim seconds per wall second.
+    #[arg(long, default_value_t = 1.0)]
+    pub time_scale: f64,
+    /// Sim seconds to run (default: the scenario's `duration_s`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Overrides the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// The team key file, handed to every robot.
+    #[arg(long)]
+    pub key_file: Option<PathBuf>,
+    /// Skip the picture (run.png).
+    #[arg(long)]
+    pub no_render: bool,
+}
+
+/// When to kill which robot process.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KillSpec {
+    /// Robot `id` at sim time `at_s`.
+    Robot {
+        /// The robot.
+        id: u32,
+        /// Sim seconds.
+        at_s: f64,
+    },
+    /// The chain's first cut vertex, `after_s` sim seconds after the chain first stands.
+    CutVertex {
+        /// Sim seconds after formation.
+        after_s: f64,
+    },
+}
+
+impl FromStr for KillSpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (who, when) = s
+            .split_once('@')
+            .ok_or_else(|| format!("`{s}`: expected ID@SECONDS or cut-vertex@SECONDS"))?;
+        let t: f64 = when
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite() && *t >= 0.0)
+            .ok_or_else(|| format!("`{when}` is not a non-negative number of seconds"))?;
+        if who == "cut-vertex" {
+            return Ok(KillSpec::CutVertex { after_s: t });
+        }
+        let id = who
+            .parse()
+            .map_err(|_| format!("`{who}` is neither a robot id nor `cut-vertex`"))?;
+        Ok(KillSpec::Robot { id, at_s: t })
+    }
+}
+
+/// Wall time to wait for the world's first line (it builds or reads the model first).
+const WORLD_START: Duration = Duration::from_secs(120);
+/// Wall time the processes get to exit on their own after the run.
+const EXIT_GRACE: Duration = Duration::from_secs(5);
+
+/// Runs `mrbp launch`.
+pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let dir = RunDir::create(&args.out)?;
+    let cache = dir.cache_dir();
+    // Build (or check) the psi cache once, so the processes only read it.
+    scenario.model(Some(&cache))?;
+    let kills = kill_plan(&args, &scenario)?;
+    let n = scenario.poses.len();
+    let exe = std::env::current_exe().context("cannot find this executable")?;
+    let mut children = Children::new();
+
+    let mut world = Command::new(&exe);
+    world
+        .arg("world")
+        .arg(&args.scenario)
+        .args(["--listen", "127.0.0.1:0", "--radio", radio_name(args.radio)])
+        .arg("--time-scale")
+        .arg(args.time_scale.to_string())
+        .arg("--out")
+        .arg(&args.out)
+        .arg("--cache-dir")
+        .arg(&cache);
+    if let Some(d) = args.duration {
+        world.arg("--duration").arg(d.to_string());
+    }
+    if let Some(s) = args.seed {
+        world.arg("--seed").arg(s.to_string());
+    }
+    if args.no_render {
+        world.arg("--no-render");
+    }
+    world
+        .stdout(Stdio::piped())
+        .stderr(log_file(&dir, "world.log")?);
+    let w = children.adopt("world", world.spawn().context("cannot start the world")?);
+    let lines = read_lines(children.child_mut(w).stdout.take());
+    let world_addr = match lines.recv_timeout(WORLD_START) {
+        Ok(WorldLine::Listening { addr }) => addr,
+        _ => bail!(
+            "the world did not say where it listens; see {}",
+            dir.path("world.log").display()
+        ),
+    };
+
+    let peers = match args.radio {
+        RadioArg::Relay => Vec::new(),
+        RadioArg::Direct => free_ports(n)?,
+    };
+    let mut robots = Vec::with_capacity(n);
+    for id in 0..n {
+        let mut robot = Command::new(&exe);
+        robot
+            .arg("robot")
+            .arg("--scenario")
+            .arg(&args.scenario)
+            .args(["--id", &id.to_string(), "--world", &world_addr.to_string()])
+            .args(["--radio", radio_name(args.radio)])
+            .arg("--cache-dir")
+            .arg(&cache);
+        if let Some(s) = args.seed {
+            robot.arg("--seed").arg(s.to_string());
+        }
+        if let Some(k) = &args.key_file {
+            robot.arg("--key-file").arg(k);
+        }
+        if !peers.is_empty() {
+            robot.args(["--bind", &peers[id].to_string()]);
+            let list: Vec<String> = peers.iter().map(|p| p.to_string()).collect();
+            robot.arg("--peers").arg(list.join(","));
+        }
+        robot
+            .stdout(Stdio::null())
+            .stderr(log_file(&dir, &format!("robot-{id}.log"))?);
+        let child = robot
+            .spawn()
+            .with_context(|| format!("cannot start robot {id}"))?;
+        robots.push(children.adopt(format!("robot {id}"), child));
+    }
+    let pids: Vec<u32> = robots.iter().map(|&k| children.pid(k)).collect();
+
+    let duration = args.duration.unwrap_or(scenario.file.duration_s);
+    let deadline =
+        Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
+    let mut killer = Killer::new(kills, world_addr)?;
+    let mut success = false;
+    while Instant::now() < deadline {
+        match lines.recv_timeout(Duration::from_millis(500)) {
+            Ok(WorldLine::Tick(tick)) => {
+                for id in killer.due(&tick) {
+                    if let Some(&k) = robots.get(id as usize) {
+                        children.kill(k)?;
+                        killer.announce(id);
+                        eprintln!(
+                            "killed robot {id} (pid {}) at {:.1} s",
+                            pids[id as usize], tick.t
+                        );
+                    }
+                }
+            }
+            Ok(WorldLine::Finished { success: s }) => {
+                success = s;
+                break;
+            }
+            Ok(_) | Err(mpsc::RecvTimeoutError::Timeout) => {}
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    let world_status = children.wait_timeout(w, EXIT_GRACE + Duration::from_secs(30))?;
+    for &k in &robots {
+        children.wait_timeout(k, EXIT_GRACE)?;
+    }
+    children.kill_all();
+    if world_status.is_none() {
+        bail!(
+            "the world did not finish in time; see {}",
+            dir.path("world.log").display()
+        );
+    }
+    add_pids(&dir.path("run.json"), &pids)?;
+    eprintln!(
+        "{}: {} robot processes over UDP ({}); logs and run folder in {}",
+        if success { "success" } else { "failure" },
+        n,
+        radio_name(args.radio),
+        args.out.display()
+    );
+    Ok(if success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn radio_name(r: RadioArg) -> &'static str {
+    match r {
+        RadioArg::Relay => "relay",
+        RadioArg::Direct => "direct",
+    }
+}
+
+/// The kills to do: `--kill`, or else the scenario's faults.
+fn kill_plan(args: &LaunchArgs, scenario: &Scenario) -> anyhow::Result<Vec<KillSpec>> {
+    let n = scenario.poses.len();
+    for k in &args.kill {
+        if let KillSpec::Robot { id, .. } = k {
+            if *id as usize >= n {
+                bail!("--kill {id}@..: the team has robots 0 to {}", n - 1);
+            }
+        }
+    }
+    if !args.kill.is_empty() {
+        return Ok(args.kill.clone());
+    }
+    Ok(scenario
+        .faults
+        .iter()
+        .map(|f| match *f {
+            Fault::KillRobot { robot, at_s } => KillSpec::Robot { id: robot, at_s },
+            Fault::KillCutVertex { after_chain_s } => KillSpec::CutVertex {
+                after_s: after_chain_s,
+            },
+        })
+        .collect())
+}
+
+/// Decides, tick by tick, which robots to kill, and tells the world of each kill.
+struct Killer {
+    pending: Vec<KillSpec>,
+    formed_at: Option<f64>,
+    socket: UdpSocket,
+    world: SocketAddr,
+}
+
+impl Killer {
+    fn new(pending: Vec<KillSpec>, world: SocketAddr) -> anyhow::Result<Self> {
+        Ok(Self {
+            pending,
+            formed_at: None,
+            socket: UdpSocket::bind("127.0.0.1:0").context("cannot bind the launcher's socket")?,
+            world,
+        })
+    }
+
+    /// Robots to kill now.
+    fn due(&mut self, tick: &Tick) -> Vec<u32> {
+        if tick.formed && self.formed_at.is_none() {
+            self.formed_at = Some(tick.t);
+        }
+        let mut now = Vec::new();
+        let formed_at = self.formed_at;
+        self.pending.retain(|k| match *k {
+            KillSpec::Robot { id, at_s } if tick.t >= at_s => {
+                now.push(id);
+                false
+            }
+            KillSpec::CutVertex { after_s } if formed_at.is_some_and(|f| tick.t >= f + after_s) => {
+                // The cut vertex now; with no chain standing, the first robot of the chain.
+                match tick
+                    .cut
+                    .or_else(|| tick.chain.as_ref().and_then(|c| c.first().copied()))
+                {
+                    Some(id) => {
+                        now.push(id);
+                        false
+                    }
+                    None => true,
+                }
+            }
+            _ => true,
+        });
+        now
+    }
+
+    fn announce(&self, id: u32) {
+        // Loopback: a lost datagram is unlikely, and the world also notices the silence.
+        for _ in 0..3 {
+            let _ = self
+                .socket
+                .send_to(&encode(&ToWorld::Kill { id }), self.world);
+        }
+    }
+}
+
+/// The world's progress lines, from a thread reading its stdout.
+fn read_lines(stdout: Option<std::process::ChildStdout>) -> mpsc::Receiver<WorldLine> {
+    let (tx, rx) = mpsc::channel();
+    if let Some(out) = stdout {
+        std::thread::spawn(move || {
+            for line in BufReader::new(out).lines() {
+                let Ok(line) = line else { break };
+                if let Some(l) = WorldLine::parse(&line) {
+                    if tx.send(l).is_err() {
+                        break;
+                    }
+                }
+            }
+        });
+    }
+    rx
+}
+
+/// `n` loopback addresses whose ports were free a moment ago (bound, noted, released).
+fn free_ports(n: usize) -> anyhow::Result<Vec<SocketAddr>> {
+    let sockets = (0..n)
+        .map(|_| UdpSocket::bind("127.0.0.1:0"))
+        .collect::<Result<Vec<_>, _>>()
+        .context("cannot find free loopback ports")?;
+    sockets
+        .iter()
+        .map(|s| s.local_addr().context("cannot read a port"))
+        .collect()
+}
+
+fn log_file(dir: &RunDir, name: &str) -> anyhow::Result<File> {
+    let path = dir.path(name);
+    File::create(&path).with_context(|| format!("cannot create {}", path.display()))
+}
+
+/// Sets `pid` in every robot's entry of `run.json` to the process the launcher started.
+fn add_pids(path: &Path, pids: &[u32]) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("the world wrote no {}", path.display()))?;
+    let mut v: Value =
+        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    if let Some(robots) = v.get_mut("robots").and_then(Value::as_array_mut) {
+        for (entry, pid) in robots.iter_mut().zip(pids) {
+            if let Some(obj) = entry.as_object_mut() {
+                obj.insert("pid".into(), Value::from(*pid));
+            }
+        }
+    }
+    let mut out = serde_json::to_string_pretty(&v)?;
+    out.push('\n');
+    std::fs::write(path, out).with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kill_specs_parse_and_bad_ones_say_why() {
+        assert_eq!("2@30".parse(), Ok(KillSpec::Robot { id: 2, at_s: 30.0 }));
+        assert_eq!(
+            "cut-vertex@5".parse(),
+            Ok(KillSpec::CutVertex { after_s: 5.0 })
+        );
+        assert!("2".parse::<KillSpec>().unwrap_err().contains("ID@SECONDS"));
+        assert!("x@1"
+            .parse::<KillSpec>()
+            .unwrap_err()
+            .contains("cut-vertex"));
+        assert!("1@-3".parse::<KillSpec>().is_err());
+    }
+}

@@ -1,0 +1,128 @@
+//! `mrbp world`: the world server robot processes connect to (the role Gazebo plays in the
+//! paper). Progress goes to stdout as JSON lines; at the end it writes the run folder.
+
+use std::io::Write as _;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use mrbp_net::progress::WorldLine;
+use mrbp_net::world::{WorldConfig, WorldOutcome, WorldServer};
+use mrbp_sim::Scenario;
+
+use crate::render::render_run;
+use crate::run_dir::RunDir;
+
+/// How MRBP datagrams travel, as spelled on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RadioArg {
+    /// Through the world server, which applies the scenario's `[radio]`.
+    Relay,
+    /// Straight between the robot processes; the world only does physics.
+    Direct,
+}
+
+/// Arguments of `mrbp world`.
+#[derive(Debug, clap::Args)]
+pub struct WorldArgs {
+    /// The scenario, a TOML file.
+    pub scenario: PathBuf,
+    /// The UDP address to listen on (port 0: any free port; the first stdout line says which).
+    #[arg(long, default_value = "127.0.0.1:0")]
+    pub listen: SocketAddr,
+    /// Sim seconds per wall second.
+    #[arg(long, default_value_t = 1.0)]
+    pub time_scale: f64,
+    /// Sim seconds to run (default: the scenario's `duration_s`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// How the robots' MRBP datagrams travel.
+    #[arg(long, value_enum, default_value_t = RadioArg::Relay)]
+    pub radio: RadioArg,
+    /// Overrides the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Where to write the run folder.
+    #[arg(long, default_value = "runs/world")]
+    pub out: PathBuf,
+    /// Where `psi` is cached (default: beside the run folder).
+    #[arg(long)]
+    pub cache_dir: Option<PathBuf>,
+    /// Skip the picture (run.png).
+    #[arg(long)]
+    pub no_render: bool,
+}
+
+/// Runs `mrbp world`.
+pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let dir = RunDir::create(&args.out)?;
+    let cache = args.cache_dir.clone().unwrap_or_else(|| dir.cache_dir());
+    let model = Arc::new(scenario.model(Some(&cache))?);
+    let config = WorldConfig {
+        listen: args.listen,
+        time_scale: args.time_scale,
+        duration_s: args.duration,
+        relay: args.radio == RadioArg::Relay,
+    };
+    let server = WorldServer::bind(&scenario, model, config)?;
+    let mut stdout = std::io::stdout();
+    let mut emit = |line: &WorldLine| {
+        // A launcher that stopped reading is no reason to stop the run.
+        let _ = writeln!(stdout, "{}", line.to_json());
+        let _ = stdout.flush();
+    };
+    emit(&WorldLine::Listening {
+        addr: server.local_addr()?,
+    });
+    let outcome = server.run(&mut emit)?;
+    write_run_folder(&scenario, &outcome, &dir, !args.no_render)?;
+    let r = &outcome.report;
+    eprintln!(
+        "{}: {} over UDP ({}): chain formed {}, {} advice messages in all; wrote {}",
+        if r.success { "success" } else { "failure" },
+        r.scenario,
+        outcome.server.radio,
+        r.chain_formed_at_s
+            .map_or("never".to_owned(), |t| format!("at {t:.1} s")),
+        r.messages_total,
+        args.out.display()
+    );
+    Ok(if r.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// The files `mrbp sim` writes: scenario.toml, run.json, poses.csv, events.jsonl, run.png.
+fn write_run_folder(
+    scenario: &Scenario,
+    outcome: &WorldOutcome,
+    dir: &RunDir,
+    render: bool,
+) -> anyhow::Result<()> {
+    dir.write("scenario.toml", scenario.to_toml().as_bytes())?;
+    dir.write_json("run.json", &outcome.run_json())?;
+    dir.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
+    let mut events = String::new();
+    for e in &outcome.events {
+        events.push_str(&serde_json::to_string(e)?);
+        events.push('\n');
+    }
+    dir.write("events.jsonl", events.as_bytes())?;
+    if render {
+        let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
+        render_run(
+            &scenario.map,
+            scenario.start,
+            scenario.goal,
+            &outcome.trajectories,
+            &alive,
+            outcome.final_chain.as_deref(),
+        )
+        .save_png(&dir.path("run.png"))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! Encoding and checked decoding of world-protocol datagrams.
+
+use serde::{de::DeserializeOwned, Serialize};
+use thiserror::Error;
+
+/// The first two bytes of every world-protocol datagram.
+pub const MAGIC: [u8; 2] = *b"MW";
+/// The protocol version this build speaks.
+pub const VERSION: u8 = 1;
+/// The largest datagram either side sends or accepts, bytes: an MRBP datagram (at most
+/// 1200 bytes in the default budget, 1472 at most) with its envelope, or a 181-beam scan.
+pub const MAX_DATAGRAM: usize = 2048;
+
+/// Why a received datagram was dropped.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum DecodeError {
+    /// Shorter than the magic and version.
+    #[error("datagram of {len} bytes is shorter than the 3-byte header")]
+    Truncated {
+        /// Its length.
+        len: usize,
+    },
+    /// Larger than [`MAX_DATAGRAM`].
+    #[error("datagram of {len} bytes exceeds {MAX_DATAGRAM}")]
+    TooLong {
+        /// Its length.
+        len: usize,
+    },
+    /// Not the world protocol's magic.
+    #[error("wrong magic {got:02x?}")]
+    WrongMagic {
+        /// The first two bytes.
+        got: [u8; 2],
+    },
+    /// Another protocol version.
+    #[error("protocol version {got}, this build speaks {VERSION}")]
+    WrongVersion {
+        /// The version byte.
+        got: u8,
+    },
+    /// The message does not parse.
+    #[error("message does not parse: {0}")]
+    Payload(String),
+    /// Bytes left after the message.
+    #[error("{0} bytes after the message")]
+    TrailingBytes(usize),
+}
+
+/// The datagram carrying `message`.
+pub fn encode<T: Serialize>(message: &T) -> Vec<u8> {
+    let mut out = Vec::with_capacity(64);
+    out.extend_from_slice(&MAGIC);
+    out.push(VERSION);
+    // Postcard writes into a Vec without limit; its only errors are for types serde cannot
+    // express (maps with unknown length), which the protocol's messages do not contain.
+    let out: Vec<u8> = postcard::to_extend(message, out).unwrap_or_default();
+    out
+}
+
+/// The message in `bytes`, checked: header, exact parse, nothing left over.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
+    if bytes.len() < 3 {
+        return Err(DecodeError::Truncated { len: bytes.len() });
+    }
+    if bytes.len() > MAX_DATAGRAM {
+        return Err(DecodeError::TooLong { len: bytes.len() });
+    }
+    let got = [bytes[0], bytes[1]];
+    if got != MAGIC {
+        return Err(DecodeError::WrongMagic { got });
+    }
+    if bytes[2] != VERSION {
+        return Err(DecodeError::WrongVersion { got: bytes[2] });
+    }
+    let (message, rest) =
+        postcard::take_from_bytes(&bytes[3..]).map_err(|e| DecodeError::Payload(e.to_string()))?;
+    if !rest.is_empty() {
+        return Err(DecodeError::TrailingBytes(rest.len()));
+    }
+    Ok(message)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::{Scan, ToRobot, ToWorld};
+    use proptest::prelude::*;
+
+    fn sense() -> ToRobot {
+        ToRobot::Sense {
+            time_us: 1_250_000,
+            pose: [1.0, 2.0, 0.5],
+            scan: Some(Scan {
+                angle_min: -1.5,
+                angle_increment: 0.0174,
+                range_max: 8.0,
+                ranges: vec![8.0; 181],
+            }),
+            sees_goal: true,
+        }
+    }
+
+    #[test]
+    fn every_message_round_trips_and_a_scan_fits_a_datagram() {
+        let bytes = encode(&sense());
+        assert!(bytes.len() < 800, "{} bytes", bytes.len());
+        assert_eq!(decode::<ToRobot>(&bytes), Ok(sense()));
+        for m in [
+            ToWorld::Hello { id: 3 },
+            ToWorld::Drive { v: 0.5, w: -1.0 },
+            ToWorld::Kill { id: 1 },
+            ToWorld::Radio {
+                to: None,
+                payload: vec![7; 1200],
+            },
+        ] {
+            assert_eq!(decode::<ToWorld>(&encode(&m)), Ok(m));
+        }
+    }
+
+    #[test]
+    fn a_datagram_cut_at_any_byte_is_an_error_not_a_panic() {
+        let bytes = encode(&sense());
+        for cut in 0..bytes.len() {
+            assert!(decode::<ToRobot>(&bytes[..cut]).is_err(), "cut at {cut}");
+        }
+    }
+
+    #[test]
+    fn wrong_magic_version_and_trailing_bytes_are_named() {
+        let mut bytes = encode(&ToWorld::Hello { id: 1 });
+        bytes.push(0);
+        assert_eq!(
+            decode::<ToWorld>(&bytes),
+            Err(DecodeError::TrailingBytes(1))
+        );
+        bytes.pop();
+        bytes[2] = 9;
+        assert_eq!(
+            decode::<ToWorld>(&bytes),
+            Err(DecodeError::WrongVersion { got: 9 })
+        );
+        bytes[0] = b'X';
+        assert!(matches!(
+            decode::<ToWorld>(&bytes),
+            Err(DecodeError::WrongMagic { .. })
+        ));
+    }
+
+    proptest! {
+        #[test]
+        fn random_bytes_after_a_valid_header_never_panic(tail in proptest::collection::vec(any::<u8>(), 0..400)) {
+            let mut bytes = vec![MAGIC[0], MAGIC[1], VERSION];
+            bytes.extend(tail);
+            let _ = decode::<ToWorld>(&bytes);
+            let _ = decode::<ToRobot>(&bytes);
+        }
+    }
+}

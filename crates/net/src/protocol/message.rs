@@ -1,0 +1,164 @@
+//! The messages of the world protocol (see the table in [`super`]).
+
+use serde::{Deserialize, Serialize};
+
+/// A message to the world server.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ToWorld {
+    /// "I am robot `id`": registers the sender's address as that robot's.
+    Hello {
+        /// The robot's id, an index into the scenario's team.
+        id: u32,
+    },
+    /// Drive with this unicycle command until the next one (or 0.5 s sim, then stop).
+    Drive {
+        /// Forward speed, m/s.
+        v: f64,
+        /// Turn rate, rad/s.
+        w: f64,
+    },
+    /// The robot's running totals.
+    Status(RobotStatus),
+    /// Something that happened on the robot, for the run's event log.
+    Note {
+        /// Sim time of the event, microseconds.
+        time_us: u64,
+        /// What happened.
+        event: NetEvent,
+    },
+    /// Relay mode: put this MRBP datagram on the simulated radio.
+    Radio {
+        /// The recipient robot, `None` for a broadcast.
+        to: Option<u32>,
+        /// The MRBP datagram as the node encoded it.
+        payload: Vec<u8>,
+    },
+    /// The launcher killed this robot's process: its body stops where it stands.
+    Kill {
+        /// The robot.
+        id: u32,
+    },
+}
+
+/// A message to a robot process.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ToRobot {
+    /// The answer to a hello.
+    Welcome {
+        /// The id the robot said hello with.
+        id: u32,
+        /// The world's clock, sim microseconds (0 until every robot has said hello).
+        time_us: u64,
+        /// The world's time step, sim microseconds.
+        dt_us: u64,
+        /// Sim seconds per wall second.
+        time_scale: f64,
+        /// Robots in the team.
+        robots: u32,
+    },
+    /// What the robot senses now.
+    Sense {
+        /// The world's clock, sim microseconds.
+        time_us: u64,
+        /// Pose `[x, y, theta]` in the map frame (perfect localisation, as in the paper).
+        pose: [f64; 3],
+        /// A laser sweep, when one is due (10 Hz sim).
+        scan: Option<Scan>,
+        /// Whether the robot sees the goal (judged with the scan).
+        sees_goal: bool,
+    },
+    /// Relay mode: an MRBP datagram the radio delivered.
+    Deliver {
+        /// The sender robot.
+        from: u32,
+        /// The datagram, as sent.
+        payload: Vec<u8>,
+    },
+    /// The run is over: report a last status and exit.
+    Shutdown,
+}
+
+/// One laser sweep, as [`mrbp_sim::world::LaserScan`] lays it out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scan {
+    /// Angle of the first beam relative to the heading, radians.
+    pub angle_min: f64,
+    /// Angle between beams, radians.
+    pub angle_increment: f64,
+    /// Range of a beam that hits nothing, metres.
+    pub range_max: f64,
+    /// Every beam's range, metres.
+    pub ranges: Vec<f32>,
+}
+
+impl From<mrbp_sim::world::LaserScan> for Scan {
+    fn from(s: mrbp_sim::world::LaserScan) -> Self {
+        Self {
+            angle_min: s.angle_min,
+            angle_increment: s.angle_increment,
+            range_max: s.range_max,
+            ranges: s.ranges,
+        }
+    }
+}
+
+impl From<Scan> for mrbp_sim::world::LaserScan {
+    fn from(s: Scan) -> Self {
+        Self {
+            angle_min: s.angle_min,
+            angle_increment: s.angle_increment,
+            range_max: s.range_max,
+            ranges: s.ranges,
+        }
+    }
+}
+
+/// Events a robot reports for the run's `events.jsonl`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum NetEvent {
+    /// The allocation moved to the location at `[x, y]`.
+    Allocation([f64; 2]),
+    /// A neighbour was heard for the first time (or again).
+    NeighbourUp(u32),
+    /// A neighbour was dropped after its timeout.
+    NeighbourDown(u32),
+    /// Navigation reached the allocation.
+    Arrived,
+    /// Navigation found no path to the allocation.
+    Unreachable,
+    /// Navigation made no progress for a while.
+    Stuck,
+}
+
+/// A robot's running totals, as it reports them to the world.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RobotStatus {
+    /// The robot's process id.
+    pub pid: u32,
+    /// Beacons sent.
+    pub beacons_sent: u64,
+    /// Advice messages sent.
+    pub advice_sent: u64,
+    /// Beacons received and accepted.
+    pub beacons_received: u64,
+    /// Advice messages for this robot received and accepted.
+    pub advice_received: u64,
+    /// Beliefs or advice that fell back to uniform.
+    pub degenerate_updates: u64,
+    /// Allocation changes.
+    pub allocation_changes: u64,
+    /// MRBP datagrams the node dropped, by reason (the reason's name), in a fixed order.
+    pub dropped: Vec<(String, u64)>,
+    /// World-protocol datagrams that did not decode, or came from a stranger.
+    pub bad_world_datagrams: u64,
+    /// Size of a beacon datagram, bytes (0 before the first).
+    pub beacon_bytes: u32,
+    /// Largest advice datagram sent, bytes.
+    pub advice_bytes_max: u32,
+    /// Bytes of advice datagrams sent, summed.
+    pub advice_bytes_total: u64,
+    /// CPU time the process used so far (user + system), seconds; `None` where unknown.
+    pub cpu_s: Option<f64>,
+    /// Wall seconds since the process started.
+    pub wall_s: f64,
+}

@@ -1,0 +1,28 @@
+//! The world protocol: what robot processes and the world server say to each other over UDP.
+//!
+//! Every datagram is `b"MW"`, a version byte ([`VERSION`]) and one postcard-encoded message,
+//! nothing after it. MRBP's own datagrams (beacons, advice) keep their own format
+//! ([`mrbp_node::wire`]); in relay mode they travel inside [`ToWorld::Radio`] and
+//! [`ToRobot::Deliver`], untouched.
+//!
+//! | direction | message | when | carries |
+//! |---|---|---|---|
+//! | robot -> world | [`ToWorld::Hello`] | at start, every 0.2 s until welcomed | robot id |
+//! | world -> robot | [`ToRobot::Welcome`] | answer to every valid hello | id, world clock, time step, time scale, team size |
+//! | world -> robot | [`ToRobot::Sense`] | every world step (20 Hz sim) once the run started | sim time, pose; laser scan and goal seen at 10 Hz |
+//! | robot -> world | [`ToWorld::Drive`] | answer to every sense | velocity command |
+//! | robot -> world | [`ToWorld::Status`] | every 0.25 s sim and on shutdown | counters ([`RobotStatus`]) |
+//! | robot -> world | [`ToWorld::Note`] | when it happens | navigation and neighbour events |
+//! | robot -> world | [`ToWorld::Radio`] | relay mode, per MRBP datagram | broadcast or recipient id, the datagram |
+//! | world -> robot | [`ToRobot::Deliver`] | relay mode, when the radio delivers | sender id, the datagram |
+//! | world -> robot | [`ToRobot::Shutdown`] | end of the run | nothing |
+//! | launcher -> world | [`ToWorld::Kill`] | right after the launcher killed a robot process | robot id |
+//!
+//! A datagram that does not decode exactly is dropped and counted by its receiver
+//! ([`DecodeError`]); nothing a peer sends can make either side panic.
+
+mod codec;
+mod message;
+
+pub use codec::{decode, encode, DecodeError, MAGIC, MAX_DATAGRAM, VERSION};
+pub use message::{NetEvent, RobotStatus, Scan, ToRobot, ToWorld};

@@ -1,0 +1,86 @@
+//! The world's table of robot processes: who said hello from where, what they last asked.
+
+use std::collections::BTreeMap;
+use std::net::SocketAddr;
+use std::time::Instant as WallInstant;
+
+use mrbp_sim::world::VelocityCommand;
+
+use crate::protocol::RobotStatus;
+
+/// One robot's process as the world knows it.
+#[derive(Debug, Clone, Default)]
+pub struct Client {
+    /// Where its datagrams come from (its latest hello).
+    pub addr: Option<SocketAddr>,
+    /// When it was last heard, wall clock.
+    pub heard: Option<WallInstant>,
+    /// Its last command and the sim time it came.
+    pub command: Option<(VelocityCommand, u64)>,
+    /// Its last status report.
+    pub status: Option<RobotStatus>,
+}
+
+/// Every robot's client, by id, and the reverse map from addresses.
+#[derive(Debug, Clone)]
+pub struct Clients {
+    clients: Vec<Client>,
+    by_addr: BTreeMap<SocketAddr, usize>,
+}
+
+impl Clients {
+    /// A table for `robots` robots, none connected.
+    pub fn new(robots: usize) -> Self {
+        Self {
+            clients: vec![Client::default(); robots],
+            by_addr: BTreeMap::new(),
+        }
+    }
+
+    /// Robot `id` said hello from `addr`: that is its address from now on (a restarted
+    /// process takes over its id). `false` for an id outside the team.
+    pub fn hello(&mut self, id: u32, addr: SocketAddr, now: WallInstant) -> bool {
+        let i = id as usize;
+        let Some(client) = self.clients.get_mut(i) else {
+            return false;
+        };
+        if let Some(old) = client.addr.replace(addr) {
+            self.by_addr.remove(&old);
+        }
+        self.by_addr.insert(addr, i);
+        client.heard = Some(now);
+        true
+    }
+
+    /// The robot whose address `addr` is, marking it heard.
+    pub fn heard_from(&mut self, addr: SocketAddr, now: WallInstant) -> Option<usize> {
+        let i = *self.by_addr.get(&addr)?;
+        self.clients[i].heard = Some(now);
+        Some(i)
+    }
+
+    /// Robot `i`'s entry. Panics if `i` is not a robot.
+    pub fn get(&self, i: usize) -> &Client {
+        &self.clients[i]
+    }
+
+    /// Robot `i`'s entry, to change. Panics if `i` is not a robot.
+    pub fn get_mut(&mut self, i: usize) -> &mut Client {
+        &mut self.clients[i]
+    }
+
+    /// Robots that have said hello.
+    pub fn joined(&self) -> usize {
+        self.clients.iter().filter(|c| c.addr.is_some()).count()
+    }
+
+    /// Every robot's last status, in id order.
+    pub fn statuses(&self) -> impl Iterator<Item = Option<&RobotStatus>> {
+        self.clients.iter().map(|c| c.status.as_ref())
+    }
+
+    /// Advice messages sent over the team, as last reported.
+    pub fn messages(&self) -> u64 {
+        self.statuses().flatten().map(|s| s.advice_sent).sum()
+    }
+}

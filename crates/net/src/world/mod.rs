@@ -1,0 +1,76 @@
+//! The world server, in the role Gazebo plays in the paper: it steps the robots' bodies
+//! ([`mrbp_sim::world::World`]) in real time (or `time_scale` times faster), senses for
+//! every connected robot process, takes their velocity commands, and in relay mode carries
+//! their MRBP datagrams through the scenario's radio ([`mrbp_sim::radio::Radio`]). It
+//! measures the run as the simulator does and returns the same summary.
+//!
+//! Call order: [`WorldServer::bind`], tell the robots [`WorldServer::local_addr`], then
+//! [`WorldServer::run`]. The clock starts when every robot has said hello, so that robots
+//! loading their model at different speeds all start at sim time 0.
+
+mod clients;
+mod metrics;
+mod outcome;
+mod server;
+
+use std::net::SocketAddr;
+use std::time::Duration;
+
+use mrbp_sim::radio::RadioError;
+use mrbp_sim::world::WorldError;
+use thiserror::Error;
+
+pub use outcome::{ServerStats, WorldOutcome};
+pub use server::WorldServer;
+
+/// How long the world waits for every robot's hello before it starts with those it has.
+pub const START_TIMEOUT: Duration = Duration::from_secs(60);
+/// A robot process not heard for this long (wall clock) is taken for dead: its body stops.
+pub const ROBOT_SILENCE: Duration = Duration::from_secs(2);
+
+/// How the world server runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldConfig {
+    /// The address to listen on (port 0: any free port).
+    pub listen: SocketAddr,
+    /// Sim seconds per wall second (1: real time).
+    pub time_scale: f64,
+    /// Sim seconds to run; `None`: the scenario's `duration_s`.
+    pub duration_s: Option<f64>,
+    /// Whether MRBP datagrams go through the world (`true`, relay mode) or straight between
+    /// the robots (`false`, direct mode: the world only does physics).
+    pub relay: bool,
+}
+
+/// The world server could not run.
+#[derive(Debug, Error)]
+pub enum WorldServerError {
+    /// The socket could not be bound.
+    #[error("cannot bind {addr}: {source}")]
+    Bind {
+        /// The address.
+        addr: SocketAddr,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The socket failed.
+    #[error("socket error while {what}: {source}")]
+    Io {
+        /// What the world was doing.
+        what: &'static str,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The time scale is not a positive number.
+    #[error("time scale {0} is not a positive number")]
+    TimeScale(f64),
+    /// The run length is not a positive number.
+    #[error("duration {0} s is not a positive number")]
+    Duration(f64),
+    /// The scenario's poses or the world's settings were refused.
+    #[error("world: {0}")]
+    World(#[from] WorldError),
+    /// The scenario's radio settings were refused.
+    #[error("radio: {0}")]
+    Radio(#[from] RadioError),
+}

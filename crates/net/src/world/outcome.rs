@@ -1,0 +1,102 @@
+//! What a world server run produced: the simulator's summary plus what only a networked run
+//! has (each robot process's counters, the server's own).
+
+use mrbp_cos::Point;
+use mrbp_sim::trial::{PoseLog, RunEvent, RunReport};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::protocol::RobotStatus;
+
+/// Everything a finished run produced.
+#[derive(Debug, Clone)]
+pub struct WorldOutcome {
+    /// The summary, as `mrbp sim` writes it.
+    pub report: RunReport,
+    /// Every robot's last status (`None`: never heard one), in id order.
+    pub statuses: Vec<Option<RobotStatus>>,
+    /// The server's own counters.
+    pub server: ServerStats,
+    /// Poses at 10 Hz sim.
+    pub poses: PoseLog,
+    /// Events, sorted by time.
+    pub events: Vec<RunEvent>,
+    /// Every robot's path.
+    pub trajectories: Vec<Vec<Point>>,
+    /// The chain of the positions at the end.
+    pub final_chain: Option<Vec<usize>>,
+}
+
+/// The world server's counters.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ServerStats {
+    /// `"relay"` or `"direct"`.
+    pub radio: String,
+    /// Sim seconds per wall second asked for.
+    pub time_scale: f64,
+    /// Wall seconds from the start of the clock to the end of the run.
+    pub wall_s: f64,
+    /// CPU seconds the server process used.
+    pub cpu_s: Option<f64>,
+    /// Steps that started more than one step period late.
+    pub late_steps: u64,
+    /// Datagrams received.
+    pub datagrams_received: u64,
+    /// Datagrams that did not decode.
+    pub bad_datagrams: u64,
+    /// Well-formed datagrams from an address that had not said hello, or with an id outside
+    /// the team.
+    pub stranger_datagrams: u64,
+    /// Radio datagrams in direct mode, or for a robot outside the team.
+    pub misrouted_datagrams: u64,
+    /// Datagrams the server sent.
+    pub datagrams_sent: u64,
+    /// Bytes of one sense message with a scan, the largest the server sends.
+    pub sense_bytes: usize,
+}
+
+impl WorldOutcome {
+    /// `run.json`: the simulator's summary with, in each robot's entry, its process's counters
+    /// under `"net"`, and the server's under a top-level `"net"`.
+    pub fn run_json(&self) -> Value {
+        let mut v = serde_json::to_value(&self.report).unwrap_or(Value::Null);
+        if let Some(robots) = v.get_mut("robots").and_then(Value::as_array_mut) {
+            for (entry, status) in robots.iter_mut().zip(&self.statuses) {
+                if let (Some(obj), Some(s)) = (entry.as_object_mut(), status) {
+                    obj.insert("pid".into(), Value::from(s.pid));
+                    obj.insert("net".into(), status_json(s));
+                }
+            }
+        }
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert(
+                "net".into(),
+                serde_json::to_value(&self.server).unwrap_or(Value::Null),
+            );
+        }
+        v
+    }
+}
+
+fn status_json(s: &RobotStatus) -> Value {
+    let dropped: serde_json::Map<String, Value> = s
+        .dropped
+        .iter()
+        .map(|(r, n)| (r.clone(), Value::from(*n)))
+        .collect();
+    serde_json::json!({
+        "beacons_sent": s.beacons_sent,
+        "advice_sent": s.advice_sent,
+        "beacons_received": s.beacons_received,
+        "advice_received": s.advice_received,
+        "allocation_changes": s.allocation_changes,
+        "degenerate_updates": s.degenerate_updates,
+        "dropped": dropped,
+        "bad_world_datagrams": s.bad_world_datagrams,
+        "beacon_bytes": s.beacon_bytes,
+        "advice_bytes_max": s.advice_bytes_max,
+        "advice_bytes_mean": if s.advice_sent > 0 { s.advice_bytes_total as f64 / s.advice_sent as f64 } else { 0.0 },
+        "cpu_s": s.cpu_s,
+        "wall_s": s.wall_s,
+    })
+}

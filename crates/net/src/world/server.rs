@@ -1,0 +1,467 @@
+//! The world server's loop: receive until the next step is due, step, sense, measure.
+
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::Arc;
+use std::time::{Duration, Instant as WallInstant};
+
+use mrbp_cos::{minimal_chain, ChainOfSight, Point};
+use mrbp_sim::radio::{self, Radio};
+use mrbp_sim::trial::{Counts, RobotReport, RunReport, What};
+use mrbp_sim::world::{VelocityCommand, World, WorldConfig as BodyConfig};
+use mrbp_sim::{derive_seed, Scenario};
+
+use super::clients::Clients;
+use super::metrics::Metrics;
+use super::{
+    ServerStats, WorldConfig, WorldOutcome, WorldServerError, ROBOT_SILENCE, START_TIMEOUT,
+};
+use crate::cpu::own_cpu_seconds;
+use crate::progress::WorldLine;
+use crate::protocol::{decode, encode, NetEvent, ToRobot, ToWorld, MAX_DATAGRAM};
+
+/// Sim microseconds a velocity command stays in force without a new one (a watchdog).
+const COMMAND_HOLD_US: u64 = 500_000;
+/// Wall time the server keeps listening for last statuses after the shutdown.
+const LAST_WORDS: Duration = Duration::from_millis(400);
+
+/// A bound world server, ready to run.
+pub struct WorldServer<'a> {
+    scenario: &'a Scenario,
+    model: Arc<ChainOfSight>,
+    config: WorldConfig,
+    socket: UdpSocket,
+    world: World,
+    radio: Radio,
+    clients: Clients,
+    metrics: Metrics,
+    stats: ServerStats,
+    counts: Counts,
+    scan_period: u64,
+}
+
+impl<'a> WorldServer<'a> {
+    /// Binds the socket and places the bodies at the scenario's poses.
+    pub fn bind(
+        scenario: &'a Scenario,
+        model: Arc<ChainOfSight>,
+        config: WorldConfig,
+    ) -> Result<Self, WorldServerError> {
+        if !(config.time_scale.is_finite() && config.time_scale > 0.0) {
+            return Err(WorldServerError::TimeScale(config.time_scale));
+        }
+        if let Some(d) = config.duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
+            return Err(WorldServerError::Duration(d));
+        }
+        let params = &scenario.file.mrbp;
+        let body = BodyConfig {
+            radius_m: params.robot_radius_m,
+            sight_range_m: params.sight_range,
+            ..BodyConfig::default()
+        };
+        let world = World::new(scenario.map.clone(), body, &scenario.poses)?;
+        let n = world.len();
+        let radio = Radio::new(
+            scenario.file.radio.clone(),
+            n,
+            derive_seed(scenario.file.seed, "radio", 0),
+        )?;
+        let socket = UdpSocket::bind(config.listen).map_err(|source| WorldServerError::Bind {
+            addr: config.listen,
+            source,
+        })?;
+        let wc = world.config();
+        let scan_period = (1.0 / (wc.laser.rate_hz * wc.dt_s)).round().max(1.0) as u64;
+        Ok(Self {
+            scenario,
+            model,
+            socket,
+            radio,
+            clients: Clients::new(n),
+            metrics: Metrics::new(scenario, &world),
+            stats: ServerStats {
+                radio: if config.relay { "relay" } else { "direct" }.into(),
+                time_scale: config.time_scale,
+                ..ServerStats::default()
+            },
+            counts: Counts::default(),
+            scan_period,
+            world,
+            config,
+        })
+    }
+
+    /// Where the server listens.
+    pub fn local_addr(&self) -> Result<SocketAddr, WorldServerError> {
+        self.socket
+            .local_addr()
+            .map_err(|source| WorldServerError::Io {
+                what: "reading the local address",
+                source,
+            })
+    }
+
+    /// Runs to the end: waits for the robots, steps the world for the run's duration, shuts
+    /// the robots down and returns what was measured. `line` gets every progress line.
+    pub fn run(
+        mut self,
+        mut line: impl FnMut(&WorldLine),
+    ) -> Result<WorldOutcome, WorldServerError> {
+        self.wait_for_robots()?;
+        line(&WorldLine::Started {
+            joined: self.clients.joined() as u32,
+        });
+        let duration = self
+            .config
+            .duration_s
+            .unwrap_or(self.scenario.file.duration_s);
+        let dt = self.world.config().dt_s;
+        let period = Duration::from_secs_f64(dt / self.config.time_scale);
+        let steps = (duration / dt).round() as u64;
+        let tick_every = (0.5 / dt).round().max(1.0) as u64;
+        let began = WallInstant::now();
+        let mut due = began;
+        for k in 0..steps {
+            self.receive_until(due)?;
+            self.step();
+            if k % tick_every == 0 {
+                let t = self.world.time();
+                line(&WorldLine::Tick(self.metrics.tick(
+                    t,
+                    &self.world,
+                    self.clients.messages(),
+                )));
+            }
+            due += period;
+            let now = WallInstant::now();
+            if now > due + period {
+                // Behind by more than a step: count it and do not try to catch up in a burst.
+                self.stats.late_steps += 1;
+                due = now;
+            }
+        }
+        self.stats.wall_s = began.elapsed().as_secs_f64();
+        self.shutdown()?;
+        let outcome = self.finish();
+        line(&WorldLine::Finished {
+            success: outcome.report.success,
+        });
+        Ok(outcome)
+    }
+
+    fn wait_for_robots(&mut self) -> Result<(), WorldServerError> {
+        let began = WallInstant::now();
+        while self.clients.joined() < self.world.len() && began.elapsed() < START_TIMEOUT {
+            self.receive_until(WallInstant::now() + Duration::from_millis(100))?;
+        }
+        Ok(())
+    }
+
+    /// Tells every robot the run is over, again and again while their last statuses come in
+    /// (a robot whose receive buffer is full would miss a single word).
+    fn shutdown(&mut self) -> Result<(), WorldServerError> {
+        let until = WallInstant::now() + LAST_WORDS;
+        while WallInstant::now() < until {
+            for i in 0..self.world.len() {
+                self.send(i, &ToRobot::Shutdown);
+            }
+            self.receive_until(WallInstant::now() + Duration::from_millis(50))?;
+        }
+        Ok(())
+    }
+
+    /// Handles datagrams until `deadline`.
+    fn receive_until(&mut self, deadline: WallInstant) -> Result<(), WorldServerError> {
+        let mut buf = [0u8; MAX_DATAGRAM + 1];
+        loop {
+            let now = WallInstant::now();
+            if now >= deadline {
+                return Ok(());
+            }
+            let wait = (deadline - now).max(Duration::from_micros(100));
+            self.socket
+                .set_read_timeout(Some(wait))
+                .map_err(|source| WorldServerError::Io {
+                    what: "setting the read timeout",
+                    source,
+                })?;
+            match self.socket.recv_from(&mut buf) {
+                Ok((n, from)) => {
+                    self.stats.datagrams_received += 1;
+                    self.datagram(from, &buf[..n]);
+                }
+                Err(e) if transient(&e) => {}
+                Err(source) => {
+                    return Err(WorldServerError::Io {
+                        what: "receiving",
+                        source,
+                    })
+                }
+            }
+        }
+    }
+
+    fn datagram(&mut self, from: SocketAddr, bytes: &[u8]) {
+        let message = match decode::<ToWorld>(bytes) {
+            Ok(m) => m,
+            Err(e) => {
+                tracing::debug!("bad datagram from {from}: {e}");
+                self.stats.bad_datagrams += 1;
+                return;
+            }
+        };
+        let now = WallInstant::now();
+        match message {
+            ToWorld::Hello { id } => {
+                let i = id as usize;
+                if i >= self.world.len()
+                    || !self.world.alive(i)
+                    || !self.clients.hello(id, from, now)
+                {
+                    self.stats.stranger_datagrams += 1;
+                    return;
+                }
+                let welcome = ToRobot::Welcome {
+                    id,
+                    time_us: self.world.time_us(),
+                    dt_us: (self.world.config().dt_s * 1e6).round() as u64,
+                    time_scale: self.config.time_scale,
+                    robots: self.world.len() as u32,
+                };
+                self.send(i, &welcome);
+            }
+            ToWorld::Kill { id } => {
+                // The launcher's word: it killed the process. Only ids of the team count.
+                let i = id as usize;
+                if i < self.world.len() {
+                    self.kill(i);
+                } else {
+                    self.stats.stranger_datagrams += 1;
+                }
+            }
+            message => {
+                let Some(i) = self.clients.heard_from(from, now) else {
+                    self.stats.stranger_datagrams += 1;
+                    return;
+                };
+                self.handle_robot(i, message);
+            }
+        }
+    }
+
+    fn handle_robot(&mut self, i: usize, message: ToWorld) {
+        let now_us = self.world.time_us();
+        match message {
+            ToWorld::Drive { v, w } => {
+                self.clients.get_mut(i).command = Some((VelocityCommand::new(v, w), now_us));
+            }
+            ToWorld::Status(s) => self.clients.get_mut(i).status = Some(s),
+            ToWorld::Note { time_us, event } => self.note(i, time_us, event),
+            ToWorld::Radio { to, payload } => {
+                if !self.config.relay {
+                    self.stats.misrouted_datagrams += 1;
+                    return;
+                }
+                let to = match to {
+                    None => radio::Destination::Broadcast,
+                    Some(j) => radio::Destination::Unicast(j as usize),
+                };
+                let positions = self.world.positions();
+                if self.radio.send(now_us, i, to, payload, &positions).is_err() {
+                    self.stats.misrouted_datagrams += 1;
+                }
+            }
+            ToWorld::Hello { .. } | ToWorld::Kill { .. } => {}
+        }
+    }
+
+    fn note(&mut self, i: usize, time_us: u64, event: NetEvent) {
+        // A robot's clock may run a little ahead of the world's; never log the future.
+        let t = time_us.min(self.world.time_us()) as f64 * 1e-6;
+        let what = match event {
+            NetEvent::Allocation([x, y]) => {
+                let messages = self.clients.messages();
+                self.metrics
+                    .allocation(t, i, Point::new(x, y), &self.world, messages);
+                return;
+            }
+            NetEvent::NeighbourUp(j) => What::NeighbourUp { neighbour: j },
+            NetEvent::NeighbourDown(j) => What::NeighbourDown { neighbour: j },
+            NetEvent::Arrived => What::Arrived,
+            NetEvent::Unreachable => What::Unreachable,
+            NetEvent::Stuck => What::Stuck,
+        };
+        self.metrics.log(t, Some(i), what);
+    }
+
+    fn kill(&mut self, i: usize) {
+        if !self.world.alive(i) {
+            return;
+        }
+        self.world.kill(i);
+        // `i` is a robot of this radio.
+        let _ = self.radio.kill(i);
+        self.metrics.kill(self.world.time(), i);
+    }
+
+    /// One step: radio deliveries, silent robots, commands, physics, sensing, records.
+    fn step(&mut self) {
+        let now_us = self.world.time_us();
+        while let Some(d) = self.radio.poll(now_us) {
+            self.send(
+                d.to,
+                &ToRobot::Deliver {
+                    from: d.from as u32,
+                    payload: d.payload,
+                },
+            );
+        }
+        let wall = WallInstant::now();
+        let n = self.world.len();
+        let mut commands = vec![VelocityCommand::STOP; n];
+        for (i, cmd) in commands.iter_mut().enumerate() {
+            let c = self.clients.get(i);
+            if c.heard
+                .is_some_and(|h| wall.duration_since(h) > ROBOT_SILENCE)
+            {
+                self.kill(i);
+                continue;
+            }
+            if let Some((command, at)) = c.command {
+                if now_us.saturating_sub(at) <= COMMAND_HOLD_US {
+                    *cmd = command;
+                }
+            }
+        }
+        let report = self.world.step(&commands);
+        self.counts.collisions += report.collisions.len() as u64;
+        let step = self.world.steps();
+        for i in 0..n {
+            if !self.world.alive(i) || self.clients.get(i).addr.is_none() {
+                continue;
+            }
+            let scan_due = (step + i as u64) % self.scan_period == 0;
+            let scan = scan_due.then(|| self.world.scan(i).into());
+            let p = self.world.pose(i);
+            let sense = ToRobot::Sense {
+                time_us: self.world.time_us(),
+                pose: [p.x, p.y, p.theta],
+                sees_goal: scan_due && self.world.sees(i, self.scenario.goal),
+                scan,
+            };
+            if scan_due && self.stats.sense_bytes == 0 {
+                self.stats.sense_bytes = encode(&sense).len();
+            }
+            self.send(i, &sense);
+        }
+        let sample_every = (0.1 / self.world.config().dt_s).round().max(1.0) as u64;
+        if step % sample_every == 0 {
+            let messages = self.clients.messages();
+            self.metrics
+                .sample(self.world.time(), &self.world, messages);
+        }
+    }
+
+    fn send(&mut self, i: usize, message: &ToRobot) {
+        let Some(addr) = self.clients.get(i).addr else {
+            return;
+        };
+        match self.socket.send_to(&encode(message), addr) {
+            Ok(_) => self.stats.datagrams_sent += 1,
+            Err(e) => tracing::debug!("send to robot {i} at {addr} failed: {e}"),
+        }
+    }
+
+    fn finish(mut self) -> WorldOutcome {
+        let s = self.scenario;
+        let m = &mut self.metrics;
+        let formed = m.watch.formed().cloned();
+        let recovered = m.recovery.as_ref().and_then(|r| r.formed().cloned());
+        let success = formed.is_some() && (m.killed.is_none() || recovered.is_some());
+        let statuses: Vec<_> = self.clients.statuses().map(|s| s.cloned()).collect();
+        let reported = statuses.iter().flatten();
+        let mut counts = self.counts.clone();
+        for st in reported.clone() {
+            counts.beacons_sent += st.beacons_sent;
+            counts.degenerate_updates += st.degenerate_updates;
+            counts.allocation_changes += st.allocation_changes;
+            counts.datagrams_dropped_by_nodes += st.dropped.iter().map(|(_, n)| n).sum::<u64>();
+        }
+        if self.config.relay {
+            let r = self.radio.counters();
+            counts.datagrams_delivered = r.delivered;
+            counts.datagrams_dropped_by_radio = r.dropped_loss
+                + r.dropped_range
+                + r.dropped_partition
+                + r.dropped_dead_sender
+                + r.dropped_dead_receiver;
+        } else {
+            counts.datagrams_delivered = reported
+                .clone()
+                .map(|st| st.beacons_received + st.advice_received)
+                .sum();
+        }
+        let positions: Vec<Point> = (0..self.world.len())
+            .filter(|&i| self.world.alive(i))
+            .map(|i| self.world.pose(i).position())
+            .collect();
+        let chain_at_end = m.chain_of(&positions).is_some();
+        self.stats.cpu_s = own_cpu_seconds();
+        let report = RunReport {
+            scenario: s
+                .path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            seed: s.file.seed,
+            variant: format!("mrbp-udp-{}", self.stats.radio),
+            duration_s: self.world.time(),
+            success,
+            chain_formed_at_s: formed.as_ref().map(|f| f.at_s),
+            messages_until_allocation_chain: m.allocation_chain_at,
+            messages_until_position_chain: formed.as_ref().map(|f| f.messages),
+            messages_total: self.clients.messages(),
+            chain_at_end,
+            chain_held_fraction: m.watch.held_fraction(),
+            chain: formed
+                .as_ref()
+                .map(|f| f.robots.iter().map(|&r| r as u32).collect())
+                .unwrap_or_default(),
+            minimal_chain_robots: minimal_chain(&self.model, s.goal).map(|c| c.len()),
+            robots: (0..self.world.len())
+                .map(|i| {
+                    let p = self.world.pose(i);
+                    RobotReport {
+                        id: i as u32,
+                        final_pose: [p.x, p.y, p.theta],
+                        alive: self.world.alive(i),
+                        distance_m: self.world.odometry(i),
+                    }
+                })
+                .collect(),
+            killed: m.killed.map(|(r, _)| r as u32),
+            killed_at_s: m.killed.map(|(_, t)| t),
+            recovered_at_s: recovered.map(|f| f.at_s),
+            counts,
+        };
+        let mut events = std::mem::take(&mut m.events);
+        events.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let final_chain = m.chain.take();
+        WorldOutcome {
+            report,
+            statuses,
+            server: self.stats,
+            poses: std::mem::take(&mut m.poses),
+            events,
+            trajectories: std::mem::take(&mut m.trajectories),
+            final_chain,
+        }
+    }
+}
+
+fn transient(e: &std::io::Error) -> bool {
+    use std::io::ErrorKind::*;
+    matches!(
+        e.kind(),
+        WouldBlock | TimedOut | Interrupted | ConnectionRefused | ConnectionReset
+    )
+}
