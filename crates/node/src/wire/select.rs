@@ -49,6 +49,8 @@ impl Candidate {
 /// The `capacity` largest sendable masses of `p` (finite and non-negative, as a
 /// [`mrbp_bp::Distribution`] guarantees), by increasing index.
 pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
+    // The wire numbers states with a `u32`; states beyond it cannot be named, so never sent.
+    let p = &p[..p.len().min(u32::MAX as usize)];
     let p_max = max(p);
     let mut candidates = Vec::new();
     if p_max <= 0.0 || capacity == 0 {
@@ -69,7 +71,7 @@ pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
             if mass < bar {
                 continue;
             }
-            // `p.len()` fits a `u32`: the caller checked it against the wire's state count.
+            // `p` was cut to `u32::MAX` states above, so the index fits.
             let index = (base + offset) as u32;
             candidates.push(Candidate { index, mass });
             if candidates.len() == full && full > capacity {
