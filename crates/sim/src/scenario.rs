@@ -32,7 +32,7 @@ use thiserror::Error;
 
 use crate::params::MrbpParams;
 use crate::radio::RadioConfig;
-use crate::world::Pose;
+use crate::world::{clearance, Pose};
 
 /// A scenario could not be read or is impossible.
 #[derive(Debug, Error)]
@@ -260,7 +260,7 @@ impl Scenario {
             if map.cell_of(position).is_none() {
                 return Err(field(&name, format!("({x}, {y}) is off the map")));
             }
-            if !free.is_free_point(position) {
+            if !body_fits(&map, position, radius) {
                 return Err(field(
                     &name,
                     format!("({x}, {y}) is inside a wall or closer to one than the robot radius {radius} m"),
@@ -286,9 +286,9 @@ impl Scenario {
                 let cell = map.cell_at(free_cells[rng.random_range(0..free_cells.len())]);
                 let position = map.center_of(cell);
                 let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-                overlapping(&poses, position, radius)
-                    .is_none()
-                    .then(|| Pose::new(position.x, position.y, theta))
+                (body_fits(&map, position, radius)
+                    && overlapping(&poses, position, radius).is_none())
+                .then(|| Pose::new(position.x, position.y, theta))
             });
             match placed {
                 Some(pose) => poses.push(pose),
@@ -378,6 +378,12 @@ fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, S
         return Err(format!("the {what} ({x}, {y}) is inside a wall"));
     }
     Ok(p)
+}
+
+/// Whether a robot's disc at `p` touches no occupied cell: the world's own test, so that a
+/// scenario that passes here is one the world accepts.
+fn body_fits(map: &GridMap, p: Point, radius: f64) -> bool {
+    clearance(map, p, radius) >= radius
 }
 
 fn overlapping(poses: &[Pose], p: Point, radius: f64) -> Option<usize> {

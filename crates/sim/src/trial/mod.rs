@@ -36,13 +36,13 @@ pub use report::{Counts, RobotReport, RunReport};
 #[derive(Debug, Error)]
 pub enum TrialError {
     /// A node's configuration is impossible.
-    #[error("robot node: {0}")]
+    #[error("cannot configure the robots' nodes")]
     Node(#[from] ConfigError),
     /// The world refused the poses or its configuration.
-    #[error("world: {0}")]
+    #[error("cannot set up the world")]
     World(#[from] WorldError),
     /// The radio refused its configuration.
-    #[error("radio: {0}")]
+    #[error("cannot set up the radio")]
     Radio(#[from] RadioError),
 }
 
