@@ -1,0 +1,207 @@
+//! `mrbp launch` end to end: a world process and five robot processes on loopback, on the
+//! shipped floor, at a high time scale so that each run takes seconds.
+//!
+//! The runs share a `psi` cache and run one at a time (the machine may be small): a lock
+//! serialises them. Every child is killed when a test fails ([`Children`] kills on drop),
+//! and every wait is bounded.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::Mutex;
+use std::time::Duration;
+
+use mrbp_cos::Point;
+use mrbp_net::Children;
+use mrbp_sim::Scenario;
+use serde_json::Value;
+
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name)
+}
+
+fn cache_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("psi-cache")
+}
+
+/// Runs `mrbp` with `args` to its end (at most `limit`), returns whether it succeeded.
+fn mrbp(args: &[&str], limit: Duration) -> bool {
+    let mut children = Children::new();
+    let child = Command::new(env!("CARGO_BIN_EXE_mrbp"))
+        .args(args)
+        .env("MRBP_CACHE_DIR", cache_dir())
+        .stdout(Stdio::null())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("mrbp starts");
+    let k = children.adopt("mrbp", child);
+    let status = children
+        .wait_timeout(k, limit)
+        .expect("waiting works")
+        .unwrap_or_else(|| panic!("mrbp {args:?} did not finish within {limit:?}"));
+    status.success()
+}
+
+fn launch(scenario_name: &str, out: &Path, extra: &[&str]) -> Value {
+    let scenario = scenario(scenario_name);
+    let mut args = vec![
+        "launch",
+        scenario.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--no-render",
+    ];
+    args.extend_from_slice(extra);
+    mrbp(&args, Duration::from_secs(180));
+    read_json(&out.join("run.json"))
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).expect("run.json is JSON")
+}
+
+fn keys(v: &Value) -> Vec<String> {
+    let mut k: Vec<String> = v
+        .as_object()
+        .map(|o| o.keys().cloned().collect())
+        .unwrap_or_default();
+    k.sort();
+    k
+}
+
+/// Final positions of the live robots, from run.json.
+fn live_positions(run: &Value) -> Vec<Point> {
+    run["robots"]
+        .as_array()
+        .expect("robots")
+        .iter()
+        .filter(|r| r["alive"] == Value::Bool(true))
+        .map(|r| {
+            Point::new(
+                r["final_pose"][0].as_f64().expect("x"),
+                r["final_pose"][1].as_f64().expect("y"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn five_robot_processes_form_a_chain_on_the_floor() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "paper-1.toml",
+        out.path(),
+        &["--time-scale", "15", "--duration", "70"],
+    );
+    assert!(
+        run["chain_formed_at_s"].is_number(),
+        "no chain formed: {run:#}"
+    );
+    let robots = run["robots"].as_array().expect("robots");
+    assert_eq!(robots.len(), 5);
+    for r in robots {
+        assert!(r["pid"].as_u64().is_some_and(|p| p > 0), "{r}");
+        let net = &r["net"];
+        assert!(net["advice_sent"].as_u64().unwrap_or(0) > 0, "{r}");
+        assert!(net["beacons_received"].as_u64().unwrap_or(0) > 0, "{r}");
+        assert!(
+            net["advice_bytes_max"].as_u64().unwrap_or(9999) <= 1200,
+            "{r}"
+        );
+    }
+    for log in ["world.log", "robot-0.log", "robot-4.log"] {
+        assert!(out.path().join(log).exists(), "{log}");
+    }
+}
+
+#[test]
+fn killing_the_cut_vertex_process_the_chain_re_forms() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "paper-1.toml",
+        out.path(),
+        &[
+            "--time-scale",
+            "15",
+            "--duration",
+            "130",
+            "--kill",
+            "cut-vertex@2",
+        ],
+    );
+    let killed = run["killed"].as_u64().expect("a robot was killed") as usize;
+    assert_eq!(run["robots"][killed]["alive"], Value::Bool(false));
+    let killed_at = run["killed_at_s"].as_f64().expect("kill time");
+    let recovered = run["recovered_at_s"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no chain after the kill: {run:#}"));
+    assert!(recovered >= killed_at, "{recovered} < {killed_at}");
+    let events = std::fs::read_to_string(out.path().join("events.jsonl")).expect("events");
+    assert!(events.contains("\"killed\""), "no kill event");
+    assert!(events.contains("\"chain_recovered\""), "no recovery event");
+}
+
+#[test]
+fn launch_run_folder_on_paper_3_looks_like_sim_and_its_chain_check_agrees_with_final_poses() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let sim_out = tempfile::tempdir().expect("temp dir");
+    let net_out = tempfile::tempdir().expect("temp dir");
+    let scenario_path = scenario("paper-3.toml");
+    let sim_args = [
+        "sim",
+        scenario_path.to_str().expect("utf-8"),
+        "--out",
+        sim_out.path().to_str().expect("utf-8"),
+        "--no-render",
+    ];
+    mrbp(&sim_args, Duration::from_secs(120));
+    let run = launch(
+        "paper-3.toml",
+        net_out.path(),
+        &[
+            "--time-scale",
+            "15",
+            "--duration",
+            "40",
+            "--radio",
+            "direct",
+        ],
+    );
+    let sim = read_json(&sim_out.path().join("run.json"));
+    for name in ["scenario.toml", "run.json", "poses.csv", "events.jsonl"] {
+        assert!(net_out.path().join(name).exists(), "{name} missing");
+    }
+    // The same summary, plus what only processes have (`net`, each robot's `pid`).
+    let mut net_keys = keys(&run);
+    net_keys.retain(|k| k != "net");
+    let mut sim_keys = keys(&sim);
+    sim_keys.retain(|k| !["killed", "killed_at_s", "recovered_at_s"].contains(&k.as_str()));
+    net_keys.retain(|k| !["killed", "killed_at_s", "recovered_at_s"].contains(&k.as_str()));
+    assert_eq!(net_keys, sim_keys);
+    let mut robot_keys = keys(&run["robots"][0]);
+    robot_keys.retain(|k| k != "net" && k != "pid");
+    assert_eq!(robot_keys, keys(&sim["robots"][0]));
+    let poses = std::fs::read_to_string(net_out.path().join("poses.csv")).expect("poses");
+    assert_eq!(poses.lines().next(), Some("t,robot,x,y,theta"));
+    assert!(poses.lines().count() > 5 * 300, "10 Hz for 40 s, 5 robots");
+
+    let s = Scenario::load(&scenario_path, None).expect("the shipped scenario");
+    let chain = mrbp_cos::chain(
+        &s.map,
+        s.start,
+        s.goal,
+        &live_positions(&run),
+        s.file.mrbp.sight_range,
+    );
+    assert_eq!(
+        run["chain_at_end"],
+        Value::Bool(chain.is_some()),
+        "run.json's chain check disagrees with its final poses"
+    );
+}
