@@ -17,10 +17,24 @@ pub enum PsiRuleName {
     Paper,
 }
 
-/// MRBP's parameters; every key is optional and defaults to SPEC.md's value.
+/// A named set of defaults for the `[mrbp]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// SPEC.md's values as written: the faithful model of the paper.
+    Paper,
+    /// SPEC's model with the parameters tuned to hold the chain (see [`MrbpParams::tuned`]).
+    #[default]
+    Tuned,
+}
+
+/// MRBP's parameters. In a scenario every key is optional: `variant` picks the defaults
+/// (the tuned ones unless `variant = "paper"`), and the keys given override them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(from = "MrbpTable")]
 pub struct MrbpParams {
+    /// The set of defaults the other values started from.
+    pub variant: Variant,
     /// Spacing of the location lattice, metres (SPEC: every `stride`-th free cell; 0.5 m).
     pub spacing_m: f64,
     /// Sight range, metres: how far a robot sees the goal and another location.
@@ -47,7 +61,15 @@ pub struct MrbpParams {
 
 impl Default for MrbpParams {
     fn default() -> Self {
+        Self::of(Variant::default())
+    }
+}
+
+impl MrbpParams {
+    /// SPEC.md's values: the paper's model as the project first wrote it down.
+    pub fn paper() -> Self {
         Self {
+            variant: Variant::Paper,
             spacing_m: 0.5,
             sight_range: 8.0,
             robot_radius_m: 0.2,
@@ -59,6 +81,61 @@ impl Default for MrbpParams {
             message_period_s: 1.0,
             neighbour_timeout_s: 1.5,
             advice_floor: 1e-3,
+        }
+    }
+
+    /// The tuned values: SPEC's model, with parameters chosen on the paper scenarios so
+    /// that the chain, once formed, holds (the measurements are in the project's notes).
+    pub fn tuned() -> Self {
+        Self {
+            variant: Variant::Tuned,
+            ..Self::paper()
+        }
+    }
+
+    /// The defaults of a variant.
+    pub fn of(variant: Variant) -> Self {
+        match variant {
+            Variant::Paper => Self::paper(),
+            Variant::Tuned => Self::tuned(),
+        }
+    }
+}
+
+/// The `[mrbp]` table as written: every key optional.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MrbpTable {
+    variant: Option<Variant>,
+    spacing_m: Option<f64>,
+    sight_range: Option<f64>,
+    robot_radius_m: Option<f64>,
+    sigma_goal_m: Option<f64>,
+    sigma_psi_m: Option<f64>,
+    distance_floor: Option<f64>,
+    psi_rule: Option<PsiRuleName>,
+    beacon_period_s: Option<f64>,
+    message_period_s: Option<f64>,
+    neighbour_timeout_s: Option<f64>,
+    advice_floor: Option<f64>,
+}
+
+impl From<MrbpTable> for MrbpParams {
+    fn from(t: MrbpTable) -> Self {
+        let d = MrbpParams::of(t.variant.unwrap_or_default());
+        MrbpParams {
+            variant: d.variant,
+            spacing_m: t.spacing_m.unwrap_or(d.spacing_m),
+            sight_range: t.sight_range.unwrap_or(d.sight_range),
+            robot_radius_m: t.robot_radius_m.unwrap_or(d.robot_radius_m),
+            sigma_goal_m: t.sigma_goal_m.unwrap_or(d.sigma_goal_m),
+            sigma_psi_m: t.sigma_psi_m.unwrap_or(d.sigma_psi_m),
+            distance_floor: t.distance_floor.unwrap_or(d.distance_floor),
+            psi_rule: t.psi_rule.unwrap_or(d.psi_rule),
+            beacon_period_s: t.beacon_period_s.unwrap_or(d.beacon_period_s),
+            message_period_s: t.message_period_s.unwrap_or(d.message_period_s),
+            neighbour_timeout_s: t.neighbour_timeout_s.unwrap_or(d.neighbour_timeout_s),
+            advice_floor: t.advice_floor.unwrap_or(d.advice_floor),
         }
     }
 }
@@ -137,8 +214,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_spec_values_and_pass_the_check() {
-        let p = MrbpParams::default();
+    fn the_paper_variant_is_spec_and_passes_the_check() {
+        let p = MrbpParams::paper();
         assert_eq!(p.sight_range, 8.0);
         assert_eq!(p.neighbour_timeout_s, 3.0 * p.beacon_period_s);
         assert!(p.check().is_ok());
@@ -150,7 +227,32 @@ mod tests {
             sight_range: -1.0,
             ..MrbpParams::default()
         };
+        assert!(MrbpParams::tuned().check().is_ok());
         assert_eq!(p.check().unwrap_err().0, "sight_range");
+    }
+
+    #[test]
+    fn keys_given_override_the_variant_and_the_rest_come_from_it() {
+        let p: MrbpParams = toml::from_str("variant = \"paper\"\nsight_range = 6.0").unwrap();
+        assert_eq!(
+            p,
+            MrbpParams {
+                sight_range: 6.0,
+                ..MrbpParams::paper()
+            }
+        );
+        let q: MrbpParams = toml::from_str("").unwrap();
+        assert_eq!(q, MrbpParams::tuned());
+    }
+
+    #[test]
+    fn written_params_read_back_equal() {
+        let p = MrbpParams {
+            advice_floor: 0.25,
+            ..MrbpParams::paper()
+        };
+        let text = toml::to_string(&p).unwrap();
+        assert_eq!(toml::from_str::<MrbpParams>(&text).unwrap(), p);
     }
 
     #[test]

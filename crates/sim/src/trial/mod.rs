@@ -25,7 +25,7 @@ use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::world::{LaserScan, World, WorldConfig, WorldError};
-use crate::{Fault, Scenario};
+use crate::{Fault, Scenario, Variant};
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
 pub use method::{Method, UnknownMethod};
@@ -499,7 +499,12 @@ impl<'a> Trial<'a> {
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
             seed: s.file.seed,
-            variant: self.options.method.name().to_owned(),
+            method: self.options.method.name().to_owned(),
+            variant: match s.file.mrbp.variant {
+                Variant::Paper => "paper",
+                Variant::Tuned => "tuned",
+            }
+            .to_owned(),
             duration_s: t_end,
             success,
             chain_formed_at_s: formed.as_ref().map(|f| f.at_s),

@@ -9,7 +9,9 @@ pub struct RunReport {
     pub scenario: String,
     /// The seed the run used.
     pub seed: u64,
-    /// The variant of MRBP that ran.
+    /// What allocated the robots: `mrbp` or a centralised baseline's name.
+    pub method: String,
+    /// The set of MRBP parameters the run started from (`tuned` or `paper`).
     pub variant: String,
     /// Simulated seconds run.
     pub duration_s: f64,
