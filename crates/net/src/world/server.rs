@@ -8,7 +8,7 @@ use mrbp_cos::{minimal_chain, ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, RobotReport, RunReport, What};
 use mrbp_sim::world::{VelocityCommand, World, WorldConfig as BodyConfig};
-use mrbp_sim::{derive_seed, Scenario};
+use mrbp_sim::{derive_seed, Scenario, Variant};
 
 use super::clients::Clients;
 use super::metrics::Metrics;
@@ -413,7 +413,12 @@ impl<'a> WorldServer<'a> {
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
             seed: s.file.seed,
-            variant: format!("mrbp-udp-{}", self.stats.radio),
+            method: "mrbp".to_owned(),
+            variant: match s.file.mrbp.variant {
+                Variant::Paper => "paper",
+                Variant::Tuned => "tuned",
+            }
+            .to_owned(),
             duration_s: self.world.time(),
             success,
             chain_formed_at_s: formed.as_ref().map(|f| f.at_s),
