@@ -1,0 +1,87 @@
+//! The trial runner on the shipped floor: determinism and physical honesty of a whole run.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
+use mrbp_sim::world::clearance;
+use mrbp_sim::Scenario;
+use sha2::{Digest, Sha256};
+
+fn scenario(seed: u64, duration_s: f64) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
+    let mut s = Scenario::load(&path, Some(seed)).unwrap();
+    s.file.duration_s = duration_s;
+    s
+}
+
+fn run(s: &Scenario) -> TrialOutcome {
+    let model = Arc::new(s.model(None).unwrap());
+    run_trial(s, &model, &TrialOptions::default(), |_| {}).unwrap()
+}
+
+fn digest(outcome: &TrialOutcome) -> ([u8; 32], [u8; 32]) {
+    let json = serde_json::to_string_pretty(&outcome.report).unwrap();
+    (
+        Sha256::digest(json.as_bytes()).into(),
+        Sha256::digest(outcome.poses.as_csv().as_bytes()).into(),
+    )
+}
+
+#[test]
+fn the_same_scenario_and_seed_give_byte_identical_run_json_and_poses_csv() {
+    let s = scenario(3, 40.0);
+    let (a, b) = (run(&s), run(&s));
+    assert_eq!(digest(&a), digest(&b));
+    assert!(a.report.messages_total > 0, "the robots talked");
+    let other = run(&scenario(4, 40.0));
+    assert_ne!(digest(&a).1, digest(&other).1, "another seed, another run");
+}
+
+#[test]
+fn a_run_never_puts_a_robot_in_a_wall_or_on_another_robot_and_never_teleports() {
+    let s = scenario(1, 60.0);
+    let outcome = run(&s);
+    let radius = s.file.mrbp.robot_radius_m;
+    let top_speed = 0.5;
+    let mut last: Vec<Option<(f64, f64, f64)>> = vec![None; s.poses.len()];
+    let mut now: Vec<(f64, f64)> = Vec::new();
+    let mut now_t = f64::NAN;
+    let mut moved = 0.0;
+    for line in outcome.poses.as_csv().lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (t, robot, x, y) = (v[0], v[1] as usize, v[2], v[3]);
+        if t != now_t {
+            now.clear();
+            now_t = t;
+        }
+        // The log rounds to 0.1 mm: allow that much.
+        let c = clearance(&s.map, mrbp_cos::Point::new(x, y), radius);
+        assert!(
+            c >= radius - 2e-4,
+            "robot {robot} at t = {t}: {c} m from a wall"
+        );
+        for &(ox, oy) in &now {
+            let d = ((x - ox).powi(2) + (y - oy).powi(2)).sqrt();
+            assert!(
+                d >= 2.0 * radius - 2e-4,
+                "robots overlap at t = {t}: {d} m apart"
+            );
+        }
+        now.push((x, y));
+        if let Some((lt, lx, ly)) = last[robot] {
+            let step = ((x - lx).powi(2) + (y - ly).powi(2)).sqrt();
+            moved += step;
+            assert!(
+                step <= top_speed * (t - lt) + 2e-4,
+                "robot {robot} moved {step} m in {} s",
+                t - lt
+            );
+        }
+        last[robot] = Some((t, x, y));
+    }
+    assert!(
+        moved > 1.0,
+        "the robots drove ({moved} m): the checks saw motion"
+    );
+}
