@@ -1,11 +1,10 @@
 //! A team's navigators driving a [`World`]: scans at the laser's rate (staggered across
 //! robots), one command per robot per step, and routes shared between robots with the same
-//! target.
+//! target and kept for the next robot sent there ([`RouteCache`]).
 
-use super::{NavConfig, NavEvent, Navigator, Route};
+use super::{NavConfig, NavEvent, Navigator, RouteCache};
 use crate::world::{LaserScan, StepReport, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
-use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// What one fleet step did.
@@ -23,8 +22,8 @@ pub struct Fleet {
     free: Arc<FreeSpace>,
     navigators: Vec<Navigator>,
     scans: Vec<Option<LaserScan>>,
-    /// Routes by target (the coordinates' bits), shared by every robot going there.
-    routes: BTreeMap<(u64, u64), Route>,
+    /// Routes by target, shared by every robot going there and kept after they arrive.
+    routes: RouteCache,
     scan_period: u64,
 }
 
@@ -35,11 +34,11 @@ impl Fleet {
         let wc = world.config();
         let scan_period = (1.0 / (wc.laser.rate_hz * wc.dt_s)).round().max(1.0) as u64;
         Self {
+            routes: RouteCache::new(cfg.route_cache_bytes),
             navigators: (0..world.len())
                 .map(|_| Navigator::new(free.clone(), wc, cfg.clone()))
                 .collect(),
             scans: vec![None; world.len()],
-            routes: BTreeMap::new(),
             free,
             scan_period,
         }
@@ -50,21 +49,16 @@ impl Fleet {
         &self.navigators[i]
     }
 
-    /// Send robot `i` to `target` (or stop it). Plans only for a target no robot is already
-    /// going to; a target off the map stops the robot. Panics if `i` is not a robot.
+    /// The routes planned and kept so far.
+    pub fn routes(&self) -> &RouteCache {
+        &self.routes
+    }
+
+    /// Send robot `i` to `target` (or stop it). Plans only for a target not in the route
+    /// cache; a target off the map stops the robot. Panics if `i` is not a robot.
     pub fn set_target(&mut self, i: usize, target: Option<Point>, now_s: f64) {
-        let route = target.and_then(|t| {
-            let key = (t.x.to_bits(), t.y.to_bits());
-            if let Some(r) = self.routes.get(&key) {
-                return Some(r.clone());
-            }
-            let r = Route::plan(&self.free, t)?;
-            self.routes.insert(key, r.clone());
-            Some(r)
-        });
+        let route = target.and_then(|t| self.routes.route(&self.free, t));
         self.navigators[i].set_route(route, now_s);
-        // Forget routes nobody follows any more (only the cache holds their field).
-        self.routes.retain(|_, r| Arc::strong_count(r.field()) > 1);
     }
 
     /// Scan where due, command every live robot, and step the world once.

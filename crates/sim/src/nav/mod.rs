@@ -1,7 +1,7 @@
 //! Navigation: the wavefront planner and VFH+ local obstacle avoidance.
 //!
 //! A [`Route`] is the geodesic distance field from a target over inflated free space
-//! (planned once per target and shared); a [`Navigator`] steers toward a lookahead point
+//! (planned once per target, shared, and kept in a [`RouteCache`]); a [`Navigator`] steers toward a lookahead point
 //! down that field, lets [`Vfh`] pick a free direction on the laser scan, stops on arrival
 //! and reports [`NavEvent`]s. A [`Fleet`] runs every robot's navigator against a
 //! [`crate::world::World`].
@@ -28,9 +28,11 @@
 mod fleet;
 mod navigator;
 mod route;
+mod route_cache;
 mod vfh;
 
 pub use fleet::{Fleet, FleetStep};
 pub use navigator::{NavConfig, NavEvent, Navigator};
 pub use route::Route;
+pub use route_cache::RouteCache;
 pub use vfh::{Vfh, VfhConfig};

@@ -26,6 +26,9 @@ pub struct NavConfig {
     pub heading_gain: f64,
     /// Distance to the target within which the robot slows down, metres.
     pub slow_down_m: f64,
+    /// Bytes of distance fields the fleet keeps for targets planned before (64 MiB holds
+    /// fifty routes on a 40 m x 20 m floor of 5 cm cells).
+    pub route_cache_bytes: usize,
     /// The local avoidance.
     pub vfh: VfhConfig,
 }
@@ -41,6 +44,7 @@ impl Default for NavConfig {
             retry_after_s: 5.0,
             heading_gain: 2.0,
             slow_down_m: 0.6,
+            route_cache_bytes: 64 << 20,
             vfh: VfhConfig::default(),
         }
     }

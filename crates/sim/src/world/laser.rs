@@ -1,8 +1,8 @@
 //! The laser range finder: beams cast against the map and the other robots' discs.
 
-use super::raycast::{first_occupied, ray_disc};
-use super::{LaserConfig, Pose};
-use mrbp_cos::{GridMap, Point};
+use super::raycast::ray_disc;
+use super::{LaserConfig, Pose, RayCaster};
+use mrbp_cos::Point;
 
 /// One sweep of the laser, in the robot's frame (angles relative to its heading, counter-
 /// clockwise positive), as a ROS `LaserScan` lays it out.
@@ -25,10 +25,10 @@ impl LaserScan {
     }
 }
 
-/// Sweep the laser of a robot at `pose` against `map` and the discs of `radius` centred at
+/// Sweep the laser of a robot at `pose` against the caster's map and the discs of `radius` centred at
 /// `discs` (the other robots; a disc containing the laser is ignored).
 pub fn sweep(
-    map: &GridMap,
+    caster: &RayCaster,
     cfg: &LaserConfig,
     pose: Pose,
     discs: &[Point],
@@ -48,19 +48,24 @@ pub fn sweep(
         .copied()
         .filter(|d| d.distance(from) <= reach)
         .collect();
-    let ranges = (0..beams)
-        .map(|k| {
-            let a = pose.theta + angle_min + k as f64 * increment;
-            let dir = (a.cos(), a.sin());
-            let mut r = first_occupied(map, from, dir, cfg.range_m).unwrap_or(cfg.range_m);
-            for &d in &near {
-                if let Some(t) = ray_disc(from, dir, d, radius) {
-                    r = r.min(t);
-                }
+    // Beam directions by rotating the first one: two trigonometric calls per sweep, not two
+    // per beam.
+    let (s0, c0) = (pose.theta + angle_min).sin_cos();
+    let (si, ci) = increment.sin_cos();
+    let mut dir = (c0, s0);
+    let mut ranges = Vec::with_capacity(beams);
+    for _ in 0..beams {
+        let mut r = caster
+            .first_occupied(from, dir, cfg.range_m)
+            .unwrap_or(cfg.range_m);
+        for &d in &near {
+            if let Some(t) = ray_disc(from, dir, d, radius) {
+                r = r.min(t);
             }
-            r as f32
-        })
-        .collect();
+        }
+        ranges.push(r as f32);
+        dir = (dir.0 * ci - dir.1 * si, dir.0 * si + dir.1 * ci);
+    }
     LaserScan {
         angle_min,
         angle_increment: increment,
@@ -72,7 +77,9 @@ pub fn sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mrbp_cos::GridMap;
     use std::f64::consts::PI;
+    use std::sync::Arc;
 
     #[test]
     fn beams_see_the_wall_ahead_a_robot_to_the_left_and_nothing_behind() {
@@ -82,7 +89,13 @@ mod tests {
         let map = GridMap::new(w, h, 0.1, Point::new(0.0, 0.0), cells).unwrap();
         let cfg = LaserConfig::default();
         let pose = Pose::new(2.0, 2.0, 0.0);
-        let scan = sweep(&map, &cfg, pose, &[Point::new(2.0, 3.0)], 0.2);
+        let scan = sweep(
+            &RayCaster::new(Arc::new(map)),
+            &cfg,
+            pose,
+            &[Point::new(2.0, 3.0)],
+            0.2,
+        );
         assert_eq!(scan.ranges.len(), 181);
         assert!((scan.angle(90)).abs() < 1e-12);
         assert!((scan.ranges[90] - 3.0).abs() < 1e-5, "{}", scan.ranges[90]);

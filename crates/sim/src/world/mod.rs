@@ -4,7 +4,8 @@
 //! `dt`: each takes a [`VelocityCommand`], clamped to its speed and acceleration limits, and
 //! drives its unicycle arc by conservative advancement, so that no disc ever comes closer
 //! than its radius to an occupied cell or closer than two radii to another disc. Sensors: a
-//! laser ([`LaserScan`], grid traversal against the map and the other discs), goal sensing
+//! laser ([`LaserScan`], grid traversal that skips empty space ([`RayCaster`]) against the map,
+//! and the other discs analytically), goal sensing
 //! by line of sight, and the pose itself (perfect localisation).
 //!
 //! ```
@@ -28,6 +29,7 @@ mod config;
 mod error;
 mod laser;
 mod pose;
+mod ray_caster;
 mod raycast;
 #[allow(clippy::module_inception)]
 mod world;
@@ -38,5 +40,6 @@ pub use config::{LaserConfig, WorldConfig};
 pub use error::WorldError;
 pub use laser::LaserScan;
 pub use pose::{wrap_angle, Pose, VelocityCommand};
+pub use ray_caster::RayCaster;
 pub use raycast::first_occupied;
 pub use world::{Collision, StepReport, World};

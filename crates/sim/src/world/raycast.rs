@@ -1,10 +1,14 @@
 //! Grid traversal of a ray (Amanatides and Woo, 1987) and ray-disc intersection.
+//!
+//! The walk visits every cell the ray passes through: the exact reference that
+//! [`super::RayCaster`]'s empty-space skipping is tested against.
 
 use mrbp_cos::{GridMap, Point};
 
 /// Distance from `from` along the unit direction `dir` to where the ray enters the first
 /// occupied cell (zero if `from` is in one; off the map is occupied), or `None` if that is
-/// farther than `max_len`. Visits every cell the ray passes through, in order.
+/// farther than `max_len`. Visits every cell the ray passes through, in order; for many rays
+/// on one map, [`super::RayCaster`] gives the same answers faster.
 pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64) -> Option<f64> {
     let (dx, dy) = dir;
     if !(dx.is_finite() && dy.is_finite() && from.x.is_finite() && from.y.is_finite()) {
@@ -13,32 +17,23 @@ pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64)
     let h = map.resolution();
     let o = map.origin();
     let (gx, gy) = ((from.x - o.x) / h, (from.y - o.y) / h);
-    let (mut ix, mut iy) = (gx.floor() as i64, gy.floor() as i64);
+    let (mut ix, mut iy) = (cell_index(gx), cell_index(gy));
     if map.is_occupied_xy(ix, iy) {
         return Some(0.0);
     }
-    let axis = |g: f64, i: i64, d: f64| -> (i64, f64, f64) {
-        if d > 0.0 {
-            (1, ((i + 1) as f64 - g) / d, 1.0 / d)
-        } else if d < 0.0 {
-            (-1, (i as f64 - g) / d, -1.0 / d)
-        } else {
-            (0, f64::INFINITY, f64::INFINITY)
-        }
-    };
-    let (sx, mut tx, ddx) = axis(gx, ix, dx);
-    let (sy, mut ty, ddy) = axis(gy, iy, dy);
+    let (ax, ay) = (Axis::new(gx, dx), Axis::new(gy, dy));
+    let (mut tx, mut ty) = (ax.crossing(ix), ay.crossing(iy));
     let t_end = max_len / h;
     loop {
         let t = if tx < ty {
-            ix += sx;
+            ix += ax.step;
             let t = tx;
-            tx += ddx;
+            tx = ax.crossing(ix);
             t
         } else {
-            iy += sy;
+            iy += ay.step;
             let t = ty;
-            ty += ddy;
+            ty = ay.crossing(iy);
             t
         };
         if t > t_end {
@@ -46,6 +41,56 @@ pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64)
         }
         if map.is_occupied_xy(ix, iy) {
             return Some(t * h);
+        }
+    }
+}
+
+/// `g.floor() as i64`, without the library call that `floor` is on a baseline x86-64 target
+/// (no SSE4.1): the walk restarts after every jump of a laser beam, so this is hot.
+pub(super) fn cell_index(g: f64) -> i64 {
+    let i = g as i64;
+    if (i as f64) > g {
+        i - 1
+    } else {
+        i
+    }
+}
+
+/// One axis of a ray in grid coordinates: where it starts, which way it steps, and the
+/// reciprocal of its direction component.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Axis {
+    g: f64,
+    /// +1, -1, or 0 for a ray parallel to the other axis.
+    pub step: i64,
+    inv: f64,
+}
+
+impl Axis {
+    /// The axis of a ray starting at grid coordinate `g` with direction component `d`.
+    pub fn new(g: f64, d: f64) -> Self {
+        let step = if d > 0.0 {
+            1
+        } else if d < 0.0 {
+            -1
+        } else {
+            0
+        };
+        Self {
+            g,
+            step,
+            inv: 1.0 / d,
+        }
+    }
+
+    /// The ray parameter (cells from the origin) at which the ray leaves cell `i` along this
+    /// axis; infinite when it never does. Computed from the origin, not accumulated, so a
+    /// walk restarted anywhere on the ray finds the same crossings bit for bit.
+    pub fn crossing(&self, i: i64) -> f64 {
+        match self.step {
+            1 => ((i + 1) as f64 - self.g) * self.inv,
+            -1 => (i as f64 - self.g) * self.inv,
+            _ => f64::INFINITY,
         }
     }
 }
@@ -93,5 +138,24 @@ mod tests {
             ray_disc(Point::new(0.0, 0.0), (-1.0, 0.0), Point::new(3.0, 0.0), 0.2),
             None
         );
+    }
+
+    #[test]
+    fn cell_index_is_floor() {
+        for g in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            3.0,
+            -3.0,
+            1e-300,
+            -1e-300,
+            7.999_999_999,
+            -1e18,
+        ] {
+            assert_eq!(cell_index(g), g.floor() as i64, "{g}");
+        }
+        assert_eq!(cell_index(f64::NAN), 0);
     }
 }

@@ -4,7 +4,7 @@ use super::advance::{advance, Blocker};
 use super::body::Body;
 use super::clearance::clearance;
 use super::laser::{sweep, LaserScan};
-use super::{wrap_angle, Pose, VelocityCommand, WorldConfig, WorldError};
+use super::{wrap_angle, Pose, RayCaster, VelocityCommand, WorldConfig, WorldError};
 use mrbp_cos::{GridMap, Point};
 use std::sync::Arc;
 
@@ -14,6 +14,8 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct World {
     map: Arc<GridMap>,
+    /// The laser's jump table over `map`, shared by clones of the world.
+    caster: Arc<RayCaster>,
     config: WorldConfig,
     bodies: Vec<Body>,
     steps: u64,
@@ -76,6 +78,7 @@ impl World {
             .map(|p| Body::at(Pose::new(p.x, p.y, p.theta)))
             .collect();
         Ok(Self {
+            caster: Arc::new(RayCaster::new(map.clone())),
             map,
             config,
             bodies,
@@ -158,7 +161,7 @@ impl World {
             .map(|(_, b)| b.pose.position())
             .collect();
         sweep(
-            &self.map,
+            &self.caster,
             &self.config.laser,
             self.bodies[i].pose,
             &others,

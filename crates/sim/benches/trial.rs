@@ -1,0 +1,56 @@
+//! Whole runs: the 300 s trial of `scenarios/paper-1.toml` with rendering off (5 robots, MRBP
+//! nodes, radio, world and navigation), and 100 robots navigating a 2000 x 2000 map of rooms
+//! for 30 simulated seconds, planning included. The throughput criterion reports is simulated
+//! seconds per wall second ("elem/s").
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
+mod common;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use mrbp_sim::trial::{run_trial, TrialOptions};
+use mrbp_sim::Scenario;
+use std::path::Path;
+use std::sync::Arc;
+
+fn paper_1(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
+    let scenario = Scenario::load(&path, None).expect("the shipped scenario loads");
+    let model = Arc::new(
+        scenario
+            .model(None)
+            .expect("the shipped scenario has a model"),
+    );
+    let options = TrialOptions {
+        frame_period_s: None,
+        ..TrialOptions::default()
+    };
+    let run = || run_trial(&scenario, &model, &options, |_| {}).expect("the trial runs");
+    let mut group = c.benchmark_group("trial");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(scenario.file.duration_s.round() as u64));
+    group.bench_function("paper-1 300 s no render", |b| b.iter(run));
+    group.finish();
+}
+
+fn hundred_robots(c: &mut Criterion) {
+    const SIMULATED_S: f64 = 30.0;
+    let map = common::rooms(20, 5.0);
+    let targets = common::room_centres(20, 5.0, 7);
+    let run = || {
+        let (mut world, mut fleet) = common::team(map.clone(), 100, &targets, 3);
+        while world.time() < SIMULATED_S {
+            fleet.step(&mut world);
+        }
+        world
+    };
+    let mut group = c.benchmark_group("trial");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(SIMULATED_S as u64));
+    group.bench_function("100 robots 2000x2000 30 s", |b| b.iter(run));
+    group.finish();
+}
+
+criterion_group!(benches, paper_1, hundred_robots);
+criterion_main!(benches);

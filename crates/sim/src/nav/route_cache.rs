@@ -1,0 +1,151 @@
+//! Routes kept after use: a least-recently-used cache of distance fields, keyed by target and
+//! bounded by the bytes of its fields.
+//!
+//! A team re-allocates often and comes back to the same few targets, and a route is one
+//! full-map Dijkstra: planning a target once and keeping its field saves most of the planning.
+//! Recency is a logical clock ticked on every lookup, so eviction order depends only on the
+//! sequence of lookups: a seed reproduces it.
+
+use super::Route;
+use mrbp_cos::{FreeSpace, Point};
+use std::collections::BTreeMap;
+
+/// Recently used routes, at most `budget_bytes` of distance fields (but always the one just
+/// planned, however large).
+#[derive(Debug, Clone)]
+pub struct RouteCache {
+    budget_bytes: usize,
+    used_bytes: usize,
+    clock: u64,
+    /// Route and the clock of its last lookup, by the target's coordinate bits.
+    entries: BTreeMap<(u64, u64), (Route, u64)>,
+    plans: u64,
+}
+
+impl RouteCache {
+    /// An empty cache holding at most `budget_bytes` of fields.
+    pub fn new(budget_bytes: usize) -> Self {
+        Self {
+            budget_bytes,
+            used_bytes: 0,
+            clock: 0,
+            entries: BTreeMap::new(),
+            plans: 0,
+        }
+    }
+
+    /// The route to `target`, planned over `free` unless cached; `None` when the target is
+    /// off the map. A new route evicts the least recently used ones until the budget holds.
+    pub fn route(&mut self, free: &FreeSpace, target: Point) -> Option<Route> {
+        self.clock += 1;
+        let key = (target.x.to_bits(), target.y.to_bits());
+        if let Some((route, used)) = self.entries.get_mut(&key) {
+            *used = self.clock;
+            return Some(route.clone());
+        }
+        let route = Route::plan(free, target)?;
+        self.plans += 1;
+        let bytes = field_bytes(&route);
+        while self.used_bytes + bytes > self.budget_bytes && self.evict_oldest() {}
+        self.used_bytes += bytes;
+        self.entries.insert(key, (route.clone(), self.clock));
+        Some(route)
+    }
+
+    /// Routes held.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether no route is held.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// Bytes of distance fields held.
+    pub fn used_bytes(&self) -> usize {
+        self.used_bytes
+    }
+
+    /// Routes planned so far (lookups the cache could not answer).
+    pub fn plans(&self) -> u64 {
+        self.plans
+    }
+
+    /// Drop the least recently used route; false when there is none.
+    fn evict_oldest(&mut self) -> bool {
+        // Clocks are unique, so the oldest entry is unique: no tie for the map order to break.
+        let Some(key) = self
+            .entries
+            .iter()
+            .min_by_key(|(_, (_, used))| *used)
+            .map(|(k, _)| *k)
+        else {
+            return false;
+        };
+        if let Some((route, _)) = self.entries.remove(&key) {
+            self.used_bytes -= field_bytes(&route);
+        }
+        true
+    }
+}
+
+/// Heap bytes of a route's distance field.
+fn field_bytes(route: &Route) -> usize {
+    std::mem::size_of_val(route.field().as_slice())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mrbp_cos::GridMap;
+
+    fn open_free() -> FreeSpace {
+        let map = GridMap::new(20, 10, 0.1, Point::new(0.0, 0.0), vec![false; 200]).unwrap();
+        FreeSpace::inflate(&map, 0.0)
+    }
+
+    #[test]
+    fn a_target_planned_once_is_not_planned_again() {
+        let free = open_free();
+        let mut cache = RouteCache::new(1 << 20);
+        let a = cache.route(&free, Point::new(0.5, 0.5)).unwrap();
+        let b = cache.route(&free, Point::new(0.5, 0.5)).unwrap();
+        assert!(std::sync::Arc::ptr_eq(a.field(), b.field()));
+        assert_eq!(cache.plans(), 1);
+        assert_eq!(cache.used_bytes(), 200 * 4);
+        assert!(cache.route(&free, Point::new(-1.0, 0.5)).is_none());
+    }
+
+    #[test]
+    fn the_least_recently_used_route_is_evicted_first() {
+        let free = open_free();
+        // Room for two fields of 200 cells.
+        let mut cache = RouteCache::new(2 * 200 * 4);
+        let (a, b, c) = (
+            Point::new(0.5, 0.5),
+            Point::new(1.5, 0.5),
+            Point::new(0.5, 0.7),
+        );
+        cache.route(&free, a);
+        cache.route(&free, b);
+        cache.route(&free, a); // b is now the oldest
+        cache.route(&free, c);
+        assert_eq!(cache.len(), 2);
+        assert_eq!(cache.plans(), 3);
+        cache.route(&free, a);
+        assert_eq!(cache.plans(), 3, "a was kept");
+        cache.route(&free, b);
+        assert_eq!(cache.plans(), 4, "b was evicted");
+        assert!(cache.used_bytes() <= 2 * 200 * 4);
+    }
+
+    #[test]
+    fn a_field_larger_than_the_budget_is_still_returned() {
+        let free = open_free();
+        let mut cache = RouteCache::new(10);
+        assert!(cache.route(&free, Point::new(0.5, 0.5)).is_some());
+        assert!(cache.route(&free, Point::new(1.5, 0.5)).is_some());
+        assert_eq!(cache.len(), 1);
+    }
+}
