@@ -22,6 +22,10 @@ pub struct NodeConfig {
     pub message_period: Duration,
     /// Weight `eps_m` of the uniform floor mixed into every received advice message (1e-3).
     pub advice_floor: f32,
+    /// Weight `lambda` of the previous advice from the same neighbour kept when a new one
+    /// arrives: `m <- (1 - lambda) m_new + lambda m_old` (0: none, as SPEC has it). Damping
+    /// is loopy BP's usual cure for messages that oscillate.
+    pub advice_damping: f32,
     /// Largest datagram in bytes, tag included (1200).
     pub payload_budget: usize,
     /// The team's secret: datagrams are tagged with HMAC-SHA256 under it and untagged or
@@ -46,6 +50,7 @@ impl Default for NodeConfig {
             neighbour_timeout: Duration::from_millis(1500),
             message_period: Duration::from_secs(1),
             advice_floor: 1e-3,
+            advice_damping: 0.0,
             payload_budget: 1200,
             team_key: None,
             epoch: 0,
@@ -64,6 +69,9 @@ pub enum ConfigError {
         /// The field.
         field: &'static str,
     },
+    /// The advice damping is not in [0, 1).
+    #[error("`advice_damping` is {0}, not in [0, 1)")]
+    AdviceDamping(f32),
     /// The advice floor is not in [0, 1].
     #[error("`advice_floor` is {0}, not in [0, 1]")]
     AdviceFloor(f32),
@@ -100,6 +108,9 @@ impl NodeConfig {
         }
         if !(0.0..=1.0).contains(&self.advice_floor) {
             return Err(ConfigError::AdviceFloor(self.advice_floor));
+        }
+        if !(0.0..1.0).contains(&self.advice_damping) {
+            return Err(ConfigError::AdviceDamping(self.advice_damping));
         }
         if !(MIN_BUDGET..=MAX_BUDGET).contains(&self.payload_budget) {
             return Err(ConfigError::PayloadBudget {

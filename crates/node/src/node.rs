@@ -207,7 +207,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 if m.recipient == self.id {
                     let mut advice = m.advice;
                     advice.mix_uniform(self.config.advice_floor);
-                    neighbour.advice = Some(advice);
+                    let lambda = self.config.advice_damping;
+                    neighbour.advice = Some(match neighbour.advice.take() {
+                        Some(old) if lambda > 0.0 => damped(&advice, &old, lambda),
+                        _ => advice,
+                    });
                     self.counters.advice_received += 1;
                 } else {
                     self.counters.advice_overheard += 1;
@@ -391,6 +395,18 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     }
 }
 
+/// `(1 - lambda) new + lambda old`: both are distributions over the same states (the
+/// decoder checks the length against the model), so the mixture is one too.
+fn damped(new: &Distribution, old: &Distribution, lambda: f32) -> Distribution {
+    let mixed = new
+        .as_slice()
+        .iter()
+        .zip(old.as_slice())
+        .map(|(&n, &o)| (1.0 - lambda) * n + lambda * o)
+        .collect();
+    Distribution::from_normalised(mixed)
+}
+
 /// The due time one `gap` after `due`; if that is already past (the driver slept through
 /// several periods), one `gap` after `now`, so that a late wake-up gives one message, not a
 /// burst.
@@ -400,5 +416,27 @@ fn next_due(due: Instant, gap: std::time::Duration, now: Instant) -> Instant {
         now + gap
     } else {
         next
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damped_advice_keeps_lambda_of_the_old_message_and_stays_normalised() {
+        let new = Distribution::from_weights(vec![1.0, 0.0], None).unwrap().0;
+        let old = Distribution::from_weights(vec![0.0, 1.0], None).unwrap().0;
+        let m = damped(&new, &old, 0.25);
+        assert_eq!(m.as_slice(), &[0.75, 0.25]);
+    }
+
+    #[test]
+    fn a_damping_of_one_would_freeze_advice_and_is_refused() {
+        let config = NodeConfig {
+            advice_damping: 1.0,
+            ..NodeConfig::default()
+        };
+        assert_eq!(config.validate(), Err(ConfigError::AdviceDamping(1.0)));
     }
 }

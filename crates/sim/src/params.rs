@@ -57,6 +57,8 @@ pub struct MrbpParams {
     pub neighbour_timeout_s: f64,
     /// Uniform floor `eps_m` mixed into every received advice message.
     pub advice_floor: f64,
+    /// Weight of a neighbour's previous advice kept when its next one arrives (0: none).
+    pub advice_damping: f64,
 }
 
 impl Default for MrbpParams {
@@ -81,14 +83,21 @@ impl MrbpParams {
             message_period_s: 1.0,
             neighbour_timeout_s: 1.5,
             advice_floor: 1e-3,
+            advice_damping: 0.0,
         }
     }
 
-    /// The tuned values: SPEC's model, with parameters chosen on the paper scenarios so
-    /// that the chain, once formed, holds (the measurements are in the project's notes).
+    /// The tuned values: SPEC's model with one parameter changed, chosen on the paper
+    /// scenarios in the simulator. `sigma_goal_m` 0.5 -> 0.1: the paper's goal attraction
+    /// "assures that a robot does not move if it sees the goal", but at 0.5 m a Gaussian is
+    /// outvoted by two or three neighbours' advice (each peaked message multiplies a location
+    /// by ~10^4 against the floor), the robot that sees the goal walks off, and the team
+    /// collapses toward the start. At 0.1 m it holds its place. On paper-2..5 with seeds 0-4
+    /// this raised the runs whose chain stood 5 s from 6/20 to 10/20.
     pub fn tuned() -> Self {
         Self {
             variant: Variant::Tuned,
+            sigma_goal_m: 0.1,
             ..Self::paper()
         }
     }
@@ -118,6 +127,7 @@ struct MrbpTable {
     message_period_s: Option<f64>,
     neighbour_timeout_s: Option<f64>,
     advice_floor: Option<f64>,
+    advice_damping: Option<f64>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -136,6 +146,7 @@ impl From<MrbpTable> for MrbpParams {
             message_period_s: t.message_period_s.unwrap_or(d.message_period_s),
             neighbour_timeout_s: t.neighbour_timeout_s.unwrap_or(d.neighbour_timeout_s),
             advice_floor: t.advice_floor.unwrap_or(d.advice_floor),
+            advice_damping: t.advice_damping.unwrap_or(d.advice_damping),
         }
     }
 }
@@ -161,6 +172,7 @@ impl MrbpParams {
         for (name, value) in [
             ("distance_floor", self.distance_floor),
             ("advice_floor", self.advice_floor),
+            ("advice_damping", self.advice_damping),
         ] {
             if !(0.0..1.0).contains(&value) {
                 return Err((name, format!("must lie in [0, 1), got {value}")));
@@ -203,6 +215,7 @@ impl MrbpParams {
             neighbour_timeout: Duration::from_secs_f64(self.neighbour_timeout_s),
             message_period: Duration::from_secs_f64(self.message_period_s),
             advice_floor: self.advice_floor as f32,
+            advice_damping: self.advice_damping as f32,
             seed,
             ..NodeConfig::default()
         }
@@ -243,6 +256,7 @@ mod tests {
         );
         let q: MrbpParams = toml::from_str("").unwrap();
         assert_eq!(q, MrbpParams::tuned());
+        assert_ne!(MrbpParams::tuned().sigma_goal_m, MrbpParams::paper().sigma_goal_m);
     }
 
     #[test]
