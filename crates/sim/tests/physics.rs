@@ -171,11 +171,12 @@ fn a_robot_reaches_a_target_through_a_doorway() {
     assert!(ok, "did not arrive in {steps} steps");
 }
 
-/// Known failure: the two robots meet head-on, both dodge toward the same wall and deadlock
-/// (stuck, back off, meet again). VFH+ needs a tie-break (e.g. keep right) before this holds.
+/// Regression: two robots meeting head-on in a corridor both dodged toward the same wall and
+/// deadlocked (stuck, back off, meet again) until the time ran out. With the rule of the road
+/// (aim to pass a robot ahead on the right, prefer right-hand valleys, slow down near it)
+/// they pass each other and both arrive.
 #[test]
-#[ignore = "known failure: head-on deadlock in the corridor, VFH+ tie-break pending"]
-fn two_robots_crossing_in_a_corridor_both_arrive() {
+fn head_on_robots_in_a_corridor_pass_on_the_right_instead_of_deadlocking() {
     // A 10 m x 1.6 m corridor: room for two discs and their safety margins side by side.
     let (w, h) = (200usize, 32usize);
     let cells = (0..w * h)

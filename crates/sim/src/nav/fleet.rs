@@ -67,6 +67,8 @@ impl Fleet {
         let step = world.steps();
         let mut commands = vec![VelocityCommand::STOP; world.len()];
         let mut events = Vec::new();
+        let positions = world.positions();
+        let mut others = Vec::with_capacity(positions.len());
         for (i, nav) in self.navigators.iter_mut().enumerate() {
             if !world.alive(i) {
                 continue;
@@ -77,7 +79,15 @@ impl Fleet {
             }
             // Safe: the scan was filled just above when it was missing.
             let scan = self.scans[i].as_ref().expect("scan present");
-            let (cmd, event) = nav.command(now, world.pose(i), scan);
+            others.clear();
+            others.extend(
+                positions
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &p)| p),
+            );
+            let (cmd, event) = nav.command_with_robots(now, world.pose(i), scan, &others);
             commands[i] = cmd;
             if let Some(e) = event {
                 events.push((i, e));

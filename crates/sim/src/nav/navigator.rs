@@ -3,8 +3,8 @@
 
 use super::{Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
-use mrbp_cos::FreeSpace;
-use std::f64::consts::FRAC_PI_2;
+use mrbp_cos::{FreeSpace, Point};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
 /// Navigation parameters.
@@ -26,6 +26,9 @@ pub struct NavConfig {
     pub heading_gain: f64,
     /// Distance to the target within which the robot slows down, metres.
     pub slow_down_m: f64,
+    /// Another robot nearer than this on the way to the lookahead point, metres, makes the
+    /// robot keep right and slow down.
+    pub keep_right_m: f64,
     /// Bytes of distance fields the fleet keeps for targets planned before (64 MiB holds
     /// fifty routes on a 40 m x 20 m floor of 5 cm cells).
     pub route_cache_bytes: usize,
@@ -44,6 +47,7 @@ impl Default for NavConfig {
             retry_after_s: 5.0,
             heading_gain: 2.0,
             slow_down_m: 0.6,
+            keep_right_m: 2.5,
             route_cache_bytes: 64 << 20,
             vfh: VfhConfig::default(),
         }
@@ -124,14 +128,28 @@ impl Navigator {
         }
     }
 
-    /// The command for this step from the robot's pose and latest laser scan.
+    /// The command for this step from the robot's pose and latest laser scan, knowing of no
+    /// other robot: [`Navigator::command_with_robots`] with none.
     pub fn command(
         &mut self,
         now_s: f64,
         pose: Pose,
         scan: &LaserScan,
     ) -> (VelocityCommand, Option<NavEvent>) {
-        let (cmd, event) = self.decide(now_s, pose, scan);
+        self.command_with_robots(now_s, pose, scan, &[])
+    }
+
+    /// The command for this step from the robot's pose, its latest laser scan, and where the
+    /// other robots are (map frame, as their beacons say): one on the way makes the robot
+    /// keep right and slow down.
+    pub fn command_with_robots(
+        &mut self,
+        now_s: f64,
+        pose: Pose,
+        scan: &LaserScan,
+        robots: &[Point],
+    ) -> (VelocityCommand, Option<NavEvent>) {
+        let (cmd, event) = self.decide(now_s, pose, scan, robots);
         self.last_v = cmd.v;
         (cmd, event)
     }
@@ -141,6 +159,7 @@ impl Navigator {
         now: f64,
         pose: Pose,
         scan: &LaserScan,
+        robots: &[Point],
     ) -> (VelocityCommand, Option<NavEvent>) {
         let Some(route) = self.route.clone() else {
             return (VelocityCommand::STOP, None);
@@ -185,17 +204,19 @@ impl Navigator {
             };
             return (VelocityCommand::STOP, Some(NavEvent::Stuck));
         }
-        (self.steer(pose, look, to_target, scan), None)
+        (self.steer(pose, look, to_target, scan, robots), None)
     }
 
     /// VFH+ toward `look`, or a turn on the spot when it lies outside the laser's view or
-    /// every direction is blocked.
+    /// every direction is blocked. With another robot on the way, the rule of the road: aim
+    /// to pass it on the right, prefer right-hand valleys, and slow down as it nears.
     fn steer(
         &mut self,
         pose: Pose,
-        look: mrbp_cos::Point,
+        look: Point,
         to_target: f64,
         scan: &LaserScan,
+        robots: &[Point],
     ) -> VelocityCommand {
         let bearing = wrap_angle((look.y - pose.y).atan2(look.x - pose.x) - pose.theta);
         let half_fov = scan.angle_increment * scan.ranges.len().saturating_sub(1) as f64 / 2.0;
@@ -210,8 +231,22 @@ impl Navigator {
         if bearing.abs() > face_first {
             return turn_on_spot(bearing);
         }
+        let pass = 2.0 * self.radius + self.cfg.vfh.safety_m + 0.1;
+        let ahead = robot_ahead(pose, bearing, robots, self.cfg.keep_right_m, pass);
+        let (target, keep_right, yield_speed) = match ahead {
+            Some((along, lateral)) => (
+                // Aim beside it: `pass` to the right of its centre, at its distance.
+                bearing + (lateral - pass).min(0.0).atan2(along).max(-FRAC_PI_3),
+                true,
+                ((along - 2.0 * self.radius) / self.cfg.keep_right_m).clamp(0.3, 1.0),
+            ),
+            None => (bearing, false, 1.0),
+        };
         let turn_radius = self.last_v.abs() / self.max_turn_rate;
-        let Some(dir) = self.vfh.steer(scan, bearing, self.radius, turn_radius) else {
+        let Some(dir) = self
+            .vfh
+            .steer(scan, target, self.radius, turn_radius, keep_right)
+        else {
             return turn_on_spot(bearing);
         };
         let w = (self.cfg.heading_gain * dir).clamp(-self.max_turn_rate, self.max_turn_rate);
@@ -225,8 +260,29 @@ impl Navigator {
         } else {
             dir.cos().max(0.0).powi(2)
         };
-        VelocityCommand::new(self.max_speed * align * room * near, w)
+        VelocityCommand::new(self.max_speed * align * room * near * yield_speed, w)
     }
+}
+
+/// The nearest other robot in the band `pass` either side of the ray from `pose` at `bearing`
+/// (relative to the heading), within `range` along it: its distance along the ray and its
+/// offset to the left of it.
+fn robot_ahead(
+    pose: Pose,
+    bearing: f64,
+    robots: &[Point],
+    range: f64,
+    pass: f64,
+) -> Option<(f64, f64)> {
+    let (s, c) = (pose.theta + bearing).sin_cos();
+    robots
+        .iter()
+        .map(|q| {
+            let (x, y) = (q.x - pose.x, q.y - pose.y);
+            (x * c + y * s, y * c - x * s)
+        })
+        .filter(|&(along, lateral)| along > 0.0 && along < range && lateral.abs() < pass)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// The shortest reading within `half_width` of direction `dir`.

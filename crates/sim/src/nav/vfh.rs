@@ -5,6 +5,10 @@
 //! a mask of the directions the robot's turning circles cannot reach past nearby obstacles;
 //! candidate directions at the edges (and centres) of free valleys, and the one of least cost
 //! toward the target, the current heading and the previous choice.
+//!
+//! One rule of the road on top: while the caller says another robot is ahead, directions left
+//! of the target cost extra, so two robots meeting head-on both take the right-hand valley
+//! instead of dodging into the same side and deadlocking.
 
 use crate::world::LaserScan;
 use std::f64::consts::PI;
@@ -30,6 +34,8 @@ pub struct VfhConfig {
     pub mu_heading: f64,
     /// Weight of the angle to the previous choice.
     pub mu_previous: f64,
+    /// Extra cost per radian a candidate lies left of the target while keeping right.
+    pub mu_keep_right: f64,
 }
 
 impl Default for VfhConfig {
@@ -44,6 +50,7 @@ impl Default for VfhConfig {
             mu_target: 5.0,
             mu_heading: 2.0,
             mu_previous: 2.0,
+            mu_keep_right: 8.0,
         }
     }
 }
@@ -70,13 +77,15 @@ impl Vfh {
     /// The direction to drive (radians relative to the heading), or `None` if every
     /// direction within the scan's field of view is blocked. `target` is the target's
     /// direction relative to the heading, `radius` the robot's, `turn_radius` the radius of
-    /// its current turning circles (speed / top turn rate).
+    /// its current turning circles (speed / top turn rate); `keep_right` penalises
+    /// directions left of the target (another robot is ahead).
     pub fn steer(
         &mut self,
         scan: &LaserScan,
         target: f64,
         radius: f64,
         turn_radius: f64,
+        keep_right: bool,
     ) -> Option<f64> {
         let n = self.cfg.sectors;
         let width = 2.0 * PI / n as f64;
@@ -99,7 +108,7 @@ impl Vfh {
         let best = self
             .candidates(&mask, target, width)
             .into_iter()
-            .map(|c| (self.cost(c, target), c))
+            .map(|c| (self.cost(c, target, keep_right), c))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, c)| c);
         if let Some(c) = best {
@@ -200,10 +209,16 @@ impl Vfh {
         out
     }
 
-    fn cost(&self, c: f64, target: f64) -> f64 {
+    fn cost(&self, c: f64, target: f64, keep_right: bool) -> f64 {
+        let left_of_target = if keep_right {
+            crate::world::wrap_angle(c - target).max(0.0)
+        } else {
+            0.0
+        };
         self.cfg.mu_target * angle_between(c, target)
             + self.cfg.mu_heading * c.abs()
             + self.cfg.mu_previous * angle_between(c, self.previous)
+            + self.cfg.mu_keep_right * left_of_target
     }
 }
 
@@ -236,7 +251,9 @@ mod tests {
     #[test]
     fn an_open_scan_steers_straight_at_the_target() {
         let mut vfh = Vfh::new(VfhConfig::default());
-        let dir = vfh.steer(&scan_with(|_| 8.0), 0.3, 0.2, 0.3).unwrap();
+        let dir = vfh
+            .steer(&scan_with(|_| 8.0), 0.3, 0.2, 0.3, false)
+            .unwrap();
         assert!((dir - 0.3).abs() < 1e-9);
     }
 
@@ -245,7 +262,7 @@ mod tests {
         let mut vfh = Vfh::new(VfhConfig::default());
         // A post 0.45 m ahead, about 0.15 m wide.
         let scan = scan_with(|a| if a.abs() < 0.15 { 0.45 } else { 8.0 });
-        let dir = vfh.steer(&scan, 0.0, 0.2, 0.1).unwrap();
+        let dir = vfh.steer(&scan, 0.0, 0.2, 0.1, false).unwrap();
         assert!(dir.abs() > 0.35, "must clear the post: {dir}");
         assert!(dir.abs() < 1.6, "but not turn back: {dir}");
     }
@@ -253,6 +270,18 @@ mod tests {
     #[test]
     fn a_wall_all_round_leaves_no_direction() {
         let mut vfh = Vfh::new(VfhConfig::default());
-        assert_eq!(vfh.steer(&scan_with(|_| 0.3), 0.0, 0.2, 0.3), None);
+        assert_eq!(vfh.steer(&scan_with(|_| 0.3), 0.0, 0.2, 0.3, false), None);
+    }
+
+    #[test]
+    fn keeping_right_takes_the_right_hand_valley_round_a_robot_dead_ahead() {
+        // A disc 0.5 m dead ahead: two equal valleys, one each side.
+        let scan = scan_with(|a| if a.abs() < 0.3 { 0.5 } else { 8.0 });
+        let mut vfh = Vfh::new(VfhConfig::default());
+        let dir = vfh.steer(&scan, 0.0, 0.2, 0.1, true).unwrap();
+        assert!(dir < -0.35, "must pass on the right: {dir}");
+        let mut vfh = Vfh::new(VfhConfig::default());
+        let mirrored = scan_with(|a| if a.abs() < 0.3 { 0.5 } else { 8.0 });
+        assert!(vfh.steer(&mirrored, 0.05, 0.2, 0.1, true).unwrap() < 0.0);
     }
 }
