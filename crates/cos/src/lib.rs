@@ -49,7 +49,7 @@ pub use lattice_geodesic::LatticeGraph;
 pub use minimal_chain::minimal_chain;
 pub use model::{ChainOfSight, CosError, PsiSource};
 pub use observation::{CosObservation, EvidenceParts};
-pub use params::{CosParams, PsiRule};
+pub use params::{CosParams, OccupancyRule, PsiRule};
 pub use psi::build_psi;
 pub use psi_cache::cache_key;
 pub use visibility::{sees, segment_is_free, walk};

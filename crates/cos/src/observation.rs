@@ -2,7 +2,7 @@
 
 use mrbp_bp::Distribution;
 
-use crate::{CosParams, Lattice, LocationId, Point};
+use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
 
 /// What one robot perceives, with the geodesic distance from it to every location computed
 /// once (by [`ChainOfSight::observe`](crate::ChainOfSight::observe)).
@@ -90,7 +90,7 @@ impl CosObservation {
             }
         }
         let mut occupancy = vec![1.0f32; n];
-        self.occupancy_into(shared_beliefs, &mut occupancy);
+        self.occupancy_into(params.occupancy, shared_beliefs, &mut occupancy);
         EvidenceParts {
             distance: self.distance_factor.clone(),
             goal,
@@ -117,10 +117,15 @@ impl CosObservation {
                 *o *= (-d2 / s2).exp() as f32;
             }
         }
-        self.occupancy_into(shared_beliefs, out);
+        self.occupancy_into(params.occupancy, shared_beliefs, out);
     }
 
-    fn occupancy_into(&self, shared_beliefs: &[&Distribution], out: &mut [f32]) {
+    fn occupancy_into(
+        &self,
+        rule: OccupancyRule,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
         for id in &self.blocked {
             if let Some(o) = out.get_mut(id.index()) {
                 *o = 0.0;
@@ -130,9 +135,17 @@ impl CosObservation {
             if b.len() != out.len() {
                 continue;
             }
+            let scale = match rule {
+                OccupancyRule::Belief => 1.0,
+                OccupancyRule::Claim => {
+                    let peak = b.as_slice().iter().copied().fold(0.0f32, f32::max);
+                    // A distribution has positive mass somewhere.
+                    1.0 / peak.max(f32::MIN_POSITIVE)
+                }
+            };
             let mut max = 0.0f32;
             for (o, &p) in out.iter_mut().zip(b.as_slice()) {
-                *o *= (1.0 - p).max(0.0);
+                *o *= (1.0 - p * scale).max(0.0);
                 max = max.max(*o);
             }
             if max > 0.0 && max < 1e-20 {
@@ -190,7 +203,18 @@ mod tests {
             .unwrap()
             .0;
         let mut out = vec![1.0; 3];
-        obs.occupancy_into(&[&b, &b], &mut out);
+        obs.occupancy_into(OccupancyRule::Belief, &[&b, &b], &mut out);
         assert_eq!(out, vec![0.25, 0.25, 0.0]);
+    }
+
+    #[test]
+    fn the_claim_rule_rules_out_the_location_a_neighbour_most_believes_in() {
+        let obs = CosObservation::new(Point::default(), false, vec![], vec![1.0; 3], 0.01);
+        let b = Distribution::from_weights(vec![0.5, 0.25, 0.25], None)
+            .unwrap()
+            .0;
+        let mut out = vec![1.0; 3];
+        obs.occupancy_into(OccupancyRule::Claim, &[&b], &mut out);
+        assert_eq!(out, vec![0.0, 0.5, 0.5]);
     }
 }

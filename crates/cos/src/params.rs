@@ -12,6 +12,20 @@ pub enum PsiRule {
     Paper,
 }
 
+/// How a neighbour's shared belief `b_k` rules out locations in the occupancy factor `O`
+/// (paper Eq. 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum OccupancyRule {
+    /// The paper's `1 - b_k(x)`: a spread belief (a message's Gaussian spans a few dozen
+    /// locations) rules out little anywhere.
+    #[default]
+    Belief,
+    /// `1 - b_k(x) / max b_k`: the location `k` most believes in is ruled out completely and
+    /// the others in proportion, so that "locations which are already assigned to other
+    /// robots" (paper Sec. V) are avoided however spread `k`'s belief is.
+    Claim,
+}
+
 /// Everything the model depends on besides the map and the start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CosParams {
@@ -29,6 +43,8 @@ pub struct CosParams {
     pub distance_floor: f64,
     /// The rule for rows of locations that see the start.
     pub psi_rule: PsiRule,
+    /// How neighbours' shared beliefs enter the occupancy factor.
+    pub occupancy: OccupancyRule,
 }
 
 impl Default for CosParams {
@@ -41,6 +57,7 @@ impl Default for CosParams {
             sigma_psi_m: 0.5,
             distance_floor: 0.01,
             psi_rule: PsiRule::SeesStartUniform,
+            occupancy: OccupancyRule::Belief,
         }
     }
 }

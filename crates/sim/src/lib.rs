@@ -25,7 +25,7 @@ mod seed;
 pub mod trial;
 pub mod world;
 
-pub use params::{MrbpParams, PsiRuleName, Variant};
+pub use params::{MrbpParams, OccupancyName, PsiRuleName, Variant};
 pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot};
 pub use scenario::{
     CutVertex, Fault, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,

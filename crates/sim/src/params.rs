@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use mrbp_cos::{CosParams, PsiRule};
+use mrbp_cos::{CosParams, OccupancyRule, PsiRule};
 use mrbp_node::NodeConfig;
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +15,17 @@ pub enum PsiRuleName {
     SeesStartUniform,
     /// The paper's literal rule: such a location's target is the start itself.
     Paper,
+}
+
+/// How neighbours' shared beliefs rule out locations (see [`mrbp_cos::OccupancyRule`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OccupancyName {
+    /// The paper's `1 - b_k(x)`.
+    #[default]
+    Belief,
+    /// `1 - b_k(x) / max b_k`: a neighbour's most believed location is ruled out.
+    Claim,
 }
 
 /// A named set of defaults for the `[mrbp]` table.
@@ -49,6 +60,8 @@ pub struct MrbpParams {
     pub distance_floor: f64,
     /// The psi rule.
     pub psi_rule: PsiRuleName,
+    /// How neighbours' shared beliefs enter the occupancy factor `O`.
+    pub occupancy: OccupancyName,
     /// Seconds between beacons.
     pub beacon_period_s: f64,
     /// Seconds between advice messages.
@@ -79,6 +92,7 @@ impl MrbpParams {
             sigma_psi_m: 0.5,
             distance_floor: 0.01,
             psi_rule: PsiRuleName::SeesStartUniform,
+            occupancy: OccupancyName::Belief,
             beacon_period_s: 0.5,
             message_period_s: 1.0,
             neighbour_timeout_s: 1.5,
@@ -123,6 +137,7 @@ struct MrbpTable {
     sigma_psi_m: Option<f64>,
     distance_floor: Option<f64>,
     psi_rule: Option<PsiRuleName>,
+    occupancy: Option<OccupancyName>,
     beacon_period_s: Option<f64>,
     message_period_s: Option<f64>,
     neighbour_timeout_s: Option<f64>,
@@ -142,6 +157,7 @@ impl From<MrbpTable> for MrbpParams {
             sigma_psi_m: t.sigma_psi_m.unwrap_or(d.sigma_psi_m),
             distance_floor: t.distance_floor.unwrap_or(d.distance_floor),
             psi_rule: t.psi_rule.unwrap_or(d.psi_rule),
+            occupancy: t.occupancy.unwrap_or(d.occupancy),
             beacon_period_s: t.beacon_period_s.unwrap_or(d.beacon_period_s),
             message_period_s: t.message_period_s.unwrap_or(d.message_period_s),
             neighbour_timeout_s: t.neighbour_timeout_s.unwrap_or(d.neighbour_timeout_s),
@@ -205,6 +221,10 @@ impl MrbpParams {
                 PsiRuleName::SeesStartUniform => PsiRule::SeesStartUniform,
                 PsiRuleName::Paper => PsiRule::Paper,
             },
+            occupancy: match self.occupancy {
+                OccupancyName::Belief => OccupancyRule::Belief,
+                OccupancyName::Claim => OccupancyRule::Claim,
+            },
         }
     }
 
@@ -256,7 +276,10 @@ mod tests {
         );
         let q: MrbpParams = toml::from_str("").unwrap();
         assert_eq!(q, MrbpParams::tuned());
-        assert_ne!(MrbpParams::tuned().sigma_goal_m, MrbpParams::paper().sigma_goal_m);
+        assert_ne!(
+            MrbpParams::tuned().sigma_goal_m,
+            MrbpParams::paper().sigma_goal_m
+        );
     }
 
     #[test]
