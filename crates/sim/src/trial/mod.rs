@@ -108,6 +108,15 @@ pub fn run_trial(
     Ok(trial.finish())
 }
 
+/// The robot a scheduled kill takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Victim {
+    /// A robot by index.
+    Robot(usize),
+    /// Whichever robot is the cut vertex of the chain when the kill is due.
+    CutVertex,
+}
+
 /// A trial in progress.
 struct Trial<'a> {
     scenario: &'a Scenario,
@@ -124,7 +133,7 @@ struct Trial<'a> {
     recovery: Option<ChainWatch>,
     killed: Option<(usize, f64)>,
     pending_cut_vertex_kill: Option<f64>,
-    kills: Vec<(usize, f64)>,
+    kills: Vec<(Victim, f64)>,
     last_chain: Option<Vec<usize>>,
     last_positions: Vec<Point>,
     poses: PoseLog,
@@ -184,7 +193,9 @@ impl<'a> Trial<'a> {
         let mut pending_cut_vertex_kill = None;
         for fault in &scenario.faults {
             match *fault {
-                Fault::KillRobot { robot, at_s } => kills.push((robot as usize, at_s)),
+                Fault::KillRobot { robot, at_s } => {
+                    kills.push((Victim::Robot(robot as usize), at_s))
+                }
                 Fault::KillCutVertex { after_chain_s } => {
                     pending_cut_vertex_kill = Some(after_chain_s)
                 }
@@ -380,7 +391,7 @@ impl<'a> Trial<'a> {
                 },
             );
             if let Some(after) = self.pending_cut_vertex_kill {
-                self.kills.push((usize::MAX, t + after));
+                self.kills.push((Victim::CutVertex, t + after));
             }
         }
         if let Some(recovery) = &mut self.recovery {
@@ -409,20 +420,19 @@ impl<'a> Trial<'a> {
         }
     }
 
-    /// Kills due at `t`. `usize::MAX` stands for the cut vertex of the standing chain.
+    /// Kills due at `t`.
     fn apply_kills(&mut self, t: f64) {
-        let due: Vec<(usize, f64)> = self
+        let due: Vec<(Victim, f64)> = self
             .kills
             .iter()
             .copied()
             .filter(|&(_, at)| at <= t)
             .collect();
         self.kills.retain(|&(_, at)| at > t);
-        for (robot, _) in due {
-            let victim = if robot == usize::MAX {
-                self.cut_vertex()
-            } else {
-                Some(robot)
+        for (victim, _) in due {
+            let victim = match victim {
+                Victim::CutVertex => self.cut_vertex(),
+                Victim::Robot(robot) => Some(robot),
             };
             let Some(victim) = victim.filter(|&v| self.world.alive(v)) else {
                 continue;
