@@ -49,6 +49,12 @@ impl Fleet {
         &self.navigators[i]
     }
 
+    /// Robot `i`'s latest laser scan (taken at the laser's rate), if it has one yet.
+    /// Panics if `i` is not a robot.
+    pub fn scan(&self, i: usize) -> Option<&LaserScan> {
+        self.scans[i].as_ref()
+    }
+
     /// The routes planned and kept so far.
     pub fn routes(&self) -> &RouteCache {
         &self.routes

@@ -3,15 +3,17 @@
 //!
 //! A team re-allocates often and comes back to the same few targets, and a route is one
 //! full-map Dijkstra: planning a target once and keeping its field saves most of the planning.
+//! A route some robot still follows is always kept (its field is in memory anyway) and does
+//! not count against the budget; the idle ones are evicted least recently used first.
 //! Recency is a logical clock ticked on every lookup, so eviction order depends only on the
-//! sequence of lookups: a seed reproduces it.
+//! sequence of lookups and routes followed: a seed reproduces it.
 
 use super::Route;
 use mrbp_cos::{FreeSpace, Point};
 use std::collections::BTreeMap;
 
-/// Recently used routes, at most `budget_bytes` of distance fields (but always the one just
-/// planned, however large).
+/// The routes robots follow, and recently used idle ones up to `budget_bytes` of distance
+/// fields (the one just planned is kept however large).
 #[derive(Debug, Clone)]
 pub struct RouteCache {
     budget_bytes: usize,
@@ -46,7 +48,7 @@ impl RouteCache {
         let route = Route::plan(free, target)?;
         self.plans += 1;
         let bytes = field_bytes(&route);
-        while self.used_bytes + bytes > self.budget_bytes && self.evict_oldest() {}
+        while self.idle_bytes() + bytes > self.budget_bytes && self.evict_oldest_idle() {}
         self.used_bytes += bytes;
         self.entries.insert(key, (route.clone(), self.clock));
         Some(route)
@@ -62,7 +64,7 @@ impl RouteCache {
         self.entries.is_empty()
     }
 
-    /// Bytes of distance fields held.
+    /// Bytes of distance fields held, followed or idle.
     pub fn used_bytes(&self) -> usize {
         self.used_bytes
     }
@@ -72,12 +74,22 @@ impl RouteCache {
         self.plans
     }
 
-    /// Drop the least recently used route; false when there is none.
-    fn evict_oldest(&mut self) -> bool {
+    /// Bytes of the fields no robot follows (only the cache holds them).
+    fn idle_bytes(&self) -> usize {
+        self.entries
+            .values()
+            .filter(|(r, _)| is_idle(r))
+            .map(|(r, _)| field_bytes(r))
+            .sum()
+    }
+
+    /// Drop the least recently used idle route; false when there is none.
+    fn evict_oldest_idle(&mut self) -> bool {
         // Clocks are unique, so the oldest entry is unique: no tie for the map order to break.
         let Some(key) = self
             .entries
             .iter()
+            .filter(|(_, (r, _))| is_idle(r))
             .min_by_key(|(_, (_, used))| *used)
             .map(|(k, _)| *k)
         else {
@@ -88,6 +100,11 @@ impl RouteCache {
         }
         true
     }
+}
+
+/// Whether only the cache holds this route's field.
+fn is_idle(route: &Route) -> bool {
+    std::sync::Arc::strong_count(route.field()) == 1
 }
 
 /// Heap bytes of a route's distance field.
@@ -138,6 +155,28 @@ mod tests {
         cache.route(&free, b);
         assert_eq!(cache.plans(), 4, "b was evicted");
         assert!(cache.used_bytes() <= 2 * 200 * 4);
+    }
+
+    /// Regression: with more targets in use than the budget holds, every lookup evicted a
+    /// route robots were following, and the next robot sent there planned it again.
+    #[test]
+    fn routes_robots_follow_are_never_evicted() {
+        let free = open_free();
+        let mut cache = RouteCache::new(200 * 4);
+        let targets: Vec<Point> = (0..5)
+            .map(|k| Point::new(0.15 + 0.3 * k as f64, 0.5))
+            .collect();
+        let followed: Vec<Route> = targets
+            .iter()
+            .map(|&t| cache.route(&free, t).unwrap())
+            .collect();
+        for &t in &targets {
+            cache.route(&free, t);
+        }
+        assert_eq!(cache.plans(), 5);
+        drop(followed);
+        cache.route(&free, Point::new(0.5, 0.7));
+        assert_eq!(cache.len(), 1, "idle routes over the budget are evicted");
     }
 
     #[test]

@@ -46,7 +46,8 @@ pub fn sweep(
     let near: Vec<Point> = discs
         .iter()
         .copied()
-        .filter(|d| d.distance(from) <= reach)
+        // Squared: a disc beyond `reach` could not shorten a beam anyway.
+        .filter(|d| (d.x - from.x).powi(2) + (d.y - from.y).powi(2) <= reach * reach)
         .collect();
     // Beam directions by rotating the first one: two trigonometric calls per sweep, not two
     // per beam.

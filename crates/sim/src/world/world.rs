@@ -219,13 +219,12 @@ impl World {
             let start = self.bodies[i].pose;
             let reach = 2.0 * r + v.abs() * dt + 1e-9;
             others.clear();
+            // Squared distances: a robot at the edge of `reach` cannot stop this one anyway.
             others.extend(
                 self.bodies
                     .iter()
                     .enumerate()
-                    .filter(|&(j, b)| {
-                        j != i && b.pose.position().distance(start.position()) < reach
-                    })
+                    .filter(|&(j, b)| j != i && squared(b.pose.position(), start) < reach * reach)
                     .map(|(j, b)| (j, b.pose.position())),
             );
             let a = advance(&self.map, r, start, (v, w), dt, &others);
@@ -242,6 +241,12 @@ impl World {
         self.steps += 1;
         report
     }
+}
+
+/// Squared distance from `p` to the position of `pose`.
+fn squared(p: Point, pose: Pose) -> f64 {
+    let (dx, dy) = (p.x - pose.x, p.y - pose.y);
+    dx * dx + dy * dy
 }
 
 /// Check that every numeric config field is positive and finite.
