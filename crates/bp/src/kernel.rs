@@ -52,17 +52,17 @@ pub enum KernelError {
 /// Memory is 8 bytes per nonzero (a `u32` column and an `f32` weight) plus 4 bytes per row.
 /// It is never densified.
 ///
-/// A row may also be *uniform*: `psi(x_j, x_i) = 1 / columns()` for every `x_i`, a sender
-/// state that advises nothing. Such a row is stored as its index alone (4 bytes), not as a
-/// dense row, and costs one addition per message instead of `columns()`.
+/// A row may also have a *uniform part*: `psi(x_j, x_i) += w / columns()` for every `x_i`
+/// (with `w = 1` and no entries, a sender state that advises nothing). It is stored as the
+/// row and its weight (8 bytes), not as a dense row, and costs one addition per message.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SparseKernel {
     columns: usize,
     row_starts: Vec<u32>,
     cols: Vec<u32>,
     weights: Vec<f32>,
-    /// Rows that are uniform over all columns, ascending.
-    uniform_rows: Vec<u32>,
+    /// Rows with a uniform part `weight / columns` on every column, ascending by row.
+    uniform: Vec<(u32, f32)>,
 }
 
 impl SparseKernel {
@@ -78,7 +78,7 @@ impl SparseKernel {
             row_starts: vec![0],
             cols: Vec::new(),
             weights: Vec::new(),
-            uniform_rows: Vec::new(),
+            uniform: Vec::new(),
         };
         let mut row_buf: Vec<(u32, f32)> = Vec::new();
         for (row, entries) in rows.into_iter().enumerate() {
@@ -110,36 +110,75 @@ impl SparseKernel {
     /// Marks `rows` as uniform (they must have no explicit entries): a sender in such a
     /// state recommends every recipient state alike.
     pub fn with_uniform_rows(
-        mut self,
+        self,
         rows: impl IntoIterator<Item = usize>,
     ) -> Result<Self, KernelError> {
-        for row in rows {
-            if row >= self.rows() {
-                return Err(KernelError::UniformRowOutOfRange {
-                    row,
-                    rows: self.rows(),
-                });
-            }
-            let entries = self.row(row).0.len();
+        let rows: Vec<usize> = rows.into_iter().collect();
+        for &row in &rows {
+            let entries = self.row_checked(row)?.0.len();
             if entries > 0 {
                 return Err(KernelError::UniformRowNotEmpty { row, entries });
             }
-            // rows() fits a u32: it is bounded by the u32 row offsets.
-            self.uniform_rows.push(row as u32);
         }
-        self.uniform_rows.sort_unstable();
-        self.uniform_rows.dedup();
+        self.with_uniform_parts(rows.into_iter().map(|r| (r, 1.0)))
+    }
+
+    /// Adds a uniform part to rows: `psi(x_j, x_i) += weight / columns()` for every `x_i`,
+    /// on top of the row's explicit entries. A row given twice gets the sum of its weights.
+    pub fn with_uniform_parts(
+        mut self,
+        parts: impl IntoIterator<Item = (usize, f32)>,
+    ) -> Result<Self, KernelError> {
+        for (row, weight) in parts {
+            self.row_checked(row)?;
+            if !(weight.is_finite() && weight >= 0.0) {
+                return Err(KernelError::BadWeight {
+                    row,
+                    column: u32::MAX,
+                    value: weight,
+                });
+            }
+            if weight > 0.0 {
+                // rows() fits a u32: it is bounded by the u32 row offsets.
+                self.uniform.push((row as u32, weight));
+            }
+        }
+        self.uniform.sort_unstable_by_key(|&(r, _)| r);
+        self.uniform.dedup_by(|later, first| {
+            let same = later.0 == first.0;
+            if same {
+                first.1 += later.1;
+            }
+            same
+        });
         Ok(self)
     }
 
-    /// The rows that are uniform over all columns, ascending.
-    pub fn uniform_rows(&self) -> &[u32] {
-        &self.uniform_rows
+    /// The rows with a uniform part and its weight, ascending by row.
+    pub fn uniform_parts(&self) -> &[(u32, f32)] {
+        &self.uniform
     }
 
-    /// Whether a row is uniform over all columns.
+    /// The weight of a row's uniform part (0 when it has none).
+    pub fn uniform_weight(&self, row: usize) -> f32 {
+        self.uniform
+            .binary_search_by_key(&(row as u32), |&(r, _)| r)
+            .map_or(0.0, |i| self.uniform[i].1)
+    }
+
+    /// Whether a row is uniform over all columns and nothing else.
     pub fn is_uniform_row(&self, row: usize) -> bool {
-        self.uniform_rows.binary_search(&(row as u32)).is_ok()
+        self.uniform_weight(row) > 0.0 && self.row(row).0.is_empty()
+    }
+
+    fn row_checked(&self, row: usize) -> Result<(&[u32], &[f32]), KernelError> {
+        if row >= self.rows() {
+            return Err(KernelError::UniformRowOutOfRange {
+                row,
+                rows: self.rows(),
+            });
+        }
+        Ok(self.row(row))
     }
 
     /// Number of rows (states of the sender `x_j`).
@@ -159,7 +198,7 @@ impl SparseKernel {
 
     /// Bytes held by the kernel's arrays.
     pub fn memory_bytes(&self) -> usize {
-        (self.row_starts.len() + self.cols.len() + self.weights.len() + self.uniform_rows.len()) * 4
+        (self.row_starts.len() + self.cols.len() + self.weights.len() + 2 * self.uniform.len()) * 4
     }
 
     /// The columns and weights of one row.
@@ -193,11 +232,11 @@ impl SparseKernel {
                 out,
             );
         }
-        // Uniform rows have no explicit entries: their mass spreads evenly over all columns.
+        // A row's uniform part spreads its share of the mass evenly over all columns.
         let uniform_mass: f64 = self
-            .uniform_rows
+            .uniform
             .iter()
-            .map(|&row| f64::from(h[row as usize]))
+            .map(|&(row, w)| f64::from(h[row as usize]) * f64::from(w))
             .sum();
         if uniform_mass > 0.0 {
             let share = (uniform_mass / self.columns as f64) as f32;
@@ -257,6 +296,19 @@ mod tests {
         let mut out = vec![0.0; 4];
         k.accumulate_transposed(&[1.0, 2.0], &mut out);
         assert_eq!(out, vec![1.5, 0.5, 0.5, 0.5]);
+    }
+
+    #[test]
+    fn a_uniform_part_adds_to_the_explicit_entries() {
+        let k = SparseKernel::from_rows(2, vec![vec![(0, 0.5)]])
+            .unwrap()
+            .with_uniform_parts([(0, 0.25), (0, 0.25)])
+            .unwrap();
+        assert_eq!(k.uniform_weight(0), 0.5);
+        assert!(!k.is_uniform_row(0));
+        let mut out = vec![0.0; 2];
+        k.accumulate_transposed(&[2.0], &mut out);
+        assert_eq!(out, vec![1.5, 0.5]);
     }
 
     #[test]

@@ -45,6 +45,14 @@ pub struct CosParams {
     pub psi_rule: PsiRule,
     /// How neighbours' shared beliefs enter the occupancy factor.
     pub occupancy: OccupancyRule,
+    /// Weight of the backward half of `psi` (0: the paper's kernel). The paper's `psi`
+    /// points one way: a robot at `l` advises the others to go to `l`'s target, one stage
+    /// toward the start. With weight `w`, each row is `(1 - w)` that advice and `w` times
+    /// "go where your target is me", the stage toward the goal (the transposed kernel,
+    /// row-normalised). A pairwise Markov random field's potential is the same seen from
+    /// either robot, and the forward kernel alone is not: with it, a robot that sees the
+    /// start advises nothing at all, so nobody is asked to hold the stage before it.
+    pub psi_backward: f64,
 }
 
 impl Default for CosParams {
@@ -58,6 +66,7 @@ impl Default for CosParams {
             distance_floor: 0.01,
             psi_rule: PsiRule::SeesStartUniform,
             occupancy: OccupancyRule::Belief,
+            psi_backward: 0.0,
         }
     }
 }

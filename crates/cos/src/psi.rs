@@ -25,22 +25,67 @@ pub fn build_psi(
         .par_iter()
         .map(|&l| row(map, lattice, start, start_distance, params, l))
         .collect();
-    let uniform: Vec<usize> = (0..rows.len())
-        .filter(|&r| matches!(rows[r], Row::Uniform))
+    let rows = if params.psi_backward > 0.0 {
+        both_ways(rows, params.psi_backward as f32)
+    } else {
+        rows
+    };
+    let uniform: Vec<(usize, f32)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.uniform > 0.0)
+        .map(|(l, r)| (l, r.uniform))
         .collect();
-    let entries = rows.into_iter().map(|r| match r {
-        Row::Uniform => Vec::new(),
-        Row::Sparse(entries) => entries,
-    });
-    SparseKernel::from_rows(lattice.len(), entries)?.with_uniform_rows(uniform)
+    let entries = rows.into_iter().map(|r| r.entries);
+    SparseKernel::from_rows(lattice.len(), entries)?.with_uniform_parts(uniform)
 }
 
-/// One row of `psi`.
-enum Row {
-    /// A location that advises nothing: uniform over every location.
-    Uniform,
-    /// The weights of the locations it recommends, normalised.
-    Sparse(Vec<(u32, f32)>),
+/// Each row becomes `1 - backward` itself and `backward` the transposed kernel's row
+/// (normalised), so that a robot at `l` also advises "go where your target is me". Rows
+/// nobody targets stay as they are.
+fn both_ways(rows: Vec<Row>, backward: f32) -> Vec<Row> {
+    let mut back: Vec<Vec<(u32, f32)>> = vec![Vec::new(); rows.len()];
+    for (l, r) in rows.iter().enumerate() {
+        for &(x, w) in &r.entries {
+            // Lattice ids fit a u32: the kernel's columns are u32.
+            back[x as usize].push((l as u32, w));
+        }
+    }
+    rows.into_iter()
+        .zip(back)
+        .map(|(forward, back)| {
+            let sum: f32 = back.iter().map(|&(_, w)| w).sum();
+            if sum <= 0.0 {
+                return forward;
+            }
+            let mut entries: Vec<(u32, f32)> = forward
+                .entries
+                .iter()
+                .map(|&(x, w)| (x, (1.0 - backward) * w))
+                .chain(back.iter().map(|&(x, w)| (x, backward * w / sum)))
+                .collect();
+            entries.sort_unstable_by_key(|&(x, _)| x);
+            entries.dedup_by(|later, first| {
+                let same = later.0 == first.0;
+                if same {
+                    first.1 += later.1;
+                }
+                same
+            });
+            Row {
+                uniform: (1.0 - backward) * forward.uniform,
+                entries,
+            }
+        })
+        .collect()
+}
+
+/// One row of `psi`: a uniform part and explicit entries, summing to one together.
+struct Row {
+    /// Weight spread evenly over every location (1 for a location that advises nothing).
+    uniform: f32,
+    /// The locations it recommends and their weights.
+    entries: Vec<(u32, f32)>,
 }
 
 /// One row of `psi`, normalised to sum 1.
@@ -63,7 +108,12 @@ fn row(
     let mut entries = Vec::new();
     if sees(map, p, start, range) {
         match params.psi_rule {
-            PsiRule::SeesStartUniform => return Row::Uniform,
+            PsiRule::SeesStartUniform => {
+                return Row {
+                    uniform: 1.0,
+                    entries: Vec::new(),
+                }
+            }
             PsiRule::Paper => entries = around_target(map, lattice, params, p, start, &in_range),
         }
     }
@@ -79,7 +129,10 @@ fn row(
     for e in &mut entries {
         e.1 /= sum;
     }
-    Row::Sparse(entries)
+    Row {
+        uniform: 0.0,
+        entries,
+    }
 }
 
 /// `t(l)`: among the locations in range that `p` sees, the one nearest to the start by
@@ -191,5 +244,26 @@ mod tests {
             .all(|&c| lattice.point(LocationId(c)).distance(start) <= 1.5 + 1e-9));
         let far = lattice.nearest(Point::new(10.75, 1.55)).unwrap();
         assert_eq!(uniform.row(far.index()), paper.row(far.index()));
+    }
+
+    #[test]
+    fn the_backward_half_keeps_rows_normalised_and_makes_start_rows_advise_the_next_stage() {
+        let (map, lattice, d, start) = corridor();
+        let params = CosParams {
+            psi_backward: 0.25,
+            ..CosParams::default()
+        };
+        let psi = build_psi(&map, &lattice, start, &d, &params).unwrap();
+        for r in 0..psi.rows() {
+            let total: f32 = psi.row(r).1.iter().sum::<f32>() + psi.uniform_weight(r);
+            assert!((total - 1.0).abs() < 1e-5, "row {r} sums to {total}");
+        }
+        // A location that sees the start advised nothing; now a quarter of its row asks for
+        // a robot at the locations whose target it is, farther from the start.
+        let near = lattice.nearest(Point::new(3.25, 1.55)).unwrap();
+        assert!((psi.uniform_weight(near.index()) - 0.75).abs() < 1e-6);
+        let (cols, _) = psi.row(near.index());
+        assert!(!cols.is_empty());
+        assert!(cols.iter().all(|&c| lattice.point(LocationId(c)).x > 3.25));
     }
 }

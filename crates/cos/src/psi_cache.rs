@@ -17,12 +17,12 @@ use sha2::{Digest, Sha256};
 
 use crate::{CosParams, GridMap, Point, PsiRule};
 
-const MAGIC: &[u8; 8] = b"MRBPPSI2";
+const MAGIC: &[u8; 8] = b"MRBPPSI3";
 
 /// The cache key of a `psi`: every input it depends on.
 pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
     let mut h = Sha256::new();
-    h.update(b"mrbp-cos psi v2");
+    h.update(b"mrbp-cos psi v3");
     h.update((map.width() as u64).to_le_bytes());
     h.update((map.height() as u64).to_le_bytes());
     h.update(map.resolution().to_le_bytes());
@@ -49,6 +49,7 @@ pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
         PsiRule::SeesStartUniform => 0u8,
         PsiRule::Paper => 1u8,
     }]);
+    h.update(params.psi_backward.to_le_bytes());
     h.finalize().into()
 }
 
@@ -64,7 +65,7 @@ pub fn store(path: &Path, key: &[u8; 32], kernel: &SparseKernel) -> io::Result<(
     let mut buf = Vec::with_capacity(64 + kernel.memory_bytes() + 32);
     buf.extend_from_slice(MAGIC);
     buf.extend_from_slice(key);
-    let uniform = kernel.uniform_rows();
+    let uniform = kernel.uniform_parts();
     for v in [rows, kernel.columns(), kernel.nonzeros(), uniform.len()] {
         buf.extend_from_slice(&(v as u64).to_le_bytes());
     }
@@ -84,8 +85,9 @@ pub fn store(path: &Path, key: &[u8; 32], kernel: &SparseKernel) -> io::Result<(
             buf.extend_from_slice(&w.to_le_bytes());
         }
     }
-    for r in uniform {
+    for (r, w) in uniform {
         buf.extend_from_slice(&r.to_le_bytes());
+        buf.extend_from_slice(&w.to_le_bytes());
     }
     let sum = Sha256::digest(&buf);
     buf.extend_from_slice(&sum);
@@ -119,7 +121,7 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
     let uniform = usize::try_from(r.u64()?).ok()?;
     let expected = (8 + 32 + 32 + 4 * (rows.checked_add(1)?))
         .checked_add(nnz.checked_mul(8)?)?
-        .checked_add(uniform.checked_mul(4)?)?;
+        .checked_add(uniform.checked_mul(8)?)?;
     if body.len() != expected {
         return None;
     }
@@ -128,8 +130,8 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
     let weights: Vec<f32> = (0..nnz)
         .map(|_| r.u32().map(f32::from_bits))
         .collect::<Option<_>>()?;
-    let uniform_rows: Vec<usize> = (0..uniform)
-        .map(|_| r.u32().map(|row| row as usize))
+    let uniform_parts: Vec<(usize, f32)> = (0..uniform)
+        .map(|_| Some((r.u32()? as usize, f32::from_bits(r.u32()?))))
         .collect::<Option<_>>()?;
     if starts.first() != Some(&0) || starts.last() != Some(&(nnz as u32)) {
         return None;
@@ -146,7 +148,7 @@ fn parse(bytes: &[u8], key: &[u8; 32]) -> Option<SparseKernel> {
     });
     let kernel = SparseKernel::from_rows(columns, rows_iter)
         .ok()?
-        .with_uniform_rows(uniform_rows)
+        .with_uniform_parts(uniform_parts)
         .ok()?;
     (kernel.nonzeros() == nnz).then_some(kernel)
 }

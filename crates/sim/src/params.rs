@@ -62,6 +62,9 @@ pub struct MrbpParams {
     pub psi_rule: PsiRuleName,
     /// How neighbours' shared beliefs enter the occupancy factor `O`.
     pub occupancy: OccupancyName,
+    /// Weight of `psi`'s backward half, toward the goal (0: the paper's kernel; see
+    /// [`mrbp_cos::CosParams::psi_backward`]).
+    pub psi_backward: f64,
     /// Seconds between beacons.
     pub beacon_period_s: f64,
     /// Seconds between advice messages.
@@ -93,6 +96,7 @@ impl MrbpParams {
             distance_floor: 0.01,
             psi_rule: PsiRuleName::SeesStartUniform,
             occupancy: OccupancyName::Belief,
+            psi_backward: 0.0,
             beacon_period_s: 0.5,
             message_period_s: 1.0,
             neighbour_timeout_s: 1.5,
@@ -138,6 +142,7 @@ struct MrbpTable {
     distance_floor: Option<f64>,
     psi_rule: Option<PsiRuleName>,
     occupancy: Option<OccupancyName>,
+    psi_backward: Option<f64>,
     beacon_period_s: Option<f64>,
     message_period_s: Option<f64>,
     neighbour_timeout_s: Option<f64>,
@@ -158,6 +163,7 @@ impl From<MrbpTable> for MrbpParams {
             distance_floor: t.distance_floor.unwrap_or(d.distance_floor),
             psi_rule: t.psi_rule.unwrap_or(d.psi_rule),
             occupancy: t.occupancy.unwrap_or(d.occupancy),
+            psi_backward: t.psi_backward.unwrap_or(d.psi_backward),
             beacon_period_s: t.beacon_period_s.unwrap_or(d.beacon_period_s),
             message_period_s: t.message_period_s.unwrap_or(d.message_period_s),
             neighbour_timeout_s: t.neighbour_timeout_s.unwrap_or(d.neighbour_timeout_s),
@@ -189,6 +195,7 @@ impl MrbpParams {
             ("distance_floor", self.distance_floor),
             ("advice_floor", self.advice_floor),
             ("advice_damping", self.advice_damping),
+            ("psi_backward", self.psi_backward),
         ] {
             if !(0.0..1.0).contains(&value) {
                 return Err((name, format!("must lie in [0, 1), got {value}")));
@@ -225,6 +232,7 @@ impl MrbpParams {
                 OccupancyName::Belief => OccupancyRule::Belief,
                 OccupancyName::Claim => OccupancyRule::Claim,
             },
+            psi_backward: self.psi_backward,
         }
     }
 
