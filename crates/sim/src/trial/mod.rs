@@ -287,7 +287,12 @@ impl<'a> Trial<'a> {
     fn observation(&self, i: usize) -> mrbp_cos::CosObservation {
         let pose = self.world.pose(i);
         let sees_goal = self.world.sees(i, self.scenario.goal);
-        let blocked = blocked_locations(self.model, pose, &self.world.scan(i));
+        // The navigator's latest scan (at most one laser period old); before the first one,
+        // a fresh scan.
+        let blocked = match self.fleet.scan(i) {
+            Some(scan) => blocked_locations(self.model, pose, scan),
+            None => blocked_locations(self.model, pose, &self.world.scan(i)),
+        };
         self.model.observe(pose.position(), sees_goal, blocked)
     }
 
