@@ -3,7 +3,7 @@
 //! target and kept for the next robot sent there ([`RouteCache`]).
 
 use super::{NavConfig, NavEvent, Navigator, RouteCache};
-use crate::world::{LaserScan, StepReport, VelocityCommand, World};
+use crate::world::{LaserScan, Pose, StepReport, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
 use std::sync::Arc;
 
@@ -22,6 +22,10 @@ pub struct Fleet {
     free: Arc<FreeSpace>,
     navigators: Vec<Navigator>,
     scans: Vec<Option<LaserScan>>,
+    /// What each scan was taken from: the robot's pose and every robot's position, as bits.
+    /// A scan is a pure function of them (and the map), so while they stand still the last
+    /// scan is the next one, bit for bit, and is not cast again.
+    scanned_from: Vec<Vec<u64>>,
     /// Routes by target, shared by every robot going there and kept after they arrive.
     routes: RouteCache,
     scan_period: u64,
@@ -39,6 +43,7 @@ impl Fleet {
                 .map(|_| Navigator::new(free.clone(), wc, cfg.clone()))
                 .collect(),
             scans: vec![None; world.len()],
+            scanned_from: vec![Vec::new(); world.len()],
             free,
             scan_period,
         }
@@ -81,7 +86,11 @@ impl Fleet {
             }
             let due = (step + i as u64) % self.scan_period == 0;
             if due || self.scans[i].is_none() {
-                self.scans[i] = Some(world.scan(i));
+                let inputs = scan_inputs(world.pose(i), &positions);
+                if self.scans[i].is_none() || self.scanned_from[i] != inputs {
+                    self.scans[i] = Some(world.scan(i));
+                    self.scanned_from[i] = inputs;
+                }
             }
             // Safe: the scan was filled just above when it was missing.
             let scan = self.scans[i].as_ref().expect("scan present");
@@ -103,5 +112,51 @@ impl Fleet {
             world: world.step(&commands),
             events,
         }
+    }
+}
+
+/// The bits a scan depends on besides the map: the robot's pose and every robot's position.
+fn scan_inputs(pose: Pose, positions: &[Point]) -> Vec<u64> {
+    let mut bits = vec![pose.x.to_bits(), pose.y.to_bits(), pose.theta.to_bits()];
+    bits.extend(
+        positions
+            .iter()
+            .flat_map(|p| [p.x.to_bits(), p.y.to_bits()]),
+    );
+    bits
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::WorldConfig;
+    use mrbp_cos::GridMap;
+
+    /// Scans are only reused while nothing moved: every scan the fleet holds is the one a
+    /// fresh cast from the world at that step gives, for the robot driving past and for the
+    /// one standing still that watches it.
+    #[test]
+    fn a_reused_scan_is_the_scan_a_fresh_cast_gives() {
+        let map = GridMap::new(80, 40, 0.1, Point::new(0.0, 0.0), vec![false; 3200]).unwrap();
+        let free = Arc::new(FreeSpace::inflate(&map, 0.25));
+        let poses = [Pose::new(1.0, 1.0, 0.0), Pose::new(4.0, 3.0, -1.5)];
+        let mut world = World::new(map, WorldConfig::default(), &poses).unwrap();
+        let mut fleet = Fleet::new(&world, free, NavConfig::default());
+        fleet.set_target(0, Some(Point::new(7.0, 1.0)), 0.0);
+        let mut reused = 0;
+        // Robot 0 arrives after about 250 steps; then nothing moves.
+        for _ in 0..400 {
+            let fresh: Vec<LaserScan> = (0..world.len()).map(|i| world.scan(i)).collect();
+            let before: Vec<Option<LaserScan>> = fleet.scans.clone();
+            let step = world.steps();
+            fleet.step(&mut world);
+            for i in 0..world.len() {
+                if (step + i as u64) % fleet.scan_period == 0 {
+                    assert_eq!(fleet.scan(i), Some(&fresh[i]), "robot {i} at step {step}");
+                    reused += usize::from(before[i].as_ref() == Some(&fresh[i]));
+                }
+            }
+        }
+        assert!(reused > 0, "nothing was reused: the test proves nothing");
     }
 }
