@@ -26,6 +26,12 @@ pub struct NodeConfig {
     /// arrives: `m <- (1 - lambda) m_new + lambda m_old` (0: none, as SPEC has it). Damping
     /// is loopy BP's usual cure for messages that oscillate.
     pub advice_damping: f32,
+    /// How much more probable than the current allocation a location must be before the
+    /// robot re-allocates: it moves to `argmax b` only if `b(argmax) > (1 + h) b(current)`
+    /// (0: always the argmax, as in the paper). Hysteresis keeps a robot that is driving
+    /// to its place, and whose travel-distance factor changes as it goes, from chattering
+    /// between near-equal locations.
+    pub allocation_hysteresis: f32,
     /// Largest datagram in bytes, tag included (1200).
     pub payload_budget: usize,
     /// The team's secret: datagrams are tagged with HMAC-SHA256 under it and untagged or
@@ -51,6 +57,7 @@ impl Default for NodeConfig {
             message_period: Duration::from_secs(1),
             advice_floor: 1e-3,
             advice_damping: 0.0,
+            allocation_hysteresis: 0.0,
             payload_budget: 1200,
             team_key: None,
             epoch: 0,
@@ -72,6 +79,9 @@ pub enum ConfigError {
     /// The advice damping is not in [0, 1).
     #[error("`advice_damping` is {0}, not in [0, 1)")]
     AdviceDamping(f32),
+    /// The allocation hysteresis is negative or not a number.
+    #[error("`allocation_hysteresis` is {0}, not a non-negative number")]
+    AllocationHysteresis(f32),
     /// The advice floor is not in [0, 1].
     #[error("`advice_floor` is {0}, not in [0, 1]")]
     AdviceFloor(f32),
@@ -111,6 +121,11 @@ impl NodeConfig {
         }
         if !(0.0..1.0).contains(&self.advice_damping) {
             return Err(ConfigError::AdviceDamping(self.advice_damping));
+        }
+        if !(self.allocation_hysteresis.is_finite() && self.allocation_hysteresis >= 0.0) {
+            return Err(ConfigError::AllocationHysteresis(
+                self.allocation_hysteresis,
+            ));
         }
         if !(MIN_BUDGET..=MAX_BUDGET).contains(&self.payload_budget) {
             return Err(ConfigError::PayloadBudget {

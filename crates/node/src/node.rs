@@ -363,7 +363,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             self.degenerate();
         }
         self.belief = b;
-        let to = self.belief.argmax();
+        let best = self.belief.argmax();
+        let keep = self.allocation.filter(|&current| {
+            let h = self.config.allocation_hysteresis;
+            self.belief.get(best) <= (1.0 + h) * self.belief.get(current)
+        });
+        let to = keep.unwrap_or(best);
         if self.allocation != Some(to) {
             self.events.push_back(Event::AllocationChanged {
                 from: self.allocation,
@@ -429,6 +434,18 @@ mod tests {
         let old = Distribution::from_weights(vec![0.0, 1.0], None).unwrap().0;
         let m = damped(&new, &old, 0.25);
         assert_eq!(m.as_slice(), &[0.75, 0.25]);
+    }
+
+    #[test]
+    fn a_negative_hysteresis_is_refused() {
+        let config = NodeConfig {
+            allocation_hysteresis: -0.5,
+            ..NodeConfig::default()
+        };
+        assert_eq!(
+            config.validate(),
+            Err(ConfigError::AllocationHysteresis(-0.5))
+        );
     }
 
     #[test]

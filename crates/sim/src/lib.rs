@@ -22,6 +22,7 @@ mod plan;
 pub mod radio;
 mod scenario;
 mod seed;
+pub mod sensing;
 pub mod trial;
 pub mod world;
 

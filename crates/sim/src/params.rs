@@ -75,6 +75,9 @@ pub struct MrbpParams {
     pub advice_floor: f64,
     /// Weight of a neighbour's previous advice kept when its next one arrives (0: none).
     pub advice_damping: f64,
+    /// How much more probable a location must be than the current allocation before a
+    /// robot re-allocates (0: always the argmax, as in the paper).
+    pub allocation_hysteresis: f64,
 }
 
 impl Default for MrbpParams {
@@ -102,6 +105,7 @@ impl MrbpParams {
             neighbour_timeout_s: 1.5,
             advice_floor: 1e-3,
             advice_damping: 0.0,
+            allocation_hysteresis: 0.0,
         }
     }
 
@@ -148,6 +152,7 @@ struct MrbpTable {
     neighbour_timeout_s: Option<f64>,
     advice_floor: Option<f64>,
     advice_damping: Option<f64>,
+    allocation_hysteresis: Option<f64>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -169,6 +174,7 @@ impl From<MrbpTable> for MrbpParams {
             neighbour_timeout_s: t.neighbour_timeout_s.unwrap_or(d.neighbour_timeout_s),
             advice_floor: t.advice_floor.unwrap_or(d.advice_floor),
             advice_damping: t.advice_damping.unwrap_or(d.advice_damping),
+            allocation_hysteresis: t.allocation_hysteresis.unwrap_or(d.allocation_hysteresis),
         }
     }
 }
@@ -200,6 +206,15 @@ impl MrbpParams {
             if !(0.0..1.0).contains(&value) {
                 return Err((name, format!("must lie in [0, 1), got {value}")));
             }
+        }
+        if !(self.allocation_hysteresis.is_finite() && self.allocation_hysteresis >= 0.0) {
+            return Err((
+                "allocation_hysteresis",
+                format!(
+                    "must be a non-negative number, got {}",
+                    self.allocation_hysteresis
+                ),
+            ));
         }
         if self.neighbour_timeout_s < self.beacon_period_s {
             return Err((
@@ -244,6 +259,7 @@ impl MrbpParams {
             message_period: Duration::from_secs_f64(self.message_period_s),
             advice_floor: self.advice_floor as f32,
             advice_damping: self.advice_damping as f32,
+            allocation_hysteresis: self.allocation_hysteresis as f32,
             seed,
             ..NodeConfig::default()
         }

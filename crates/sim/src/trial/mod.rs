@@ -24,7 +24,8 @@ use crate::nav::{Fleet, NavConfig, NavEvent};
 use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
-use crate::world::{LaserScan, World, WorldConfig, WorldError};
+use crate::sensing::observation;
+use crate::world::{World, WorldConfig, WorldError};
 use crate::{Fault, Scenario, Variant};
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
@@ -289,11 +290,10 @@ impl<'a> Trial<'a> {
         let sees_goal = self.world.sees(i, self.scenario.goal);
         // The navigator's latest scan (at most one laser period old); before the first one,
         // a fresh scan.
-        let blocked = match self.fleet.scan(i) {
-            Some(scan) => blocked_locations(self.model, pose, scan),
-            None => blocked_locations(self.model, pose, &self.world.scan(i)),
-        };
-        self.model.observe(pose.position(), sees_goal, blocked)
+        match self.fleet.scan(i) {
+            Some(scan) => observation(self.model, pose, sees_goal, scan),
+            None => observation(self.model, pose, sees_goal, &self.world.scan(i)),
+        }
     }
 
     fn handle_node_events(&mut self, t: f64) {
@@ -556,34 +556,6 @@ impl<'a> Trial<'a> {
             belief,
         }
     }
-}
-
-/// Lattice locations within a body's radius of a laser hit: something stands there now.
-/// Walls never block a location this way, since locations keep the radius from walls.
-fn blocked_locations(
-    model: &ChainOfSight,
-    pose: crate::world::Pose,
-    scan: &LaserScan,
-) -> Vec<LocationId> {
-    let radius = model.params().robot_radius_m;
-    let lattice = model.lattice();
-    let mut blocked = Vec::new();
-    for (k, &range) in scan.ranges.iter().enumerate() {
-        if f64::from(range) >= scan.range_max {
-            continue;
-        }
-        let a = pose.theta + scan.angle(k);
-        let hit = Point::new(
-            pose.x + f64::from(range) * a.cos(),
-            pose.y + f64::from(range) * a.sin(),
-        );
-        if let Some(id) = lattice.nearest(hit) {
-            if lattice.point(id).distance(hit) < radius {
-                blocked.push(id);
-            }
-        }
-    }
-    blocked
 }
 
 fn ids(robots: &[usize]) -> Vec<u32> {
