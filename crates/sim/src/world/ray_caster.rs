@@ -3,8 +3,8 @@
 //!
 //! From any point of a cell whose centre lies `C` cells from the nearest occupied cell's
 //! centre (the map's [`Clearance`]), no occupied cell is nearer than `C - sqrt 2` cells. A ray
-//! in that cell jumps `C - sqrt 2 - LANDING_CELLS` cells at once, landing in a free cell short
-//! of every obstacle, and resumes the cell walk of [`super::first_occupied`] from there. Near walls,
+//! in that cell jumps the whole cells of `C - sqrt 2 - LANDING_CELLS` at once, landing in a
+//! free cell short of every obstacle, and resumes the cell walk of [`super::first_occupied`] from there. Near walls,
 //! where jumps would be short, it walks cell by cell. The crossing distances are computed
 //! from the ray's origin with the walk's own formula, so the reading is the walk's, bit for
 //! bit, except for a ray that passes within rounding of a cell corner.
@@ -14,8 +14,6 @@ use mrbp_cos::{Clearance, GridMap, Point};
 use std::f64::consts::SQRT_2;
 use std::sync::Arc;
 
-/// Jumps shorter than this many cells are not worth restarting the walk for.
-const MIN_JUMP_CELLS: f32 = 1.0;
 /// How far short of the nearest obstacle a jump lands, in cells: far more than the rounding
 /// of an `f32` clearance or of the landing point, so the landing cell is surely free.
 const LANDING_CELLS: f32 = 0.01;
@@ -24,8 +22,10 @@ const LANDING_CELLS: f32 = 0.01;
 #[derive(Debug, Clone)]
 pub struct RayCaster {
     map: Arc<GridMap>,
-    /// Per cell: cells a ray may jump from any point of it; negative for occupied cells.
-    jump: Vec<f32>,
+    /// Per cell: 0 if occupied, else one more than the whole cells a ray may jump from any
+    /// point of it (capped). A byte per cell, as small as the map, so that the walk reads
+    /// one compact table.
+    code: Vec<u8>,
 }
 
 impl RayCaster {
@@ -34,19 +34,20 @@ impl RayCaster {
         let clearance = Clearance::of(&map);
         let per_cell = 1.0 / map.resolution() as f32;
         let margin = SQRT_2 as f32 + LANDING_CELLS;
-        let jump = clearance
+        let code = clearance
             .as_slice()
             .iter()
             .zip(map.cells())
             .map(|(&c, &occupied)| {
                 if occupied {
-                    -1.0
+                    0
                 } else {
-                    c * per_cell - margin
+                    // Truncation toward zero keeps the jump a lower bound.
+                    1 + (c * per_cell - margin).clamp(0.0, 254.0) as u8
                 }
             })
             .collect();
-        Self { map, jump }
+        Self { map, code }
     }
 
     /// The map rays are cast on.
@@ -67,17 +68,18 @@ impl RayCaster {
         let o = map.origin();
         let (gx, gy) = ((from.x - o.x) / h, (from.y - o.y) / h);
         let (mut ix, mut iy) = (cell_index(gx), cell_index(gy));
-        if map.is_occupied_xy(ix, iy) {
+        let mut code = self.code_at(ix, iy);
+        if code == 0 {
             return Some(0.0);
         }
         let (ax, ay) = (Axis::new(gx, dx), Axis::new(gy, dy));
         let (mut tx, mut ty) = (ax.crossing(ix), ay.crossing(iy));
         let t_end = max_len / h;
-        // The walk is in free cell (ix, iy), which the ray entered at `t_in`.
+        // The walk is in free cell (ix, iy) with code `code`, entered at `t_in`.
         let mut t_in = 0.0;
         loop {
-            if self.jump_at(ix, iy) >= MIN_JUMP_CELLS {
-                t_in += f64::from(self.jump_at(ix, iy));
+            if code >= 2 {
+                t_in += f64::from(code - 1);
                 if t_in >= t_end {
                     return None;
                 }
@@ -85,7 +87,12 @@ impl RayCaster {
                 iy = cell_index(gy + t_in * dy);
                 tx = ax.crossing(ix);
                 ty = ay.crossing(iy);
-                continue;
+                code = self.code_at(ix, iy);
+                if code != 0 {
+                    continue;
+                }
+                // Unreachable by the margin; should rounding ever land in a wall, walk on.
+                code = 1;
             }
             if tx < ty {
                 ix += ax.step;
@@ -99,7 +106,8 @@ impl RayCaster {
             if t_in > t_end {
                 return None;
             }
-            if map.is_occupied_xy(ix, iy) {
+            code = self.code_at(ix, iy);
+            if code == 0 {
                 return Some(t_in * h);
             }
         }
@@ -107,13 +115,13 @@ impl RayCaster {
 }
 
 impl RayCaster {
-    /// The jump from cell `(x, y)`, in cells; negative for occupied cells and off the map.
-    fn jump_at(&self, x: i64, y: i64) -> f32 {
+    /// The code of cell `(x, y)`: 0 for occupied cells and off the map.
+    fn code_at(&self, x: i64, y: i64) -> u8 {
         let (w, h) = (self.map.width() as i64, self.map.height() as i64);
         if x < 0 || y < 0 || x >= w || y >= h {
-            return -1.0;
+            return 0;
         }
-        self.jump[(y * w + x) as usize]
+        self.code[(y * w + x) as usize]
     }
 }
 
