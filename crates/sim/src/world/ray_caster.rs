@@ -92,7 +92,6 @@ impl RayCaster {
                     continue;
                 }
                 // Unreachable by the margin; should rounding ever land in a wall, walk on.
-                code = 1;
             }
             if tx < ty {
                 ix += ax.step;
