@@ -359,14 +359,17 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .local_evidence(observation, &shared, &mut self.evidence);
         let messages = self.neighbours.values().filter_map(|n| n.advice.as_ref());
         let (b, how) = belief(&self.evidence, messages, self.model.allowed());
-        if how == Normalisation::Degenerate {
+        let degenerate = how == Normalisation::Degenerate;
+        if degenerate {
             self.degenerate();
         }
         self.belief = b;
         let best = self.belief.argmax();
+        // A degenerate belief is uniform: its argmax (the lowest state) says nothing, so
+        // the robot keeps the allocation it has.
         let keep = self.allocation.filter(|&current| {
             let h = self.config.allocation_hysteresis;
-            self.belief.get(best) <= (1.0 + h) * self.belief.get(current)
+            degenerate || self.belief.get(best) <= (1.0 + h) * self.belief.get(current)
         });
         let to = keep.unwrap_or(best);
         if self.allocation != Some(to) {

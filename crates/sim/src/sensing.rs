@@ -28,7 +28,8 @@ pub fn observation(
 }
 
 /// The locations `M(x)` rules out: those with a laser hit on something that is not on the
-/// map (another robot, an obstacle) within a body's radius plus [`OCCUPIED_MARGIN_M`].
+/// map (another robot, an obstacle) within a body's radius plus [`OCCUPIED_MARGIN_M`],
+/// except the ones the robot itself stands on (as near to its own position).
 ///
 /// A hit is on the map when the beam, continued a little, enters an occupied cell: such hits
 /// are walls, which the lattice already keeps its distance from, and must not rule out the
@@ -53,11 +54,17 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
         if !map.is_free_point(past) {
             continue;
         }
+        // The robot stands on the locations around itself: what it sees beside it never
+        // rules those out (another robot brushing past would otherwise chase it away).
+        let own = pose.position();
         blocked.extend(
             lattice
                 .around(lattice.coarse_near(hit), rings)
                 .into_iter()
-                .filter(|&id| lattice.point(id).distance(hit) < reach),
+                .filter(|&id| {
+                    let p = lattice.point(id);
+                    p.distance(hit) < reach && p.distance(own) >= reach
+                }),
         );
     }
     blocked.sort_unstable();
@@ -104,6 +111,14 @@ mod tests {
             let d = model.lattice().point(*id).distance(hit);
             assert!(d < 0.4 + 1e-9, "location {id:?} is {d} m from the hit");
         }
+    }
+
+    #[test]
+    fn a_hit_right_beside_the_robot_does_not_rule_out_where_it_stands() {
+        let model = room();
+        let pose = Pose::new(4.0, 2.0, 0.0);
+        let own = model.lattice().nearest(pose.position()).unwrap();
+        assert!(!blocked_locations(&model, pose, &scan(0.25)).contains(&own));
     }
 
     #[test]
