@@ -110,16 +110,17 @@ impl MrbpParams {
     }
 
     /// The tuned values: SPEC's model with one parameter changed, chosen on the paper
-    /// scenarios in the simulator. `sigma_goal_m` 0.5 -> 0.1: the paper's goal attraction
+    /// scenarios in the simulator. `sigma_goal_m` 0.5 -> 0.25: the paper's goal attraction
     /// "assures that a robot does not move if it sees the goal", but at 0.5 m a Gaussian is
     /// outvoted by two or three neighbours' advice (each peaked message multiplies a location
     /// by ~10^4 against the floor), the robot that sees the goal walks off, and the team
-    /// collapses toward the start. At 0.1 m it holds its place. On paper-2..5 with seeds 0-4
-    /// this raised the runs whose chain stood 5 s from 6/20 to 10/20.
+    /// collapses toward the start. Narrower still (0.1 m) pins every robot that merely
+    /// glimpses the goal, and they jam in the corridor. The measurements are in the issue
+    /// notes of the simulator.
     pub fn tuned() -> Self {
         Self {
             variant: Variant::Tuned,
-            sigma_goal_m: 0.1,
+            sigma_goal_m: 0.25,
             ..Self::paper()
         }
     }
