@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::suite::{Suite, SuiteFault};
 use super::ExperimentError;
 use crate::trial::Method;
-use crate::{FaultFile, Scenario, ScenarioFile};
+use crate::{FaultFile, MrbpParams, Scenario, ScenarioFile};
 
 /// The value that removes a key from a scenario, so that it takes its default.
 pub const UNLIMITED: &str = "unlimited";
@@ -210,6 +210,9 @@ fn apply_overrides(
         return Ok(file);
     }
     let mut root = toml::Value::try_from(&file).map_err(|e| (String::new(), e.to_string()))?;
+    if overrides.iter().any(|(key, _)| key == "mrbp.variant") {
+        forget_variant_defaults(&mut root, &file)?;
+    }
     for (key, value) in overrides {
         let parts: Vec<&str> = key.split('.').collect();
         let (last, parents) = parts
@@ -237,6 +240,26 @@ fn apply_overrides(
     })
 }
 
+/// Drops from `root`'s `[mrbp]` table every value that is only the default of the file's
+/// variant, so that overriding `mrbp.variant` brings the new variant's defaults, and only
+/// the values the scenario set on purpose survive. (The parsed scenario holds every value
+/// explicitly, so without this a variant override would change nothing but its name.)
+fn forget_variant_defaults(
+    root: &mut toml::Value,
+    file: &ScenarioFile,
+) -> Result<(), (String, String)> {
+    let defaults = toml::Value::try_from(MrbpParams::of(file.mrbp.variant))
+        .map_err(|e| ("mrbp".to_owned(), e.to_string()))?;
+    let (Some(defaults), Some(mrbp)) = (
+        defaults.as_table(),
+        root.get_mut("mrbp").and_then(|m| m.as_table_mut()),
+    ) else {
+        return Ok(());
+    };
+    mrbp.retain(|key, value| defaults.get(key) != Some(value));
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -245,6 +268,28 @@ mod tests {
         let text =
             format!("name = \"t\"\nscenarios = [\"a.toml\", \"b.toml\"]\nseeds = [0, 1]\n{extra}");
         Suite::parse(Path::new("s.toml"), &text).expect("a valid suite")
+    }
+
+    /// A scenario file as parsed from `[mrbp]` keys.
+    fn file_with(mrbp: &str) -> ScenarioFile {
+        toml::from_str(&format!(
+            "map = \"m.yaml\"\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n[team]\nrobots = 2\n[mrbp]\n{mrbp}"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn a_variant_override_brings_that_variants_defaults_and_keeps_values_set_on_purpose() {
+        let file = file_with("sight_range = 6.0");
+        let paper = toml::Value::String("paper".into());
+        let out = apply_overrides(file, &[("mrbp.variant".into(), paper)]).unwrap();
+        assert_eq!(
+            out.mrbp,
+            MrbpParams {
+                sight_range: 6.0,
+                ..MrbpParams::paper()
+            }
+        );
     }
 
     #[test]
