@@ -1,8 +1,8 @@
 //! What the world measures of a run (SPEC section 7), with the simulator's own tools:
 //! [`ChainWatch`] for formation and recovery, [`PoseLog`] and [`RunEvent`] for the records.
 
-use mrbp_cos::{chain, cut_vertices, GridMap, Point};
-use mrbp_sim::trial::{ChainWatch, PoseLog, RunEvent, What};
+use mrbp_cos::{chain, GridMap, Point};
+use mrbp_sim::trial::{cut_vertex_victim, ChainWatch, PoseLog, RunEvent, What};
 use mrbp_sim::world::World;
 use mrbp_sim::Scenario;
 
@@ -138,19 +138,19 @@ impl Metrics {
 
     /// The state now, for the progress line.
     pub fn tick(&self, t: f64, world: &World, messages: u64) -> Tick {
-        let alive: Vec<usize> = (0..world.len()).filter(|&i| world.alive(i)).collect();
-        let positions: Vec<Point> = alive.iter().map(|&i| world.pose(i).position()).collect();
-        let cuts = cut_vertices(
-            &self.map,
-            self.start,
-            self.goal,
-            &positions,
-            self.sight_range,
-        );
+        let robots: Vec<(usize, Point)> = (0..world.len())
+            .filter(|&i| world.alive(i))
+            .map(|i| (i, world.pose(i).position()))
+            .collect();
         let cut = self.chain.as_ref().and_then(|c| {
-            c.iter()
-                .copied()
-                .find(|r| cuts.iter().any(|&k| alive[k] == *r))
+            cut_vertex_victim(
+                &self.map,
+                self.start,
+                self.goal,
+                self.sight_range,
+                &robots,
+                c,
+            )
         });
         Tick {
             t,

@@ -13,10 +13,11 @@ mod chain_watch;
 mod method;
 mod record;
 mod report;
+mod victim;
 
 use std::sync::Arc;
 
-use mrbp_cos::{chain, cut_vertices, minimal_chain, ChainOfSight, FreeSpace, LocationId, Point};
+use mrbp_cos::{chain, minimal_chain, ChainOfSight, FreeSpace, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
@@ -32,6 +33,7 @@ pub use chain_watch::{ChainWatch, Formation, HOLD_S};
 pub use method::{Method, UnknownMethod};
 pub use record::{Frame, PoseLog, RunEvent, What};
 pub use report::{Counts, RobotReport, RunReport};
+pub use victim::cut_vertex_victim;
 
 /// A trial could not be set up.
 #[derive(Debug, Error)]
@@ -454,30 +456,24 @@ impl<'a> Trial<'a> {
         }
     }
 
-    /// The robot whose loss breaks the standing chain: the first cut vertex from the start
-    /// side, or, when no chain stands now, the first robot of the chain at formation.
+    /// The robot whose loss breaks the standing chain ([`cut_vertex_victim`]), or, when no
+    /// chain stands now, the first robot of the chain at formation.
     fn cut_vertex(&mut self) -> Option<usize> {
-        let alive: Vec<usize> = (0..self.world.len())
+        let robots: Vec<(usize, Point)> = (0..self.world.len())
             .filter(|&i| self.world.alive(i))
-            .collect();
-        let positions: Vec<Point> = alive
-            .iter()
-            .map(|&i| self.world.pose(i).position())
+            .map(|i| (i, self.world.pose(i).position()))
             .collect();
         let s = self.scenario;
-        let cuts = cut_vertices(
+        let chain = self.position_chain().unwrap_or_default();
+        cut_vertex_victim(
             self.model.map(),
             s.start,
             s.goal,
-            &positions,
             s.file.mrbp.sight_range,
-        );
-        let chain = self.position_chain().unwrap_or_default();
-        chain
-            .iter()
-            .copied()
-            .find(|r| cuts.iter().any(|&k| alive[k] == *r))
-            .or_else(|| self.watch.formed().and_then(|f| f.robots.first().copied()))
+            &robots,
+            &chain,
+        )
+        .or_else(|| self.watch.formed().and_then(|f| f.robots.first().copied()))
     }
 
     fn log(&mut self, t: f64, robot: Option<usize>, what: What) {
