@@ -45,6 +45,13 @@ fn mrbp(args: &[&str], limit: Duration) -> bool {
     status.success()
 }
 
+/// The seed of paper-1 the networked runs use: one on which the simulator, driving the same
+/// node and navigation code, forms the chain within 10 s and re-forms it after the cut-vertex
+/// kill (seeds 5, 7 and 9 do; the faithful model does not on every seed, see SPEC section 7).
+/// These tests are about the processes and the sockets, so they take a seed the model
+/// handles and leave the model's statistics to the experiment suites.
+const SEED: &str = "9";
+
 fn launch(scenario_name: &str, out: &Path, extra: &[&str]) -> Value {
     let scenario = scenario(scenario_name);
     let mut args = vec![
@@ -96,7 +103,7 @@ fn five_robot_processes_form_a_chain_on_the_floor() {
     let run = launch(
         "paper-1.toml",
         out.path(),
-        &["--time-scale", "15", "--duration", "70"],
+        &["--seed", SEED, "--time-scale", "15", "--duration", "70"],
     );
     assert!(
         run["chain_formed_at_s"].is_number(),
@@ -127,6 +134,8 @@ fn killing_the_cut_vertex_process_the_chain_re_forms() {
         "paper-1.toml",
         out.path(),
         &[
+            "--seed",
+            SEED,
             "--time-scale",
             "15",
             "--duration",
