@@ -13,14 +13,12 @@ mod fig4;
 mod infer;
 mod launch;
 mod plan;
+mod render;
 mod report;
 mod robot;
 mod run_dir;
 mod sim;
 mod world;
-// Not yet called: the plan, sim and demo subcommands will draw their pictures with it.
-#[allow(dead_code, unused_imports)]
-mod render;
 
 /// Multi-Robot Belief Propagation.
 #[derive(Debug, Parser)]

@@ -247,7 +247,7 @@ impl Scenario {
         }
         let radius = file.mrbp.robot_radius_m;
         let free = FreeSpace::inflate(&map, radius);
-        let mut poses: Vec<Pose> = Vec::with_capacity(file.team.robots);
+        let mut poses: Vec<Pose> = Vec::new();
         for (i, &[x, y, theta]) in file.team.poses.iter().enumerate() {
             let name = format!("team.poses[{i}]");
             let position = Point::new(x, y);

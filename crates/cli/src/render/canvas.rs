@@ -48,6 +48,7 @@ impl Canvas {
     }
 
     /// The colour at a pixel, or `None` off the canvas.
+    #[cfg(test)]
     pub fn pixel(&self, x: u32, y: u32) -> Option<Rgb> {
         let i = self.offset(x as i64, y as i64)?;
         Some(Rgb([
@@ -84,17 +85,6 @@ impl Canvas {
         for row in y0..y1 {
             for col in x0..x1 {
                 self.set_pixel(col, row, color);
-            }
-        }
-    }
-
-    /// Copies `other` onto this canvas with its top-left pixel at (`x`, `y`), clipped.
-    pub fn blit(&mut self, other: &Canvas, x: i64, y: i64) {
-        for row in 0..other.height {
-            for col in 0..other.width {
-                if let Some(color) = other.pixel(col, row) {
-                    self.set_pixel(x + col as i64, y + row as i64, color);
-                }
             }
         }
     }
@@ -136,15 +126,6 @@ mod tests {
         assert_eq!(canvas.pixel(3, 0), Some(Rgb::WHITE));
         assert_eq!(canvas.pixel(0, 1), Some(Rgb::WHITE));
         assert_eq!(canvas.pixel(4, 0), None);
-    }
-
-    #[test]
-    fn blit_places_the_other_canvas_at_its_offset() {
-        let mut big = Canvas::new(5, 5, Rgb::WHITE);
-        big.blit(&Canvas::new(2, 2, Rgb::BLACK), 3, 3);
-        assert_eq!(big.pixel(3, 3), Some(Rgb::BLACK));
-        assert_eq!(big.pixel(4, 4), Some(Rgb::BLACK));
-        assert_eq!(big.pixel(2, 3), Some(Rgb::WHITE));
     }
 
     #[test]

@@ -75,6 +75,7 @@ impl GifRecorder {
     }
 
     /// Frames recorded so far.
+    #[cfg(test)]
     pub fn frames(&self) -> usize {
         self.frames
     }

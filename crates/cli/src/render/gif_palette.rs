@@ -48,6 +48,7 @@ impl Quantizer {
     }
 
     /// The colour of a palette entry.
+    #[cfg(test)]
     pub fn color(&self, index: u8) -> Option<Rgb> {
         self.colors.get(index as usize).copied()
     }

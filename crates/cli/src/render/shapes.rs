@@ -123,17 +123,6 @@ pub fn hexagon(center: Px, radius: f64) -> [Px; 6] {
     })
 }
 
-/// The vertices of an axis-aligned square of half side `half`.
-pub fn square(center: Px, half: f64) -> [Px; 4] {
-    let (x, y) = center;
-    [
-        (x - half, y - half),
-        (x + half, y - half),
-        (x + half, y + half),
-        (x - half, y + half),
-    ]
-}
-
 /// Integer pixel range covering `[lo, hi]`; non-finite bounds give an empty range.
 fn span(lo: f64, hi: f64) -> (i64, i64) {
     if !(lo.is_finite() && hi.is_finite()) {

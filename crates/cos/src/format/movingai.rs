@@ -53,7 +53,7 @@ pub fn parse_movingai(
     let height = number(header("height")?, "height")?;
     let width = number(header("width")?, "width")?;
     header("map")?;
-    let mut rows: Vec<Vec<bool>> = Vec::with_capacity(height);
+    let mut rows: Vec<Vec<bool>> = Vec::new();
     let mut last = 4;
     for (n, l) in lines.by_ref().take(height) {
         last = n;
