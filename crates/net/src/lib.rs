@@ -42,6 +42,7 @@ mod process;
 pub mod progress;
 pub mod protocol;
 pub mod robot;
+mod transient;
 pub mod world;
 
 pub use clock::SimClock;

@@ -14,6 +14,7 @@ use super::{observation, RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD
 use crate::clock::SimClock;
 use crate::cpu::own_cpu_seconds;
 use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
+use crate::transient::is_transient;
 use crate::Peer;
 
 /// Sim microseconds between two observations handed to the node (as the simulator does).
@@ -410,14 +411,4 @@ impl Robot {
             tracing::debug!("send to {to} failed: {e}");
         }
     }
-}
-
-/// Errors of `recv_from` that are no reason to stop: a timeout, an interrupted call, and the
-/// ICMP echoes some systems report for an earlier datagram to a closed port.
-fn is_transient(e: &std::io::Error) -> bool {
-    use std::io::ErrorKind::*;
-    matches!(
-        e.kind(),
-        WouldBlock | TimedOut | Interrupted | ConnectionRefused | ConnectionReset
-    )
 }

@@ -18,6 +18,7 @@ use super::{
 use crate::cpu::own_cpu_seconds;
 use crate::progress::WorldLine;
 use crate::protocol::{decode, encode, NetEvent, ToRobot, ToWorld, MAX_DATAGRAM};
+use crate::transient::is_transient;
 
 /// Sim microseconds a velocity command stays in force without a new one (a watchdog).
 const COMMAND_HOLD_US: u64 = 500_000;
@@ -189,7 +190,7 @@ impl<'a> WorldServer<'a> {
                     self.stats.datagrams_received += 1;
                     self.datagram(from, &buf[..n]);
                 }
-                Err(e) if transient(&e) => {}
+                Err(e) if is_transient(&e) => {}
                 Err(source) => {
                     return Err(WorldServerError::Io {
                         what: "receiving",
@@ -461,12 +462,4 @@ impl<'a> WorldServer<'a> {
             final_chain,
         }
     }
-}
-
-fn transient(e: &std::io::Error) -> bool {
-    use std::io::ErrorKind::*;
-    matches!(
-        e.kind(),
-        WouldBlock | TimedOut | Interrupted | ConnectionRefused | ConnectionReset
-    )
 }
