@@ -1,8 +1,9 @@
 //! The `mrbp` command: every user-facing job of the project, one subcommand each.
 //!
 //! Arguments are parsed into plain structs here; each subcommand's module resolves them into
-//! checked configuration and runs. Errors are reported with their whole chain of causes and
-//! exit code 2 for bad input, 1 for a failed run.
+//! checked configuration and runs. An error (bad input, or an I/O failure) is reported with
+//! its whole chain of causes and exit code 2; a run that completed but failed its criterion
+//! (`sim` whose chain never stood, `plan` whose allocations never formed one) exits 1.
 
 use std::process::ExitCode;
 

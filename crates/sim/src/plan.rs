@@ -128,13 +128,15 @@ pub fn plan(
             .range_m
             .is_none_or(|r| positions[a].distance(positions[b]) <= r)
     };
+    // Every node observed at t0, so every node has an allocation; one without would stand
+    // where it is.
     let allocated_points = |nodes: &[Node<ChainOfSight, u32>]| -> Vec<Point> {
         nodes
             .iter()
-            .map(|n| {
-                model
-                    .lattice()
-                    .point(LocationId(n.allocation().unwrap_or(0) as u32))
+            .zip(&positions)
+            .map(|(n, &p)| {
+                n.allocation()
+                    .map_or(p, |a| model.lattice().point(LocationId(a as u32)))
             })
             .collect()
     };

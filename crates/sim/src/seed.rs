@@ -1,7 +1,8 @@
 //! Named random streams derived from a run's seed.
 //!
-//! Every random choice of a run draws from its own stream (robot `i`'s node, the radio, the
-//! random poses), so that adding a robot or a draw in one place leaves the others unchanged.
+//! Every random choice during a run draws from its own stream (robot `i`'s node, the radio),
+//! so that adding a robot or a draw in one place leaves the others unchanged. (The random
+//! poses of a scenario are drawn before the run, from the scenario's seed itself.)
 
 /// The seed of stream `stream` (a fixed name) for item `index` of a run with seed `seed`:
 /// a SplitMix64 mix, so nearby seeds give unrelated streams.
