@@ -43,7 +43,8 @@ enum Command {
     World(world::WorldArgs),
     /// One robot as its own process: its MRBP node and navigation over UDP.
     Robot(robot::RobotArgs),
-    /// The world and one process per robot on loopback; writes the same run folder as `sim`.
+    /// The world and one process per robot on loopback; writes a run folder like `sim`'s
+    /// (run.json, poses.csv, events.jsonl, run.png; no GIF or belief picture).
     Launch(launch::LaunchArgs),
     /// Every trial of a suite (scenarios x seeds x grids x methods, fault trials) in
     /// parallel; writes results.csv, summary.json and report.md with plots.
