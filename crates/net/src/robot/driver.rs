@@ -63,6 +63,10 @@ struct Robot {
     sees_goal: bool,
     next_observe_us: u64,
     next_status_us: u64,
+    /// Sim time of the last sensing accepted; `None` before the first.
+    last_sense_us: Option<u64>,
+    /// When the last hello went out.
+    last_hello: WallInstant,
     status: RobotStatus,
     started: WallInstant,
     world_heard: WallInstant,
@@ -107,6 +111,8 @@ impl Robot {
             sees_goal: false,
             next_observe_us: 0,
             next_status_us: 0,
+            last_sense_us: None,
+            last_hello: WallInstant::now(),
             status: RobotStatus {
                 pid: std::process::id(),
                 ..RobotStatus::default()
@@ -128,7 +134,7 @@ impl Robot {
                     waited: JOIN_TIMEOUT,
                 });
             }
-            self.to_world(&ToWorld::Hello { id: self.config.id });
+            self.hello();
             let until = WallInstant::now() + HELLO_PERIOD;
             while self.clock.is_none() && WallInstant::now() < until {
                 self.receive(until - WallInstant::now())?;
@@ -146,6 +152,11 @@ impl Robot {
                     world: self.config.world,
                     silent,
                 });
+            }
+            if self.last_sense_us.is_none() && self.last_hello.elapsed() >= HELLO_PERIOD {
+                // Welcomed, but the run has not started: keep saying hello, so that the
+                // world hears this robot and answers (each welcome keeps the world heard).
+                self.hello();
             }
             let wait = match (&self.node, &mut self.clock) {
                 (Some(node), Some(clock)) => node
@@ -243,6 +254,7 @@ impl Robot {
             self.status.bad_world_datagrams += 1;
             return;
         }
+        self.last_sense_us = Some(time_us);
         if let Some(scan) = scan {
             self.scan = Some(scan.into());
             self.sees_goal = sees_goal;
@@ -372,6 +384,11 @@ impl Robot {
             }),
             Peer::Socket(addr) => self.send_raw(addr, &payload),
         }
+    }
+
+    fn hello(&mut self) {
+        self.to_world(&ToWorld::Hello { id: self.config.id });
+        self.last_hello = WallInstant::now();
     }
 
     fn note(&self, time_us: u64, event: NetEvent) {

@@ -52,6 +52,14 @@ impl Clients {
         true
     }
 
+    /// Marks every joined robot heard at `now`: the run starts, and nobody's silence while
+    /// the world waited for the others counts against it.
+    pub fn heard_all(&mut self, now: WallInstant) {
+        for c in self.clients.iter_mut().filter(|c| c.addr.is_some()) {
+            c.heard = Some(now);
+        }
+    }
+
     /// The robot whose address `addr` is, marking it heard.
     pub fn heard_from(&mut self, addr: SocketAddr, now: WallInstant) -> Option<usize> {
         let i = *self.by_addr.get(&addr)?;
@@ -82,5 +90,32 @@ impl Clients {
     /// Advice messages sent over the team, as last reported.
     pub fn messages(&self) -> u64 {
         self.statuses().flatten().map(|s| s.advice_sent).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    fn addr(port: u16) -> SocketAddr {
+        SocketAddr::from(([127, 0, 0, 1], port))
+    }
+
+    #[test]
+    fn the_start_of_the_run_resets_every_joined_robots_silence() {
+        let t0 = WallInstant::now();
+        let mut c = Clients::new(3);
+        assert!(c.hello(0, addr(4000), t0));
+        assert!(c.hello(1, addr(4001), t0 + Duration::from_millis(10)));
+        let start = t0 + Duration::from_secs(5);
+        c.heard_all(start);
+        assert_eq!(c.get(0).heard, Some(start));
+        assert_eq!(c.get(1).heard, Some(start));
+        assert_eq!(
+            c.get(2).heard,
+            None,
+            "a robot that never joined stays unheard"
+        );
     }
 }

@@ -108,6 +108,9 @@ impl<'a> WorldServer<'a> {
         mut line: impl FnMut(&WorldLine),
     ) -> Result<WorldOutcome, WorldServerError> {
         self.wait_for_robots()?;
+        // Nobody was heard from while the world only listened for hellos: the silence of a
+        // robot that joined early is not a death.
+        self.clients.heard_all(WallInstant::now());
         line(&WorldLine::Started {
             joined: self.clients.joined() as u32,
         });
