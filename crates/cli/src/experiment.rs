@@ -255,15 +255,7 @@ fn write_trial(
     pictures: bool,
 ) -> anyhow::Result<()> {
     let trial = RunDir::create(&dir.path("trials").join(&spec.id))?;
-    trial.write("scenario.toml", scenario.to_toml().as_bytes())?;
-    trial.write_json("run.json", &outcome.report)?;
-    trial.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
-    let mut events = String::new();
-    for e in &outcome.events {
-        events.push_str(&serde_json::to_string(e)?);
-        events.push('\n');
-    }
-    trial.write("events.jsonl", events.as_bytes())?;
+    trial.write_run(scenario, &outcome.report, &outcome.poses, &outcome.events)?;
     if pictures {
         let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
         let chain = (!outcome.report.chain.is_empty()).then(|| {

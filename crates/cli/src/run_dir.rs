@@ -39,6 +39,26 @@ impl RunDir {
         self.write(name, text.as_bytes())
     }
 
+    /// Writes the files every run folder has: the resolved `scenario.toml`, `run.json`,
+    /// `poses.csv` and `events.jsonl` (one JSON object a line).
+    pub fn write_run<R: serde::Serialize, E: serde::Serialize>(
+        &self,
+        scenario: &mrbp_sim::Scenario,
+        run: &R,
+        poses: &mrbp_sim::trial::PoseLog,
+        events: &[E],
+    ) -> anyhow::Result<()> {
+        self.write("scenario.toml", scenario.to_toml().as_bytes())?;
+        self.write_json("run.json", run)?;
+        self.write("poses.csv", poses.as_csv().as_bytes())?;
+        let mut lines = String::new();
+        for e in events {
+            lines.push_str(&serde_json::to_string(e)?);
+            lines.push('\n');
+        }
+        self.write("events.jsonl", lines.as_bytes())
+    }
+
     /// Where `psi` is cached between runs: `MRBP_CACHE_DIR` if set, else `.psi-cache` beside
     /// the output folder, so that every run under `runs/` shares one cache.
     pub fn cache_dir(&self) -> PathBuf {

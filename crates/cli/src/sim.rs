@@ -82,15 +82,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     let outcome = run_trial(&scenario, &model, &options, |t| bar.set_position(t as u64))?;
     bar.finish_and_clear();
 
-    dir.write("scenario.toml", scenario.to_toml().as_bytes())?;
-    dir.write_json("run.json", &outcome.report)?;
-    dir.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
-    let mut events = String::new();
-    for e in &outcome.events {
-        events.push_str(&serde_json::to_string(e)?);
-        events.push('\n');
-    }
-    dir.write("events.jsonl", events.as_bytes())?;
+    dir.write_run(&scenario, &outcome.report, &outcome.poses, &outcome.events)?;
     if !args.no_render {
         render(&scenario, &model, &outcome, &dir)?;
     }

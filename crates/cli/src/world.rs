@@ -96,22 +96,20 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
     })
 }
 
-/// The files `mrbp sim` writes: scenario.toml, run.json, poses.csv, events.jsonl, run.png.
+/// The run folder: scenario.toml, run.json, poses.csv, events.jsonl (as `mrbp sim`), and
+/// run.png unless rendering is off (no GIF or belief picture: the world has no beliefs).
 fn write_run_folder(
     scenario: &Scenario,
     outcome: &WorldOutcome,
     dir: &RunDir,
     render: bool,
 ) -> anyhow::Result<()> {
-    dir.write("scenario.toml", scenario.to_toml().as_bytes())?;
-    dir.write_json("run.json", &outcome.run_json())?;
-    dir.write("poses.csv", outcome.poses.as_csv().as_bytes())?;
-    let mut events = String::new();
-    for e in &outcome.events {
-        events.push_str(&serde_json::to_string(e)?);
-        events.push('\n');
-    }
-    dir.write("events.jsonl", events.as_bytes())?;
+    dir.write_run(
+        scenario,
+        &outcome.run_json(),
+        &outcome.poses,
+        &outcome.events,
+    )?;
     if render {
         let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
         render_run(
