@@ -8,6 +8,17 @@ use mrbp_node::Instant;
 /// How far the clock runs past the world's last reading, sim microseconds (two world steps).
 pub const MAX_AHEAD_US: u64 = 100_000;
 
+/// The slowest time scale either side accepts, sim seconds per wall second.
+pub const MIN_TIME_SCALE: f64 = 1e-3;
+/// The fastest time scale either side accepts, sim seconds per wall second.
+pub const MAX_TIME_SCALE: f64 = 1e4;
+
+/// Whether `scale` is a time scale either side runs at: a number in
+/// [[`MIN_TIME_SCALE`], [`MAX_TIME_SCALE`]].
+pub fn time_scale_ok(scale: f64) -> bool {
+    (MIN_TIME_SCALE..=MAX_TIME_SCALE).contains(&scale)
+}
+
 /// The world's clock as last heard, run forward at the time scale in between, but never more
 /// than [`MAX_AHEAD_US`] past the last word from the world: a world that falls behind its
 /// time scale (a loaded machine) holds the robot back with it. Never goes backwards, so the
@@ -21,8 +32,14 @@ pub struct SimClock {
 }
 
 impl SimClock {
-    /// A clock at `sim_us` now, running `scale` sim seconds per wall second.
+    /// A clock at `sim_us` now, running `scale` sim seconds per wall second (brought into
+    /// [[`MIN_TIME_SCALE`], [`MAX_TIME_SCALE`]]; a scale that is not a number runs at 1).
     pub fn new(sim_us: u64, scale: f64) -> Self {
+        let scale = if scale.is_nan() {
+            1.0
+        } else {
+            scale.clamp(MIN_TIME_SCALE, MAX_TIME_SCALE)
+        };
         Self {
             anchor_sim_us: sim_us,
             anchor_wall: WallInstant::now(),
@@ -49,19 +66,36 @@ impl SimClock {
     pub fn wall_until(&mut self, due: Instant) -> Duration {
         let now = self.now();
         let sim = due.saturating_duration_since(now);
-        sim.div_f64(self.scale)
+        Duration::try_from_secs_f64(sim.as_secs_f64() / self.scale).unwrap_or(Duration::MAX)
     }
 
     fn reading(&self) -> u64 {
         let wall = self.anchor_wall.elapsed().as_secs_f64();
         let ahead = ((wall * self.scale * 1e6) as u64).min(MAX_AHEAD_US);
-        self.anchor_sim_us + ahead
+        self.anchor_sim_us.saturating_add(ahead)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn only_sane_time_scales_are_accepted_and_a_clock_never_panics_on_its_scale() {
+        for ok in [MIN_TIME_SCALE, 1.0, 10.0, MAX_TIME_SCALE] {
+            assert!(time_scale_ok(ok), "{ok}");
+        }
+        for bad in [1e-300, 0.0, -1.0, 1e5, f64::INFINITY, f64::NAN] {
+            assert!(!time_scale_ok(bad), "{bad}");
+        }
+        for scale in [1e-300, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY, 0.0] {
+            let mut c = SimClock::new(u64::MAX - 10, scale);
+            let _ = c.wall_until(Instant::from_micros(u64::MAX));
+            let _ = c.now();
+            let mut c = SimClock::new(0, scale);
+            let _ = c.wall_until(Instant::from_micros(u64::MAX));
+        }
+    }
 
     #[test]
     fn the_clock_runs_at_its_scale_and_never_goes_back_when_anchored_earlier_or_far_ahead() {

@@ -45,7 +45,7 @@ pub mod robot;
 mod transient;
 pub mod world;
 
-pub use clock::SimClock;
+pub use clock::{time_scale_ok, SimClock, MAX_TIME_SCALE, MIN_TIME_SCALE};
 pub use cpu::{cpu_seconds, own_cpu_seconds};
 pub use key::{read_team_key, KeyError};
 pub use peer::Peer;

@@ -41,6 +41,9 @@ pub enum DecodeError {
     /// The message does not parse.
     #[error("message does not parse: {0}")]
     Payload(String),
+    /// The message parses but makes no sense (a value out of range).
+    #[error("message out of bounds: {0}")]
+    Invalid(&'static str),
     /// Bytes left after the message.
     #[error("{0} bytes after the message")]
     TrailingBytes(usize),
@@ -145,6 +148,60 @@ mod tests {
             decode::<ToWorld>(&bytes),
             Err(DecodeError::WrongMagic { .. })
         ));
+    }
+
+    #[test]
+    fn out_of_bounds_values_are_refused_by_check() {
+        let welcome = |time_scale| ToRobot::Welcome {
+            id: 0,
+            time_us: 0,
+            dt_us: 50_000,
+            time_scale,
+            robots: 3,
+        };
+        assert_eq!(welcome(10.0).check(), Ok(()));
+        for bad in [1e-300, 0.0, -1.0, 1e9, f64::NAN, f64::INFINITY] {
+            assert!(welcome(bad).check().is_err(), "{bad}");
+        }
+        assert_eq!(sense().check(), Ok(()));
+        let with_scan = |f: &dyn Fn(&mut Scan)| {
+            let mut m = sense();
+            if let ToRobot::Sense { scan: Some(s), .. } = &mut m {
+                f(s);
+            }
+            m
+        };
+        for bad in [
+            with_scan(&|s| s.angle_min = f64::NAN),
+            with_scan(&|s| s.angle_increment = f64::INFINITY),
+            with_scan(&|s| s.range_max = f64::NAN),
+            with_scan(&|s| s.range_max = -1.0),
+            with_scan(&|s| s.ranges = vec![1.0; 1025]),
+            with_scan(&|s| s.ranges[3] = f32::NAN),
+        ] {
+            assert!(bad.check().is_err(), "{bad:?}");
+        }
+        let m = with_scan(&|s| {
+            s.ranges[0] = -2.0;
+            s.ranges[1] = 100.0;
+        })
+        .clamped();
+        let ToRobot::Sense { scan: Some(s), .. } = m else {
+            unreachable!()
+        };
+        assert_eq!((s.ranges[0], s.ranges[1]), (0.0, 8.0));
+        let mut pose_nan = sense();
+        if let ToRobot::Sense { pose, .. } = &mut pose_nan {
+            pose[1] = f64::NAN;
+        }
+        assert!(pose_nan.check().is_err());
+        let note = |x, y| ToWorld::Note {
+            time_us: 0,
+            event: crate::protocol::NetEvent::Allocation([x, y]),
+        };
+        assert_eq!(note(1.0, 2.0).check(), Ok(()));
+        assert!(note(f64::NAN, 2.0).check().is_err());
+        assert!(note(1.0, f64::NEG_INFINITY).check().is_err());
     }
 
     proptest! {

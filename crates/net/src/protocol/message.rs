@@ -2,6 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::DecodeError;
+use crate::clock::time_scale_ok;
+
+/// The most beams a scan may carry (a world scans 181).
+pub const MAX_BEAMS: usize = 1024;
+
 /// A message to the world server.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ToWorld {
@@ -78,6 +84,57 @@ pub enum ToRobot {
     Shutdown,
 }
 
+impl ToWorld {
+    /// Whether the decoded message makes sense (finite coordinates); the receiver drops one
+    /// that does not as a bad datagram.
+    pub fn check(&self) -> Result<(), DecodeError> {
+        match self {
+            ToWorld::Note {
+                event: NetEvent::Allocation([x, y]),
+                ..
+            } if !(x.is_finite() && y.is_finite()) => {
+                Err(DecodeError::Invalid("allocation off the map"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+impl ToRobot {
+    /// Whether the decoded message makes sense (a sane time scale, a finite pose, a scan
+    /// with finite fields and at most [`MAX_BEAMS`] beams); the receiver drops one that does
+    /// not as a bad datagram.
+    pub fn check(&self) -> Result<(), DecodeError> {
+        match self {
+            ToRobot::Welcome { time_scale, .. } if !time_scale_ok(*time_scale) => {
+                Err(DecodeError::Invalid("time scale out of range"))
+            }
+            ToRobot::Sense { pose, .. } if !pose.iter().all(|v| v.is_finite()) => {
+                Err(DecodeError::Invalid("pose not finite"))
+            }
+            ToRobot::Sense {
+                scan: Some(scan), ..
+            } => scan.check(),
+            _ => Ok(()),
+        }
+    }
+
+    /// This message with its scan's ranges brought into `[0, range_max]` (after
+    /// [`check`](Self::check)).
+    pub fn clamped(mut self) -> Self {
+        if let ToRobot::Sense {
+            scan: Some(scan), ..
+        } = &mut self
+        {
+            let max = scan.range_max as f32;
+            for r in &mut scan.ranges {
+                *r = r.clamp(0.0, max);
+            }
+        }
+        self
+    }
+}
+
 /// One laser sweep, as [`mrbp_sim::world::LaserScan`] lays it out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scan {
@@ -89,6 +146,26 @@ pub struct Scan {
     pub range_max: f64,
     /// Every beam's range, metres.
     pub ranges: Vec<f32>,
+}
+
+impl Scan {
+    /// Finite angles, a positive finite maximum range, finite ranges, at most
+    /// [`MAX_BEAMS`] beams.
+    pub fn check(&self) -> Result<(), DecodeError> {
+        if self.ranges.len() > MAX_BEAMS {
+            return Err(DecodeError::Invalid("too many beams"));
+        }
+        if !(self.angle_min.is_finite() && self.angle_increment.is_finite()) {
+            return Err(DecodeError::Invalid("scan angles not finite"));
+        }
+        if !(self.range_max.is_finite() && self.range_max > 0.0 && self.range_max <= 1e6) {
+            return Err(DecodeError::Invalid("scan range out of bounds"));
+        }
+        if !self.ranges.iter().all(|r| r.is_finite()) {
+            return Err(DecodeError::Invalid("scan ranges not finite"));
+        }
+        Ok(())
+    }
 }
 
 impl From<mrbp_sim::world::LaserScan> for Scan {

@@ -25,4 +25,4 @@ mod codec;
 mod message;
 
 pub use codec::{decode, encode, DecodeError, MAGIC, MAX_DATAGRAM, VERSION};
-pub use message::{NetEvent, RobotStatus, Scan, ToRobot, ToWorld};
+pub use message::{NetEvent, RobotStatus, Scan, ToRobot, ToWorld, MAX_BEAMS};

@@ -11,7 +11,7 @@ use mrbp_sim::world::{LaserScan, Pose, WorldConfig};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::{observation, RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
-use crate::clock::SimClock;
+use crate::clock::{time_scale_ok, SimClock};
 use crate::cpu::own_cpu_seconds;
 use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
 use crate::transient::is_transient;
@@ -201,8 +201,8 @@ impl Robot {
     }
 
     fn handle_world(&mut self, bytes: &[u8]) {
-        let message = match decode::<ToRobot>(bytes) {
-            Ok(m) => m,
+        let message = match decode::<ToRobot>(bytes).and_then(|m| m.check().map(|()| m)) {
+            Ok(m) => m.clamped(),
             Err(e) => {
                 tracing::debug!("bad datagram from the world: {e}");
                 self.status.bad_world_datagrams += 1;
@@ -216,7 +216,7 @@ impl Robot {
                 time_us,
                 time_scale,
                 ..
-            } if id == self.config.id && time_scale.is_finite() && time_scale > 0.0 => {
+            } if id == self.config.id && time_scale_ok(time_scale) => {
                 if self.clock.is_none() {
                     self.clock = Some(SimClock::new(time_us, time_scale));
                 }

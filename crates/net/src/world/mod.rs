@@ -61,8 +61,8 @@ pub enum WorldServerError {
         /// Why.
         source: std::io::Error,
     },
-    /// The time scale is not a positive number.
-    #[error("time scale {0} is not a positive number")]
+    /// The time scale is outside [`crate::MIN_TIME_SCALE`]..=[`crate::MAX_TIME_SCALE`].
+    #[error("time scale {0} is outside {min}..={max}", min = crate::MIN_TIME_SCALE, max = crate::MAX_TIME_SCALE)]
     TimeScale(f64),
     /// The run length is not a positive number.
     #[error("duration {0} s is not a positive number")]

@@ -15,6 +15,7 @@ use super::metrics::Metrics;
 use super::{
     ServerStats, WorldConfig, WorldOutcome, WorldServerError, ROBOT_SILENCE, START_TIMEOUT,
 };
+use crate::clock::time_scale_ok;
 use crate::cpu::own_cpu_seconds;
 use crate::progress::WorldLine;
 use crate::protocol::{decode, encode, NetEvent, ToRobot, ToWorld, MAX_DATAGRAM};
@@ -47,7 +48,7 @@ impl<'a> WorldServer<'a> {
         model: Arc<ChainOfSight>,
         config: WorldConfig,
     ) -> Result<Self, WorldServerError> {
-        if !(config.time_scale.is_finite() && config.time_scale > 0.0) {
+        if !time_scale_ok(config.time_scale) {
             return Err(WorldServerError::TimeScale(config.time_scale));
         }
         if let Some(d) = config.duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
@@ -205,7 +206,7 @@ impl<'a> WorldServer<'a> {
     }
 
     fn datagram(&mut self, from: SocketAddr, bytes: &[u8]) {
-        let message = match decode::<ToWorld>(bytes) {
+        let message = match decode::<ToWorld>(bytes).and_then(|m| m.check().map(|()| m)) {
             Ok(m) => m,
             Err(e) => {
                 tracing::debug!("bad datagram from {from}: {e}");
