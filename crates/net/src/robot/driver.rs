@@ -245,6 +245,10 @@ impl Robot {
         scan: Option<crate::protocol::Scan>,
         sees_goal: bool,
     ) {
+        if !fresh(self.last_sense_us, time_us) {
+            // An older sensing overtaken by a newer one: the clock never goes back.
+            return;
+        }
         let Some(clock) = &mut self.clock else {
             return;
         };
@@ -277,7 +281,7 @@ impl Robot {
             return;
         };
         if time_us >= self.next_observe_us {
-            self.next_observe_us = time_us + OBSERVE_PERIOD_US;
+            self.next_observe_us = time_us.saturating_add(OBSERVE_PERIOD_US);
             let o = observation(&self.model, pose, self.sees_goal, &scan);
             if let Some(node) = &mut self.node {
                 node.observe(now, o);
@@ -296,7 +300,7 @@ impl Robot {
             self.note(time_us, event);
         }
         if time_us >= self.next_status_us {
-            self.next_status_us = time_us + STATUS_PERIOD_US;
+            self.next_status_us = time_us.saturating_add(STATUS_PERIOD_US);
             self.send_status();
         }
     }
@@ -427,5 +431,25 @@ impl Robot {
         if let Err(e) = self.socket.send_to(bytes, to) {
             tracing::debug!("send to {to} failed: {e}");
         }
+    }
+}
+
+/// Whether a sensing at `time_us` is news after the last one accepted (at `last`): not
+/// earlier.
+fn fresh(last: Option<u64>, time_us: u64) -> bool {
+    last.is_none_or(|l| time_us >= l)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sensing_earlier_than_the_last_is_stale_and_due_times_saturate() {
+        assert!(fresh(None, 0));
+        assert!(fresh(Some(100), 100));
+        assert!(fresh(Some(100), u64::MAX));
+        assert!(!fresh(Some(u64::MAX), 100));
+        assert_eq!(u64::MAX.saturating_add(OBSERVE_PERIOD_US), u64::MAX);
     }
 }

@@ -89,7 +89,9 @@ impl Clients {
 
     /// Advice messages sent over the team, as last reported.
     pub fn messages(&self) -> u64 {
-        self.statuses().flatten().map(|s| s.advice_sent).sum()
+        self.statuses()
+            .flatten()
+            .fold(0, |acc: u64, s| acc.saturating_add(s.advice_sent))
     }
 }
 
@@ -117,5 +119,17 @@ mod tests {
             None,
             "a robot that never joined stays unheard"
         );
+    }
+
+    #[test]
+    fn forged_huge_message_counts_saturate() {
+        let mut c = Clients::new(2);
+        for i in 0..2 {
+            c.get_mut(i).status = Some(RobotStatus {
+                advice_sent: u64::MAX,
+                ..RobotStatus::default()
+            });
+        }
+        assert_eq!(c.messages(), u64::MAX);
     }
 }

@@ -18,7 +18,7 @@ use super::{
 use crate::clock::time_scale_ok;
 use crate::cpu::own_cpu_seconds;
 use crate::progress::WorldLine;
-use crate::protocol::{decode, encode, NetEvent, ToRobot, ToWorld, MAX_DATAGRAM};
+use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
 use crate::transient::is_transient;
 
 /// Sim microseconds a velocity command stays in force without a new one (a watchdog).
@@ -386,10 +386,7 @@ impl<'a> WorldServer<'a> {
         let reported = statuses.iter().flatten();
         let mut counts = self.counts.clone();
         for st in reported.clone() {
-            counts.beacons_sent += st.beacons_sent;
-            counts.degenerate_updates += st.degenerate_updates;
-            counts.allocation_changes += st.allocation_changes;
-            counts.datagrams_dropped_by_nodes += st.dropped.iter().map(|(_, n)| n).sum::<u64>();
+            add_status(&mut counts, st);
         }
         if self.config.relay {
             let r = self.radio.counters();
@@ -400,10 +397,11 @@ impl<'a> WorldServer<'a> {
                 + r.dropped_dead_sender
                 + r.dropped_dead_receiver;
         } else {
-            counts.datagrams_delivered = reported
-                .clone()
-                .map(|st| st.beacons_received + st.advice_received)
-                .sum();
+            // Counters come from the robots: a forged one saturates, it does not overflow.
+            counts.datagrams_delivered = reported.clone().fold(0u64, |acc, st| {
+                acc.saturating_add(st.beacons_received)
+                    .saturating_add(st.advice_received)
+            });
         }
         let positions: Vec<Point> = (0..self.world.len())
             .filter(|&i| self.world.alive(i))
@@ -465,5 +463,45 @@ impl<'a> WorldServer<'a> {
             trajectories: std::mem::take(&mut m.trajectories),
             final_chain,
         }
+    }
+}
+
+/// Adds one robot's reported counters to the run's, saturating (a robot's word is not
+/// trusted to be small).
+fn add_status(counts: &mut Counts, st: &RobotStatus) {
+    counts.beacons_sent = counts.beacons_sent.saturating_add(st.beacons_sent);
+    counts.degenerate_updates = counts
+        .degenerate_updates
+        .saturating_add(st.degenerate_updates);
+    counts.allocation_changes = counts
+        .allocation_changes
+        .saturating_add(st.allocation_changes);
+    let dropped = st
+        .dropped
+        .iter()
+        .fold(0u64, |acc, (_, n)| acc.saturating_add(*n));
+    counts.datagrams_dropped_by_nodes = counts.datagrams_dropped_by_nodes.saturating_add(dropped);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forged_huge_counters_saturate_instead_of_overflowing() {
+        let st = RobotStatus {
+            beacons_sent: u64::MAX,
+            degenerate_updates: u64::MAX,
+            allocation_changes: u64::MAX,
+            dropped: vec![("A".into(), u64::MAX), ("B".into(), u64::MAX)],
+            ..RobotStatus::default()
+        };
+        let mut counts = Counts::default();
+        add_status(&mut counts, &st);
+        add_status(&mut counts, &st);
+        assert_eq!(counts.beacons_sent, u64::MAX);
+        assert_eq!(counts.degenerate_updates, u64::MAX);
+        assert_eq!(counts.allocation_changes, u64::MAX);
+        assert_eq!(counts.datagrams_dropped_by_nodes, u64::MAX);
     }
 }
