@@ -350,10 +350,17 @@ impl Scenario {
         Ok(model)
     }
 
-    /// The scenario as TOML, with the seed as resolved: the run folder keeps it.
+    /// The scenario as resolved, as TOML: the run folder keeps it, and `mrbp sim` on it
+    /// repeats the run wherever the folder is. Every pose is fixed (the random ones as
+    /// drawn), every parameter explicit, and the map's path absolute.
     pub fn to_toml(&self) -> String {
+        let mut file = self.file.clone();
+        let base = self.path.parent().unwrap_or(Path::new("."));
+        let map = base.join(&self.file.map);
+        file.map = std::fs::canonicalize(&map).unwrap_or(map);
+        file.team.poses = self.poses.iter().map(|p| [p.x, p.y, p.theta]).collect();
         // A ScenarioFile holds only strings, numbers, arrays and tables: it always serialises.
-        toml::to_string_pretty(&self.file).unwrap_or_default()
+        toml::to_string_pretty(&file).unwrap_or_default()
     }
 }
 

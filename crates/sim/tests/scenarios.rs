@@ -184,3 +184,16 @@ fn a_missing_map_names_the_field_and_the_file() {
     assert!(matches!(err, ScenarioError::Map { .. }), "{err}");
     assert!(err.to_string().contains("no-such-map.yaml"), "{err}");
 }
+
+#[test]
+fn the_resolved_scenario_reads_back_as_the_same_scenario_from_anywhere() {
+    let s = Scenario::load(&shipped(2), Some(6)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scenario.toml");
+    std::fs::write(&path, s.to_toml()).unwrap();
+    let again = Scenario::load(&path, None).unwrap();
+    assert_eq!(again.poses, s.poses);
+    assert_eq!(again.file.seed, 6);
+    assert_eq!(again.file.mrbp, s.file.mrbp);
+    assert_eq!((again.start, again.goal), (s.start, s.goal));
+}
