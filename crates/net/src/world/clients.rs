@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
-use std::time::Instant as WallInstant;
+use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_sim::world::VelocityCommand;
 
@@ -19,6 +19,15 @@ pub struct Client {
     pub command: Option<(VelocityCommand, u64)>,
     /// Its last status report.
     pub status: Option<RobotStatus>,
+}
+
+/// Why a hello was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refused {
+    /// The id is outside the team.
+    Stranger,
+    /// The robot was heard lately from another address.
+    Taken,
 }
 
 /// Every robot's client, by id, and the reverse map from addresses.
@@ -38,18 +47,37 @@ impl Clients {
     }
 
     /// Robot `id` said hello from `addr`: that is its address from now on (a restarted
-    /// process takes over its id). `false` for an id outside the team.
-    pub fn hello(&mut self, id: u32, addr: SocketAddr, now: WallInstant) -> bool {
+    /// process takes over its id once its old address has been silent for `silence`).
+    /// Refused for an id outside the team, or one heard from another address within
+    /// `silence` (nobody takes over a live robot's stream).
+    pub fn hello(
+        &mut self,
+        id: u32,
+        addr: SocketAddr,
+        now: WallInstant,
+        silence: Duration,
+    ) -> Result<(), Refused> {
         let i = id as usize;
         let Some(client) = self.clients.get_mut(i) else {
-            return false;
+            return Err(Refused::Stranger);
         };
+        let live = client
+            .heard
+            .is_some_and(|h| now.saturating_duration_since(h) <= silence);
+        if live && client.addr.is_some_and(|a| a != addr) {
+            return Err(Refused::Taken);
+        }
         if let Some(old) = client.addr.replace(addr) {
             self.by_addr.remove(&old);
         }
         self.by_addr.insert(addr, i);
         client.heard = Some(now);
-        true
+        Ok(())
+    }
+
+    /// Whether `addr` is some robot's address.
+    pub fn is_robot(&self, addr: SocketAddr) -> bool {
+        self.by_addr.contains_key(&addr)
     }
 
     /// Marks every joined robot heard at `now`: the run starts, and nobody's silence while
@@ -98,7 +126,30 @@ impl Clients {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::time::Duration;
+
+    const SILENCE: Duration = Duration::from_secs(2);
+
+    #[test]
+    fn a_live_robot_keeps_its_address_a_silent_one_can_be_taken_over() {
+        let t0 = WallInstant::now();
+        let mut c = Clients::new(2);
+        assert_eq!(c.hello(0, addr(4000), t0, SILENCE), Ok(()));
+        assert_eq!(
+            c.hello(0, addr(4000), t0, SILENCE),
+            Ok(()),
+            "again, same address"
+        );
+        assert_eq!(
+            c.hello(0, addr(5000), t0 + Duration::from_secs(1), SILENCE),
+            Err(Refused::Taken)
+        );
+        assert_eq!(c.get(0).addr, Some(addr(4000)));
+        assert!(c.is_robot(addr(4000)) && !c.is_robot(addr(5000)));
+        assert_eq!(c.hello(2, addr(5000), t0, SILENCE), Err(Refused::Stranger));
+        let later = t0 + Duration::from_secs(3);
+        assert_eq!(c.hello(0, addr(5000), later, SILENCE), Ok(()), "a restart");
+        assert!(c.is_robot(addr(5000)) && !c.is_robot(addr(4000)));
+    }
 
     fn addr(port: u16) -> SocketAddr {
         SocketAddr::from(([127, 0, 0, 1], port))
@@ -108,8 +159,10 @@ mod tests {
     fn the_start_of_the_run_resets_every_joined_robots_silence() {
         let t0 = WallInstant::now();
         let mut c = Clients::new(3);
-        assert!(c.hello(0, addr(4000), t0));
-        assert!(c.hello(1, addr(4001), t0 + Duration::from_millis(10)));
+        assert!(c.hello(0, addr(4000), t0, SILENCE).is_ok());
+        assert!(c
+            .hello(1, addr(4001), t0 + Duration::from_millis(10), SILENCE)
+            .is_ok());
         let start = t0 + Duration::from_secs(5);
         c.heard_all(start);
         assert_eq!(c.get(0).heard, Some(start));

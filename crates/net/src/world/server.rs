@@ -10,7 +10,7 @@ use mrbp_sim::trial::{Counts, RobotReport, RunReport, What};
 use mrbp_sim::world::{VelocityCommand, World, WorldConfig as BodyConfig};
 use mrbp_sim::{derive_seed, Scenario, Variant};
 
-use super::clients::Clients;
+use super::clients::{Clients, Refused};
 use super::metrics::Metrics;
 use super::{
     ServerStats, WorldConfig, WorldOutcome, WorldServerError, ROBOT_SILENCE, START_TIMEOUT,
@@ -218,12 +218,20 @@ impl<'a> WorldServer<'a> {
         match message {
             ToWorld::Hello { id } => {
                 let i = id as usize;
-                if i >= self.world.len()
-                    || !self.world.alive(i)
-                    || !self.clients.hello(id, from, now)
-                {
+                if i >= self.world.len() || !self.world.alive(i) {
                     self.stats.stranger_datagrams += 1;
                     return;
+                }
+                match self.clients.hello(id, from, now, ROBOT_SILENCE) {
+                    Ok(()) => {}
+                    Err(Refused::Stranger) => {
+                        self.stats.stranger_datagrams += 1;
+                        return;
+                    }
+                    Err(Refused::Taken) => {
+                        self.stats.refused_hellos += 1;
+                        return;
+                    }
                 }
                 let welcome = ToRobot::Welcome {
                     id,
@@ -235,7 +243,13 @@ impl<'a> WorldServer<'a> {
                 self.send(i, &welcome);
             }
             ToWorld::Kill { id } => {
-                // The launcher's word: it killed the process. Only ids of the team count.
+                // The launcher's word: it killed the process. The launcher runs on this
+                // machine and is no robot: a kill from elsewhere, or from a robot's own
+                // address, is refused. Only ids of the team count.
+                if !kill_allowed(from, &self.clients) {
+                    self.stats.refused_kills += 1;
+                    return;
+                }
                 let i = id as usize;
                 if i < self.world.len() {
                     self.kill(i);
@@ -466,6 +480,11 @@ impl<'a> WorldServer<'a> {
     }
 }
 
+/// Whether a kill from `from` is the launcher's: from loopback, not from a robot.
+fn kill_allowed(from: SocketAddr, clients: &Clients) -> bool {
+    from.ip().is_loopback() && !clients.is_robot(from)
+}
+
 /// Adds one robot's reported counters to the run's, saturating (a robot's word is not
 /// trusted to be small).
 fn add_status(counts: &mut Counts, st: &RobotStatus) {
@@ -486,6 +505,19 @@ fn add_status(counts: &mut Counts, st: &RobotStatus) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn only_a_loopback_address_that_is_no_robot_may_kill() {
+        let robot: SocketAddr = "127.0.0.1:4000".parse().unwrap();
+        let mut clients = Clients::new(2);
+        assert!(clients
+            .hello(0, robot, WallInstant::now(), ROBOT_SILENCE)
+            .is_ok());
+        assert!(kill_allowed("127.0.0.1:4100".parse().unwrap(), &clients));
+        assert!(kill_allowed("[::1]:4100".parse().unwrap(), &clients));
+        assert!(!kill_allowed(robot, &clients));
+        assert!(!kill_allowed("192.0.2.7:4100".parse().unwrap(), &clients));
+    }
 
     #[test]
     fn forged_huge_counters_saturate_instead_of_overflowing() {
