@@ -117,14 +117,22 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     }
     let rows = read_results(&out)?;
     let summary = write_report(&out, &suite.file.name, &rows)?;
+    let against_paper = if summary.ours.successes == "0/0" {
+        // A suite of grids only has no trials at the paper's own settings to compare.
+        String::new()
+    } else {
+        format!(
+            "; MRBP {} successes (paper {}), {} fault recoveries (paper {})",
+            summary.ours.successes,
+            summary.paper.successes,
+            summary.ours.recoveries,
+            summary.paper.recoveries
+        )
+    };
     eprintln!(
-        "{} trials in {:.0} s wall time ({jobs} jobs); MRBP {} successes (paper {}), {} fault recoveries (paper {}); wrote {}",
+        "{} trials in {:.0} s wall time ({jobs} jobs){against_paper}; wrote {}",
         rows.len(),
         started.elapsed().as_secs_f64(),
-        summary.ours.successes,
-        summary.paper.successes,
-        summary.ours.recoveries,
-        summary.paper.recoveries,
         out.join("report.md").display()
     );
     Ok(ExitCode::SUCCESS)
