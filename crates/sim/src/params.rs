@@ -39,6 +39,16 @@ pub enum Variant {
     Tuned,
 }
 
+impl Variant {
+    /// The name a scenario file and `run.json` use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Paper => "paper",
+            Variant::Tuned => "tuned",
+        }
+    }
+}
+
 /// MRBP's parameters. In a scenario every key is optional: `variant` picks the defaults
 /// (the tuned ones unless `variant = "paper"`), and the keys given override them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -4,11 +4,11 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
-use mrbp_cos::{minimal_chain, ChainOfSight, Point};
+use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, RobotReport, RunReport, What};
+use mrbp_sim::trial::{Counts, Measured, RunReport, What};
 use mrbp_sim::world::{VelocityCommand, World, WorldConfig as BodyConfig};
-use mrbp_sim::{derive_seed, Scenario, Variant};
+use mrbp_sim::{derive_seed, Scenario};
 
 use super::clients::{Clients, Refused};
 use super::metrics::Metrics;
@@ -393,9 +393,6 @@ impl<'a> WorldServer<'a> {
     fn finish(mut self) -> WorldOutcome {
         let s = self.scenario;
         let m = &mut self.metrics;
-        let formed = m.watch.formed().cloned();
-        let recovered = m.recovery.as_ref().and_then(|r| r.formed().cloned());
-        let success = formed.is_some() && (m.killed.is_none() || recovered.is_some());
         let statuses: Vec<_> = self.clients.statuses().map(|s| s.cloned()).collect();
         let reported = statuses.iter().flatten();
         let mut counts = self.counts.clone();
@@ -423,48 +420,16 @@ impl<'a> WorldServer<'a> {
             .collect();
         let chain_at_end = m.chain_of(&positions).is_some();
         self.stats.cpu_s = own_cpu_seconds();
-        let report = RunReport {
-            scenario: s
-                .path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            seed: s.file.seed,
-            method: "mrbp".to_owned(),
-            variant: match s.file.mrbp.variant {
-                Variant::Paper => "paper",
-                Variant::Tuned => "tuned",
-            }
-            .to_owned(),
-            duration_s: self.world.time(),
-            success,
-            chain_formed_at_s: formed.as_ref().map(|f| f.at_s),
+        let measured = Measured {
+            method: "mrbp",
+            watch: &m.watch,
+            recovery: m.recovery.as_ref(),
+            killed: m.killed,
             messages_until_allocation_chain: m.allocation_chain_at,
-            messages_until_position_chain: formed.as_ref().map(|f| f.messages),
             messages_total: self.clients.messages(),
             chain_at_end,
-            chain_held_fraction: m.watch.held_fraction(),
-            chain: formed
-                .as_ref()
-                .map(|f| f.robots.iter().map(|&r| r as u32).collect())
-                .unwrap_or_default(),
-            minimal_chain_robots: minimal_chain(&self.model, s.goal).map(|c| c.len()),
-            robots: (0..self.world.len())
-                .map(|i| {
-                    let p = self.world.pose(i);
-                    RobotReport {
-                        id: i as u32,
-                        final_pose: [p.x, p.y, p.theta],
-                        alive: self.world.alive(i),
-                        distance_m: self.world.odometry(i),
-                    }
-                })
-                .collect(),
-            killed: m.killed.map(|(r, _)| r as u32),
-            killed_at_s: m.killed.map(|(_, t)| t),
-            recovered_at_s: recovered.map(|f| f.at_s),
-            counts,
         };
+        let report = RunReport::new(s, &self.model, &self.world, measured, counts);
         let mut events = std::mem::take(&mut m.events);
         events.sort_by(|a, b| a.t.total_cmp(&b.t));
         let final_chain = m.chain.take();

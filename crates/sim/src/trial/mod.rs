@@ -17,7 +17,7 @@ mod victim;
 
 use std::sync::Arc;
 
-use mrbp_cos::{chain, minimal_chain, ChainOfSight, FreeSpace, LocationId, Point};
+use mrbp_cos::{chain, ChainOfSight, FreeSpace, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
@@ -27,12 +27,12 @@ use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::sensing::observation;
 use crate::world::{World, WorldConfig, WorldError};
-use crate::{Fault, Scenario, Variant};
+use crate::{Fault, Scenario};
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
 pub use method::{Method, UnknownMethod};
 pub use record::{Frame, PoseLog, RunEvent, What};
-pub use report::{Counts, RobotReport, RunReport};
+pub use report::{Counts, Measured, RobotReport, RunReport};
 pub use victim::cut_vertex_victim;
 
 /// A trial could not be set up.
@@ -485,12 +485,7 @@ impl<'a> Trial<'a> {
     }
 
     fn finish(mut self) -> TrialOutcome {
-        let s = self.scenario;
-        let t_end = self.world.time();
         let chain_at_end = self.position_chain().is_some();
-        let formed = self.watch.formed().cloned();
-        let recovered = self.recovery.as_ref().and_then(|r| r.formed().cloned());
-        let success = formed.is_some() && (self.killed.is_none() || recovered.is_some());
         let radio = self.radio.counters();
         self.counts.datagrams_delivered = radio.delivered;
         self.counts.datagrams_dropped_by_radio = radio.dropped_loss
@@ -503,45 +498,22 @@ impl<'a> Trial<'a> {
             .iter()
             .map(|n| n.counters().dropped_total())
             .sum();
-        let report = RunReport {
-            scenario: s
-                .path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            seed: s.file.seed,
-            method: self.options.method.name().to_owned(),
-            variant: match s.file.mrbp.variant {
-                Variant::Paper => "paper",
-                Variant::Tuned => "tuned",
-            }
-            .to_owned(),
-            duration_s: t_end,
-            success,
-            chain_formed_at_s: formed.as_ref().map(|f| f.at_s),
+        let measured = Measured {
+            method: self.options.method.name(),
+            watch: &self.watch,
+            recovery: self.recovery.as_ref(),
+            killed: self.killed,
             messages_until_allocation_chain: self.allocation_chain_at,
-            messages_until_position_chain: formed.as_ref().map(|f| f.messages),
             messages_total: self.messages,
             chain_at_end,
-            chain_held_fraction: self.watch.held_fraction(),
-            chain: formed.as_ref().map(|f| ids(&f.robots)).unwrap_or_default(),
-            minimal_chain_robots: minimal_chain(self.model, s.goal).map(|c| c.len()),
-            robots: (0..self.world.len())
-                .map(|i| {
-                    let p = self.world.pose(i);
-                    RobotReport {
-                        id: i as u32,
-                        final_pose: [p.x, p.y, p.theta],
-                        alive: self.world.alive(i),
-                        distance_m: self.world.odometry(i),
-                    }
-                })
-                .collect(),
-            killed: self.killed.map(|(r, _)| r as u32),
-            killed_at_s: self.killed.map(|(_, t)| t),
-            recovered_at_s: recovered.map(|f| f.at_s),
-            counts: self.counts,
         };
+        let report = RunReport::new(
+            self.scenario,
+            self.model,
+            &self.world,
+            measured,
+            self.counts,
+        );
         let belief = self.nodes.get(self.options.belief_robot).map(snapshot);
         TrialOutcome {
             report,

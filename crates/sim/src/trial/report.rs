@@ -1,6 +1,11 @@
 //! `run.json`: the summary of one simulated run (SPEC section 7).
 
+use mrbp_cos::{minimal_chain, ChainOfSight};
 use serde::Serialize;
+
+use super::ChainWatch;
+use crate::world::World;
+use crate::Scenario;
 
 /// The summary of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -79,4 +84,76 @@ pub struct Counts {
     pub allocation_changes: u64,
     /// Motions cut short at contact.
     pub collisions: u64,
+}
+
+/// What a run measured beyond the world's own state: the ingredients of a [`RunReport`]
+/// that the simulator and the world server both have.
+#[derive(Debug, Clone, Copy)]
+pub struct Measured<'a> {
+    /// What allocated the robots: `mrbp` or a baseline's name.
+    pub method: &'a str,
+    /// The chain watch from the start of the run.
+    pub watch: &'a ChainWatch,
+    /// The chain watch from the kill, if a robot was killed.
+    pub recovery: Option<&'a ChainWatch>,
+    /// The first robot killed and when.
+    pub killed: Option<(usize, f64)>,
+    /// Advice messages sent until the allocations first formed a chain.
+    pub messages_until_allocation_chain: Option<u64>,
+    /// Advice messages sent in the whole run.
+    pub messages_total: u64,
+    /// Whether the live robots' positions form a chain at the end.
+    pub chain_at_end: bool,
+}
+
+impl RunReport {
+    /// The summary of a run of `scenario` that ended with `world` as it is. Success is SPEC
+    /// section 7's: a chain of the positions stood [`HOLD_S`](super::HOLD_S) seconds, and,
+    /// in a fault run, stood as long again after the kill.
+    pub fn new(
+        scenario: &Scenario,
+        model: &ChainOfSight,
+        world: &World,
+        measured: Measured<'_>,
+        counts: Counts,
+    ) -> Self {
+        let formed = measured.watch.formed();
+        let recovered = measured.recovery.and_then(ChainWatch::formed);
+        let ids = |robots: &[usize]| robots.iter().map(|&r| r as u32).collect::<Vec<_>>();
+        RunReport {
+            scenario: scenario
+                .path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            seed: scenario.file.seed,
+            method: measured.method.to_owned(),
+            variant: scenario.file.mrbp.variant.name().to_owned(),
+            duration_s: world.time(),
+            success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
+            chain_formed_at_s: formed.map(|f| f.at_s),
+            messages_until_allocation_chain: measured.messages_until_allocation_chain,
+            messages_until_position_chain: formed.map(|f| f.messages),
+            messages_total: measured.messages_total,
+            chain_at_end: measured.chain_at_end,
+            chain_held_fraction: measured.watch.held_fraction(),
+            chain: formed.map(|f| ids(&f.robots)).unwrap_or_default(),
+            minimal_chain_robots: minimal_chain(model, scenario.goal).map(|c| c.len()),
+            robots: (0..world.len())
+                .map(|i| {
+                    let p = world.pose(i);
+                    RobotReport {
+                        id: i as u32,
+                        final_pose: [p.x, p.y, p.theta],
+                        alive: world.alive(i),
+                        distance_m: world.odometry(i),
+                    }
+                })
+                .collect(),
+            killed: measured.killed.map(|(r, _)| r as u32),
+            killed_at_s: measured.killed.map(|(_, t)| t),
+            recovered_at_s: recovered.map(|f| f.at_s),
+            counts,
+        }
+    }
 }
