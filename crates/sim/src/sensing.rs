@@ -28,7 +28,7 @@ pub fn observation(
 }
 
 /// The locations `M(x)` rules out: those with a laser hit on something that is not on the
-/// map (another robot, an obstacle) within a body's radius plus [`OCCUPIED_MARGIN_M`],
+/// map (another robot, an obstacle) within a body's radius plus 0.2 m,
 /// except the ones the robot itself stands on (as near to its own position).
 ///
 /// A hit is on the map when the beam, continued a little, enters an occupied cell: such hits
