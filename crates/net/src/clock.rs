@@ -20,7 +20,7 @@ pub fn time_scale_ok(scale: f64) -> bool {
 }
 
 /// The world's clock as last heard, run forward at the time scale in between, but never more
-/// than [`MAX_AHEAD_US`] past the last word from the world: a world that falls behind its
+/// than `MAX_AHEAD_US` (100 ms) past the last word from the world: a world that falls behind its
 /// time scale (a loaded machine) holds the robot back with it. Never goes backwards, so the
 /// node's "times must not decrease" rule holds across re-anchoring.
 #[derive(Debug, Clone)]
