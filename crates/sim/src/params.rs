@@ -2,9 +2,14 @@
 
 use std::time::Duration;
 
-use mrbp_cos::{CosParams, OccupancyRule, PsiRule};
+use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule};
 use mrbp_node::NodeConfig;
+
+use crate::world::WorldConfig;
 use serde::{Deserialize, Serialize};
+
+/// Clearance routes keep from walls beyond a robot's radius, metres.
+pub const NAV_MARGIN_M: f64 = 0.05;
 
 /// Which psi rule a run uses (SPEC section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -260,6 +265,22 @@ impl MrbpParams {
             },
             psi_backward: self.psi_backward,
         }
+    }
+
+    /// The bodies and sensors of the world for these parameters (SPEC section 6 defaults for
+    /// the rest).
+    pub fn world_config(&self) -> WorldConfig {
+        WorldConfig {
+            radius_m: self.robot_radius_m,
+            sight_range_m: self.sight_range,
+            ..WorldConfig::default()
+        }
+    }
+
+    /// The free space navigation plans over: obstacles inflated by the body's radius plus
+    /// [`NAV_MARGIN_M`], so that routes keep off the walls.
+    pub fn nav_free_space(&self, map: &GridMap) -> FreeSpace {
+        FreeSpace::inflate(map, self.robot_radius_m + NAV_MARGIN_M)
     }
 
     /// A robot node's configuration, with its own seed.

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, FreeSpace, LocationId};
 use mrbp_node::{Destination, Event, Node, RobotId};
 use mrbp_sim::nav::{NavConfig, NavEvent, Navigator, Route};
-use mrbp_sim::world::{LaserScan, Pose, WorldConfig};
+use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::{observation, RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
@@ -81,16 +81,8 @@ impl Robot {
         socket: UdpSocket,
     ) -> Result<Self, RobotError> {
         let params = &scenario.file.mrbp;
-        let world = WorldConfig {
-            radius_m: params.robot_radius_m,
-            sight_range_m: params.sight_range,
-            ..WorldConfig::default()
-        };
-        // Routes keep a margin from walls beyond the body's radius, as in the simulator.
-        let free = Arc::new(FreeSpace::inflate(
-            &scenario.map,
-            params.robot_radius_m + 0.05,
-        ));
+        let world = params.world_config();
+        let free = Arc::new(params.nav_free_space(&scenario.map));
         let seed = derive_seed(scenario.file.seed, "node", u64::from(config.id));
         let node_config = mrbp_node::NodeConfig {
             team_key: config.team_key,

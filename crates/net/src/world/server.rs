@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, Measured, RunReport, What};
-use mrbp_sim::world::{VelocityCommand, World, WorldConfig as BodyConfig};
+use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::clients::{Clients, Refused};
@@ -55,11 +55,7 @@ impl<'a> WorldServer<'a> {
             return Err(WorldServerError::Duration(d));
         }
         let params = &scenario.file.mrbp;
-        let body = BodyConfig {
-            radius_m: params.robot_radius_m,
-            sight_range_m: params.sight_range,
-            ..BodyConfig::default()
-        };
+        let body = params.world_config();
         let world = World::new(scenario.map.clone(), body, &scenario.poses)?;
         let n = world.len();
         let radio = Radio::new(

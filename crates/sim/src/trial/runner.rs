@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{chain, ChainOfSight, FreeSpace, LocationId, Point};
+use mrbp_cos::{chain, ChainOfSight, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
@@ -17,7 +17,7 @@ use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::sensing::observation;
-use crate::world::{World, WorldConfig, WorldError};
+use crate::world::{World, WorldError};
 use crate::{Fault, Scenario};
 
 /// A trial could not be set up.
@@ -138,17 +138,8 @@ impl<'a> Trial<'a> {
         options: &'a TrialOptions,
     ) -> Result<Self, TrialError> {
         let params = &scenario.file.mrbp;
-        let world_config = WorldConfig {
-            radius_m: params.robot_radius_m,
-            sight_range_m: params.sight_range,
-            ..WorldConfig::default()
-        };
-        let world = World::new(scenario.map.clone(), world_config, &scenario.poses)?;
-        // Routes keep a margin from walls beyond the body's radius.
-        let nav_free = Arc::new(FreeSpace::inflate(
-            &scenario.map,
-            params.robot_radius_m + 0.05,
-        ));
+        let world = World::new(scenario.map.clone(), params.world_config(), &scenario.poses)?;
+        let nav_free = Arc::new(params.nav_free_space(&scenario.map));
         let mut fleet = Fleet::new(&world, nav_free, NavConfig::default());
         let n = scenario.poses.len();
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
