@@ -206,6 +206,7 @@ mod tests {
 
     /// The textbook search the bucket queue replaced: a binary heap, exact order.
     fn heap_dijkstra(free: &FreeSpace, source: Cell) -> Vec<f32> {
+        use crate::EIGHT_NEIGHBOURS;
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
         let (w, h) = (free.width() as i64, free.height() as i64);
@@ -223,16 +224,7 @@ mod tests {
                 continue;
             }
             let (x, y) = (i as i64 % w, i as i64 / w);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (-1, 1),
-                (1, -1),
-                (-1, -1),
-            ] {
+            for (dx, dy) in EIGHT_NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
                 let diagonal = dx != 0 && dy != 0;
                 if !ok(nx, ny) || (diagonal && !(ok(x + dx, y) && ok(x, y + dy))) {

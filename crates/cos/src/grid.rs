@@ -39,6 +39,19 @@ impl Cell {
     }
 }
 
+/// The 8-neighbourhood of a cell as `(dx, dy)` steps: the four sides first, then the
+/// diagonals. The order breaks ties wherever a search takes the first best neighbour.
+pub const EIGHT_NEIGHBOURS: [(i64, i64); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (-1, 1),
+    (1, -1),
+    (-1, -1),
+];
+
 /// A grid could not be built from its parts.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum GridError {

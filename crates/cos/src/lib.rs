@@ -43,7 +43,7 @@ pub use format::{
     load_bitmap, load_map, load_movingai, load_ros, parse_movingai, save_ros, MapError,
 };
 pub use free_space::FreeSpace;
-pub use grid::{Cell, GridError, GridMap, Point};
+pub use grid::{Cell, GridError, GridMap, Point, EIGHT_NEIGHBOURS};
 pub use lattice::{Lattice, LocationId};
 pub use lattice_geodesic::LatticeGraph;
 pub use minimal_chain::minimal_chain;

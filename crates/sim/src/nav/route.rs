@@ -1,7 +1,7 @@
 //! The wavefront planner: a distance transform from the target over inflated free space, and
 //! the lookahead point found by descending it.
 
-use mrbp_cos::{Cell, DistanceField, FreeSpace, Point};
+use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, EIGHT_NEIGHBOURS};
 use std::sync::Arc;
 
 /// How far around a robot outside free space (in the inflation margin, say after a push) the
@@ -97,16 +97,7 @@ impl Route {
     /// The 8-neighbour with the smallest distance, if smaller than `cell`'s own.
     fn downhill(&self, cell: Cell) -> Option<Cell> {
         let mut best = (self.field.distance(cell), None);
-        for (dx, dy) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (-1, 1),
-            (1, -1),
-            (-1, -1),
-        ] {
+        for (dx, dy) in EIGHT_NEIGHBOURS {
             let (x, y) = (cell.x as i64 + dx, cell.y as i64 + dy);
             if x < 0 || y < 0 {
                 continue;
