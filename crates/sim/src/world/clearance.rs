@@ -3,6 +3,12 @@
 //! The distance is measured to the nearest point of the occupied cell's square (not to its
 //! centre), so "clearance >= radius" really means the disc touches no occupied cell. Cells
 //! off the map count as occupied, so the map's edge is a wall.
+//!
+//! `mrbp_cos::Clearance` is a different measure on purpose: a whole-map field from cell centre
+//! to cell centre, which the inflation and the location lattice use. It can read up to half a
+//! cell more than this exact query, so a location may sit a few millimetres too close to a
+//! wall for a body to stand exactly on it; the navigator's arrival tolerance absorbs that,
+//! and scenario poses are checked with this query, as the world checks them.
 
 use mrbp_cos::{GridMap, Point};
 
