@@ -1,5 +1,6 @@
 //! Free space: the cells a robot's centre may occupy once obstacles are inflated by its radius.
 
+use crate::grid::{cell_in, center_in};
 use crate::{Cell, Clearance, GridMap, Point};
 
 /// The cells whose centre is farther than the robot radius from every occupied cell (and
@@ -92,20 +93,12 @@ impl FreeSpace {
 
     /// The cell containing a map-frame point, or `None` off the map.
     pub fn cell_of(&self, p: Point) -> Option<Cell> {
-        let fx = ((p.x - self.origin.x) / self.resolution).floor();
-        let fy = ((p.y - self.origin.y) / self.resolution).floor();
-        if !(fx >= 0.0 && fy >= 0.0 && fx < self.width as f64 && fy < self.height as f64) {
-            return None;
-        }
-        Some(Cell::new(fx as u32, fy as u32))
+        cell_in(self.origin, self.resolution, self.width, self.height, p)
     }
 
     /// The map-frame centre of a cell.
     pub fn center_of(&self, cell: Cell) -> Point {
-        Point::new(
-            self.origin.x + (cell.x as f64 + 0.5) * self.resolution,
-            self.origin.y + (cell.y as f64 + 0.5) * self.resolution,
-        )
+        center_in(self.origin, self.resolution, cell)
     }
 
     /// Number of free cells.

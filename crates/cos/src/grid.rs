@@ -194,26 +194,44 @@ impl GridMap {
 
     /// The cell containing a map-frame point, or `None` off the map.
     pub fn cell_of(&self, p: Point) -> Option<Cell> {
-        let fx = ((p.x - self.origin.x) / self.resolution).floor();
-        let fy = ((p.y - self.origin.y) / self.resolution).floor();
-        if fx < 0.0 || fy < 0.0 || fx >= self.width as f64 || fy >= self.height as f64 {
-            return None;
-        }
-        Some(Cell::new(fx as u32, fy as u32))
+        cell_in(self.origin, self.resolution, self.width, self.height, p)
     }
 
     /// The map-frame centre of a cell.
     pub fn center_of(&self, cell: Cell) -> Point {
-        Point::new(
-            self.origin.x + (cell.x as f64 + 0.5) * self.resolution,
-            self.origin.y + (cell.y as f64 + 0.5) * self.resolution,
-        )
+        center_in(self.origin, self.resolution, cell)
     }
 
     /// Whether a point lies on the map and in a free cell.
     pub fn is_free_point(&self, p: Point) -> bool {
         self.cell_of(p).is_some_and(|c| !self.is_occupied(c))
     }
+}
+
+/// The cell of a grid frame (`width x height` cells of `resolution` metres from `origin`)
+/// containing `p`; `None` off the frame, or for a point that is not a number.
+pub(crate) fn cell_in(
+    origin: Point,
+    resolution: f64,
+    width: usize,
+    height: usize,
+    p: Point,
+) -> Option<Cell> {
+    let fx = ((p.x - origin.x) / resolution).floor();
+    let fy = ((p.y - origin.y) / resolution).floor();
+    // Written so that NaN fails every comparison and lands off the frame.
+    if !(fx >= 0.0 && fy >= 0.0 && fx < width as f64 && fy < height as f64) {
+        return None;
+    }
+    Some(Cell::new(fx as u32, fy as u32))
+}
+
+/// The map-frame centre of a cell of a grid frame.
+pub(crate) fn center_in(origin: Point, resolution: f64, cell: Cell) -> Point {
+    Point::new(
+        origin.x + (cell.x as f64 + 0.5) * resolution,
+        origin.y + (cell.y as f64 + 0.5) * resolution,
+    )
 }
 
 #[cfg(test)]
@@ -227,6 +245,13 @@ mod tests {
         assert_eq!(map.cell_of(Point::new(0.9, 3.4)), Some(Cell::new(3, 2)));
         assert_eq!(map.cell_of(Point::new(1.0, 2.0)), None);
         assert_eq!(map.center_of(Cell::new(1, 1)), Point::new(-0.25, 2.75));
+    }
+
+    #[test]
+    fn a_point_that_is_not_a_number_is_off_the_map() {
+        let map = GridMap::new(4, 3, 0.5, Point::default(), vec![false; 12]).unwrap();
+        assert_eq!(map.cell_of(Point::new(f64::NAN, 1.0)), None);
+        assert!(!map.is_free_point(Point::new(1.0, f64::NAN)));
     }
 
     #[test]
