@@ -23,7 +23,6 @@ use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
 use mrbp_sim::Scenario;
 use rayon::prelude::*;
 
-use crate::render::render_run;
 use crate::report::{read_results, write_report, RESULTS, SUITE_COPY};
 use crate::run_dir::RunDir;
 
@@ -265,24 +264,12 @@ fn write_trial(
     let trial = RunDir::create(&dir.path("trials").join(&spec.id))?;
     trial.write_run(scenario, &outcome.report, &outcome.poses, &outcome.events)?;
     if pictures {
-        let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
-        let chain = (!outcome.report.chain.is_empty()).then(|| {
-            outcome
-                .report
-                .chain
-                .iter()
-                .map(|&r| r as usize)
-                .collect::<Vec<_>>()
-        });
-        render_run(
-            &scenario.map,
-            scenario.start,
-            scenario.goal,
+        trial.save_run_picture(
+            scenario,
+            &outcome.report.robots,
             &outcome.trajectories,
-            &alive,
-            chain.as_deref(),
-        )
-        .save_png(&trial.path("run.png"))?;
+            outcome.final_chain.as_deref(),
+        )?;
     }
     Ok(())
 }

@@ -59,6 +59,27 @@ impl RunDir {
         self.write("events.jsonl", lines.as_bytes())
     }
 
+    /// Draws `run.png`: the map, every robot's path, and the chain of the positions at the
+    /// end (`final_chain`, robot ids from start to goal) when one stands.
+    pub fn save_run_picture(
+        &self,
+        scenario: &mrbp_sim::Scenario,
+        robots: &[mrbp_sim::trial::RobotReport],
+        trajectories: &[Vec<mrbp_cos::Point>],
+        final_chain: Option<&[usize]>,
+    ) -> anyhow::Result<()> {
+        let alive: Vec<bool> = robots.iter().map(|r| r.alive).collect();
+        crate::render::render_run(
+            &scenario.map,
+            scenario.start,
+            scenario.goal,
+            trajectories,
+            &alive,
+            final_chain,
+        )
+        .save_png(&self.path("run.png"))
+    }
+
     /// Where `psi` is cached between runs: `MRBP_CACHE_DIR` if set, else `.psi-cache` beside
     /// the output folder, so that every run under `runs/` shares one cache.
     pub fn cache_dir(&self) -> PathBuf {

@@ -13,7 +13,7 @@ use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
 use mrbp_sim::Scenario;
 
 use crate::fig4::save_beliefs;
-use crate::render::{render_run, GifRecorder};
+use crate::render::GifRecorder;
 use crate::run_dir::RunDir;
 
 /// Arguments of `mrbp sim`.
@@ -122,17 +122,12 @@ fn render(
     outcome: &TrialOutcome,
     dir: &RunDir,
 ) -> anyhow::Result<()> {
-    let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
-    let final_chain = outcome.frames.last().and_then(|f| f.chain.clone());
-    render_run(
-        &scenario.map,
-        scenario.start,
-        scenario.goal,
+    dir.save_run_picture(
+        scenario,
+        &outcome.report.robots,
         &outcome.trajectories,
-        &alive,
-        final_chain.as_deref(),
-    )
-    .save_png(&dir.path("run.png"))?;
+        outcome.final_chain.as_deref(),
+    )?;
 
     let mut gif = GifRecorder::new(
         &scenario.map,

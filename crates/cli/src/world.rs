@@ -11,7 +11,6 @@ use mrbp_net::progress::WorldLine;
 use mrbp_net::world::{WorldConfig, WorldOutcome, WorldServer};
 use mrbp_sim::Scenario;
 
-use crate::render::render_run;
 use crate::run_dir::RunDir;
 
 /// How MRBP datagrams travel, as spelled on the command line.
@@ -111,16 +110,12 @@ fn write_run_folder(
         &outcome.events,
     )?;
     if render {
-        let alive: Vec<bool> = outcome.report.robots.iter().map(|r| r.alive).collect();
-        render_run(
-            &scenario.map,
-            scenario.start,
-            scenario.goal,
+        dir.save_run_picture(
+            scenario,
+            &outcome.report.robots,
             &outcome.trajectories,
-            &alive,
             outcome.final_chain.as_deref(),
-        )
-        .save_png(&dir.path("run.png"))?;
+        )?;
     }
     Ok(())
 }

@@ -72,6 +72,8 @@ pub struct TrialOutcome {
     pub frames: Vec<Frame>,
     /// Every robot's path, for the picture of the run.
     pub trajectories: Vec<Vec<Point>>,
+    /// The chain of the live robots' positions at the end (robot ids, start to goal).
+    pub final_chain: Option<Vec<usize>>,
     /// The chosen robot's belief at the end.
     pub belief: Option<BeliefSnapshot>,
 }
@@ -461,7 +463,8 @@ impl<'a> Trial<'a> {
     }
 
     fn finish(mut self) -> TrialOutcome {
-        let chain_at_end = self.position_chain().is_some();
+        let final_chain = self.position_chain();
+        let chain_at_end = final_chain.is_some();
         let radio = self.radio.counters();
         self.counts.datagrams_delivered = radio.delivered;
         self.counts.datagrams_dropped_by_radio = radio.dropped_loss
@@ -497,6 +500,7 @@ impl<'a> Trial<'a> {
             events: self.events,
             frames: self.frames,
             trajectories: self.trajectories,
+            final_chain,
             belief,
         }
     }
