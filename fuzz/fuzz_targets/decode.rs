@@ -9,7 +9,7 @@ fuzz_target!(|bytes: &[u8]| {
     for key in [None, Some(TeamKey::new([5; 32]))] {
         if let Ok(d) = decode(bytes, key.as_ref(), 16) {
             if let Message::Advice(m) = d.message {
-                for p in [&m.advice, &m.belief] {
+                for p in m.advice.iter().chain([&m.belief]) {
                     assert_eq!(p.len(), 16);
                     let sum: f32 = p.as_slice().iter().sum();
                     assert!((sum - 1.0).abs() < 1e-3 && p.as_slice().iter().all(|w| w.is_finite()));

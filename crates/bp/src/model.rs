@@ -35,4 +35,31 @@ pub trait AllocationModel {
     fn allowed(&self) -> Option<&[bool]> {
         None
     }
+
+    /// Whether this observation makes its robot a root: the anchor from which the team's
+    /// structure grows (for chain-of-sight: the robot sees the goal). A root's stage is 0;
+    /// the robots it recruits take stages 1, 2, ... (see `mrbp-node`'s chain rules).
+    /// Models without roots return `false`.
+    fn is_root(&self, _observation: &Self::Observation) -> bool {
+        false
+    }
+
+    /// `phi_i` as [`local_evidence`](Self::local_evidence) writes it, without the term that
+    /// pins a root to its place (for chain-of-sight: the goal attraction `G`). A recruit that
+    /// glimpses the goal, or a root that yields to a better one, uses this.
+    fn local_evidence_without_root(
+        &self,
+        observation: &Self::Observation,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
+        self.local_evidence(observation, shared_beliefs, out);
+    }
+
+    /// How good a root a robot allocated to `state` makes: of two roots that hear each other,
+    /// the one with the lower rank stays root (for chain-of-sight: the geodesic distance
+    /// from the location to the start). Ties go to the lower robot id.
+    fn root_rank(&self, _state: usize) -> f32 {
+        0.0
+    }
 }

@@ -5,8 +5,8 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use mrbp_cos::{
-    build_psi, floor, sees, Cell, ChainOfSight, CosParams, DistanceField, FreeSpace, GridMap,
-    Lattice, LatticeGraph, Point,
+    build_psi, floor, sees, Cell, ChainOfSight, Clearance, CosParams, DistanceField, FreeSpace,
+    GridMap, Lattice, LatticeGraph, Point,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -92,15 +92,17 @@ fn psi(c: &mut Criterion) {
     let (lattice, d) = prep(&map, start);
     let mut group = c.benchmark_group("psi");
     group.sample_size(10);
+    let clearance = Clearance::of(&map);
     group.bench_function("floor", |b| {
-        b.iter(|| build_psi(&map, &lattice, start, &d, &params))
+        b.iter(|| build_psi(&map, &clearance, &lattice, start, &d, &params))
     });
     let big = blocks(2000, 0.35, 3);
     let start = Point::new(50.5, 50.5);
     let (lattice, d) = prep(&big, start);
     eprintln!("2000x2000: {} locations", lattice.len());
+    let clearance = Clearance::of(&big);
     group.bench_function("2000x2000", |b| {
-        b.iter(|| build_psi(&big, &lattice, start, &d, &params))
+        b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &params))
     });
     group.finish();
 }

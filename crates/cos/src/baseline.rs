@@ -6,7 +6,7 @@ use pathfinding::kuhn_munkres::kuhn_munkres;
 use pathfinding::matrix::Matrix;
 use thiserror::Error;
 
-use crate::{minimal_chain, ChainOfSight, LocationId, Point};
+use crate::{minimal_chain_with_margin, ChainOfSight, LocationId, Point};
 
 /// Costs of unreachable pairs, centimetres: larger than any path on a real map.
 const UNREACHABLE_CM: i64 = 1 << 40;
@@ -40,6 +40,9 @@ pub enum AssignmentError {
 pub struct Assignment {
     /// The chain's locations from the start side.
     pub chain: Vec<LocationId>,
+    /// The link margin the chain was planned with: the model's, or the largest of its half
+    /// and zero with which the team can span a chain when it cannot with the full margin.
+    pub margin_m: f64,
     /// Per robot: its chain location, or `None` when it stays where it is.
     pub targets: Vec<Option<LocationId>>,
     /// Per robot: geodesic metres it travels (0 for robots that stay).
@@ -55,9 +58,9 @@ pub fn optimal_assignment(
     goal: Point,
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, costs) = prepare(model, goal, robots)?;
+    let (chain, margin_m, costs) = prepare(model, goal, robots)?;
     if chain.is_empty() {
-        return finish(chain, robots.len(), &[], &costs).check();
+        return finish(chain, margin_m, robots.len(), &[], &costs).check();
     }
     // kuhn_munkres maximises: negate the costs. Rows are chain locations (<= robots).
     let negated: Vec<i64> = (0..chain.len())
@@ -70,7 +73,7 @@ pub fn optimal_assignment(
         }
     })?;
     let (_, robot_of) = kuhn_munkres(&weights);
-    finish(chain, robots.len(), &robot_of, &costs).check()
+    finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
 /// The greedy baseline: each chain location in order from the start side takes the nearest
@@ -80,7 +83,7 @@ pub fn greedy_assignment(
     goal: Point,
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, costs) = prepare(model, goal, robots)?;
+    let (chain, margin_m, costs) = prepare(model, goal, robots)?;
     let mut taken = vec![false; robots.len()];
     let mut robot_of = Vec::with_capacity(chain.len());
     for (k, _) in chain.iter().enumerate() {
@@ -95,7 +98,7 @@ pub fn greedy_assignment(
         taken[r] = true;
         robot_of.push(r);
     }
-    finish(chain, robots.len(), &robot_of, &costs).check()
+    finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
 /// The minimal chain and each robot's cost in centimetres to each chain location.
@@ -103,17 +106,8 @@ fn prepare(
     model: &ChainOfSight,
     goal: Point,
     robots: &[Point],
-) -> Result<(Vec<LocationId>, Vec<Vec<i64>>), AssignmentError> {
-    let chain = minimal_chain(model, goal).ok_or(AssignmentError::NoChain {
-        x: goal.x,
-        y: goal.y,
-    })?;
-    if chain.len() > robots.len() {
-        return Err(AssignmentError::TooFewRobots {
-            needed: chain.len(),
-            have: robots.len(),
-        });
-    }
+) -> Result<(Vec<LocationId>, f64, Vec<Vec<i64>>), AssignmentError> {
+    let (chain, margin_m) = chain_the_team_spans(model, goal, robots.len())?;
     let costs = robots
         .iter()
         .map(|&p| {
@@ -133,7 +127,39 @@ fn prepare(
                 .collect()
         })
         .collect();
-    Ok((chain, costs))
+    Ok((chain, margin_m, costs))
+}
+
+/// The minimal chain with the model's link margin, or, when the team is too small for it,
+/// with half that margin, or none: the largest margin the team can span.
+fn chain_the_team_spans(
+    model: &ChainOfSight,
+    goal: Point,
+    robots: usize,
+) -> Result<(Vec<LocationId>, f64), AssignmentError> {
+    let full = model.params().link_margin_m;
+    let mut shortest = None;
+    for margin in [full, full / 2.0, 0.0] {
+        if let Some(chain) = minimal_chain_with_margin(model, goal, margin) {
+            if chain.len() <= robots {
+                return Ok((chain, margin));
+            }
+            shortest.get_or_insert(chain.len());
+        }
+        if margin == 0.0 {
+            break;
+        }
+    }
+    match shortest {
+        Some(needed) => Err(AssignmentError::TooFewRobots {
+            needed,
+            have: robots,
+        }),
+        None => Err(AssignmentError::NoChain {
+            x: goal.x,
+            y: goal.y,
+        }),
+    }
 }
 
 struct Draft {
@@ -150,7 +176,13 @@ impl Draft {
     }
 }
 
-fn finish(chain: Vec<LocationId>, robots: usize, robot_of: &[usize], costs: &[Vec<i64>]) -> Draft {
+fn finish(
+    chain: Vec<LocationId>,
+    margin_m: f64,
+    robots: usize,
+    robot_of: &[usize],
+    costs: &[Vec<i64>],
+) -> Draft {
     let mut targets = vec![None; robots];
     let mut distance_m = vec![0.0; robots];
     let mut unreachable = None;
@@ -165,6 +197,7 @@ fn finish(chain: Vec<LocationId>, robots: usize, robot_of: &[usize], costs: &[Ve
     Draft {
         assignment: Assignment {
             chain,
+            margin_m,
             targets,
             distance_m,
             total_m,

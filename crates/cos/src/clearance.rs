@@ -90,6 +90,14 @@ impl Clearance {
         }
     }
 
+    /// Clearance of the cell at signed indices; 0 off the map.
+    pub fn at_xy(&self, x: i64, y: i64) -> f32 {
+        if x < 0 || y < 0 || x >= self.width as i64 || y >= self.height as i64 {
+            return 0.0;
+        }
+        self.metres[y as usize * self.width + x as usize]
+    }
+
     /// Clearance of the cell containing a map-frame point; 0 off the map.
     pub fn at_point(&self, p: Point) -> f32 {
         let fx = ((p.x - self.origin.x) / self.resolution).floor();

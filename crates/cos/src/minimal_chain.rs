@@ -1,5 +1,9 @@
 //! The minimal chain: the fewest robots on lattice locations that link start and goal.
 //!
+//! Every link, also those to the start and the goal, is a planning link with a margin
+//! ([`ChainOfSight::links_with`]): conservative at the fixed ends, where only the robot may
+//! stand off its location.
+//!
 //! Breadth-first search over the `sees` graph on `L`, level by level. The neighbours of a
 //! frontier are found in parallel (each location's visible locations in range), then merged
 //! in frontier order, so the result does not depend on the number of threads.
@@ -8,9 +12,19 @@ use rayon::prelude::*;
 
 use crate::{ChainOfSight, LocationId, Point};
 
-/// The locations of a minimal chain from the start side to the goal side; an empty chain
-/// when the start sees the goal, `None` when no chain through `L` reaches the goal.
+/// The locations of a minimal chain from the start side to the goal side with the model's
+/// link margin; an empty chain when the start sees the goal, `None` when no chain through
+/// `L` reaches the goal.
 pub fn minimal_chain(model: &ChainOfSight, goal: Point) -> Option<Vec<LocationId>> {
+    minimal_chain_with_margin(model, goal, model.params().link_margin_m)
+}
+
+/// [`minimal_chain`] with links planned with `margin_m` instead of the model's margin.
+pub fn minimal_chain_with_margin(
+    model: &ChainOfSight,
+    goal: Point,
+    margin_m: f64,
+) -> Option<Vec<LocationId>> {
     let lattice = model.lattice();
     let range = model.params().sight_range_m;
     if model.sees(model.start(), goal) {
@@ -22,10 +36,10 @@ pub fn minimal_chain(model: &ChainOfSight, goal: Point) -> Option<Vec<LocationId
         lattice
             .around(lattice.coarse_near(p), rings)
             .into_iter()
-            .filter(|&x| model.sees(p, lattice.point(x)))
+            .filter(|&x| model.links_with(p, lattice.point(x), margin_m))
             .collect()
     };
-    let sees_goal = |id: LocationId| model.sees(lattice.point(id), goal);
+    let sees_goal = |id: LocationId| model.links_with(lattice.point(id), goal, margin_m);
     let mut parent: Vec<u32> = vec![u32::MAX; n];
     let mut seen = vec![false; n];
     let mut frontier = visible_from(model.start());

@@ -8,8 +8,8 @@ use thiserror::Error;
 
 use crate::psi_cache::{cache_key, cache_path, load, store};
 use crate::{
-    build_psi, sees, Clearance, CosObservation, CosParams, DistanceField, FreeSpace, GridMap,
-    Lattice, LatticeGraph, LocationId, Point,
+    build_psi, sees, sees_with_margin, Clearance, CosObservation, CosParams, DistanceField,
+    FreeSpace, GridMap, Lattice, LatticeGraph, LocationId, Point,
 };
 
 /// The chain-of-sight model could not be built.
@@ -123,7 +123,7 @@ impl ChainOfSight {
             .collect();
         let (psi, psi_source) = match cache_dir {
             None => (
-                build_psi(&map, &lattice, start, &start_distance, &params)?,
+                build_psi(&map, &clearance, &lattice, start, &start_distance, &params)?,
                 PsiSource::Built,
             ),
             Some(dir) => {
@@ -132,7 +132,8 @@ impl ChainOfSight {
                 match load(&path, &key).filter(|k| k.rows() == lattice.len()) {
                     Some(k) => (k, PsiSource::Cached),
                     None => {
-                        let k = build_psi(&map, &lattice, start, &start_distance, &params)?;
+                        let k =
+                            build_psi(&map, &clearance, &lattice, start, &start_distance, &params)?;
                         store(&path, &key, &k)
                             .map_err(|source| CosError::CacheWrite { path, source })?;
                         (k, PsiSource::Built)
@@ -209,6 +210,24 @@ impl ChainOfSight {
         sees(&self.map, a, b, self.params.sight_range_m)
     }
 
+    /// Whether a planning link holds between two points with the model's link margin
+    /// (see [`sees_with_margin`]).
+    pub fn links(&self, a: Point, b: Point) -> bool {
+        self.links_with(a, b, self.params.link_margin_m)
+    }
+
+    /// Whether a planning link holds between two points with `margin_m`.
+    pub fn links_with(&self, a: Point, b: Point, margin_m: f64) -> bool {
+        sees_with_margin(
+            &self.map,
+            &self.clearance,
+            a,
+            b,
+            self.params.sight_range_m,
+            margin_m,
+        )
+    }
+
     /// A robot's observation: its position, whether it sees the goal and the locations its
     /// laser finds blocked. Computes the geodesic distance from the position to every
     /// location once (on the lattice graph) and keeps it in the observation.
@@ -242,7 +261,27 @@ impl AllocationModel for ChainOfSight {
         shared_beliefs: &[&Distribution],
         out: &mut [f32],
     ) {
-        observation.local_evidence(&self.lattice, &self.params, shared_beliefs, out);
+        observation.local_evidence(&self.lattice, &self.params, shared_beliefs, true, out);
+    }
+
+    fn is_root(&self, observation: &CosObservation) -> bool {
+        observation.sees_goal()
+    }
+
+    fn local_evidence_without_root(
+        &self,
+        observation: &CosObservation,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
+        observation.local_evidence(&self.lattice, &self.params, shared_beliefs, false, out);
+    }
+
+    fn root_rank(&self, state: usize) -> f32 {
+        self.start_distance
+            .get(state)
+            .copied()
+            .unwrap_or(f32::INFINITY)
     }
 
     fn compatibility(&self) -> &SparseKernel {

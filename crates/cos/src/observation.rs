@@ -98,19 +98,22 @@ impl CosObservation {
         }
     }
 
-    /// Writes `phi = D * G * O` into `out`. Shared beliefs of another length are ignored;
-    /// the product is rescaled as it goes so that many neighbours cannot underflow it.
+    /// Writes `phi = D * G * O` into `out`, or `D * O` when `goal_term` is false (a recruit
+    /// that glimpses the goal is not pinned by it). Shared beliefs of another length are
+    /// ignored; the product is rescaled as it goes so that many neighbours cannot underflow
+    /// it.
     pub fn local_evidence(
         &self,
         lattice: &Lattice,
         params: &CosParams,
         shared_beliefs: &[&Distribution],
+        goal_term: bool,
         out: &mut [f32],
     ) {
         for (o, &d) in out.iter_mut().zip(&self.distance_factor) {
             *o = d;
         }
-        if self.sees_goal {
+        if self.sees_goal && goal_term {
             let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
             for (o, p) in out.iter_mut().zip(lattice.points()) {
                 let d2 = p.distance(self.position).powi(2);

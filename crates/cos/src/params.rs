@@ -33,6 +33,12 @@ pub struct CosParams {
     pub spacing_m: f64,
     /// Farthest distance at which two points see each other, metres.
     pub sight_range_m: f64,
+    /// How far a parked robot may stand from its location, metres: a planning link (psi's
+    /// targets, the minimal chain, the baselines) holds only when every point within this
+    /// margin of one location sees every point within it of the other
+    /// ([`sees_with_margin`](crate::sees_with_margin)). 0: the paper's links, at the very
+    /// edge of sight.
+    pub link_margin_m: f64,
     /// Robot radius: obstacles are inflated by it, metres.
     pub robot_radius_m: f64,
     /// Width of the goal attraction `G` around a robot that sees the goal, metres.
@@ -60,6 +66,7 @@ impl Default for CosParams {
         Self {
             spacing_m: 0.5,
             sight_range_m: 8.0,
+            link_margin_m: 0.2,
             robot_radius_m: 0.2,
             sigma_goal_m: 0.5,
             sigma_psi_m: 0.5,

@@ -9,12 +9,13 @@
 use mrbp_bp::{KernelError, SparseKernel};
 use rayon::prelude::*;
 
-use crate::{sees, CosParams, GridMap, Lattice, LocationId, Point, PsiRule};
+use crate::{sees_with_margin, Clearance, CosParams, GridMap, Lattice, LocationId, Point, PsiRule};
 
 /// Builds `psi` for a lattice. `start_distance` holds each location's geodesic distance to
 /// the start (`f32::INFINITY` when unreachable).
 pub fn build_psi(
     map: &GridMap,
+    clearance: &Clearance,
     lattice: &Lattice,
     start: Point,
     start_distance: &[f32],
@@ -23,7 +24,15 @@ pub fn build_psi(
     let ids: Vec<LocationId> = lattice.ids().collect();
     let rows: Vec<Row> = ids
         .par_iter()
-        .map(|&l| row(map, lattice, start, start_distance, params, l))
+        .map(|&l| {
+            let sight = Sight {
+                map,
+                clearance,
+                range: params.sight_range_m,
+                margin: params.link_margin_m,
+            };
+            row(&sight, lattice, start, start_distance, params, l)
+        })
         .collect();
     let rows = if params.psi_backward > 0.0 {
         both_ways(rows, params.psi_backward as f32)
@@ -88,9 +97,23 @@ struct Row {
     entries: Vec<(u32, f32)>,
 }
 
+/// The planning links psi is built on: sight within the range, with the link margin.
+struct Sight<'a> {
+    map: &'a GridMap,
+    clearance: &'a Clearance,
+    range: f64,
+    margin: f64,
+}
+
+impl Sight<'_> {
+    fn links(&self, a: Point, b: Point) -> bool {
+        sees_with_margin(self.map, self.clearance, a, b, self.range, self.margin)
+    }
+}
+
 /// One row of `psi`, normalised to sum 1.
 fn row(
-    map: &GridMap,
+    sight: &Sight<'_>,
     lattice: &Lattice,
     start: Point,
     start_distance: &[f32],
@@ -106,7 +129,7 @@ fn row(
         .filter(|&x| lattice.point(x).distance(p) <= range)
         .collect();
     let mut entries = Vec::new();
-    if sees(map, p, start, range) {
+    if sight.links(p, start) {
         match params.psi_rule {
             PsiRule::SeesStartUniform => {
                 return Row {
@@ -114,12 +137,12 @@ fn row(
                     entries: Vec::new(),
                 }
             }
-            PsiRule::Paper => entries = around_target(map, lattice, params, p, start, &in_range),
+            PsiRule::Paper => entries = around_target(sight, lattice, params, p, start, &in_range),
         }
     }
     if entries.is_empty() {
-        let target = target_of(map, lattice, start_distance, range, p, &in_range);
-        entries = around_target(map, lattice, params, p, lattice.point(target), &in_range);
+        let target = target_of(sight, lattice, start_distance, p, &in_range);
+        entries = around_target(sight, lattice, params, p, lattice.point(target), &in_range);
     }
     if entries.is_empty() {
         // Unreachable in practice: the target is seen and at distance 0 from itself.
@@ -139,10 +162,9 @@ fn row(
 /// geodesic distance, ties to the one farther from `p`, then to the lower id. `p`'s own
 /// location is in range and seen, so there is always one.
 fn target_of(
-    map: &GridMap,
+    sight: &Sight<'_>,
     lattice: &Lattice,
     start_distance: &[f32],
-    range: f64,
     p: Point,
     in_range: &[LocationId],
 ) -> LocationId {
@@ -157,14 +179,14 @@ fn target_of(
     });
     order
         .iter()
-        .find(|&&(_, _, x)| sees(map, p, lattice.point(x), range))
+        .find(|&&(_, _, x)| sight.links(p, lattice.point(x)))
         .map(|&(_, _, x)| x)
         .unwrap_or_else(|| lattice.nearest(p).unwrap_or(LocationId(0)))
 }
 
 /// The Gaussian around a target point over the locations within 3 sigma that `p` sees.
 fn around_target(
-    map: &GridMap,
+    sight: &Sight<'_>,
     lattice: &Lattice,
     params: &CosParams,
     p: Point,
@@ -178,7 +200,7 @@ fn around_target(
         .filter_map(|&x| {
             let q = lattice.point(x);
             let d = q.distance(target);
-            (d <= cut && sees(map, p, q, params.sight_range_m))
+            (d <= cut && sight.links(p, q))
                 .then(|| (x.0, (-d * d / (2.0 * sigma * sigma)).exp() as f32))
         })
         .collect()
@@ -207,7 +229,7 @@ mod tests {
     fn rows_are_normalised_and_point_toward_the_start() {
         let (map, lattice, d, start) = corridor();
         let params = CosParams::default();
-        let psi = build_psi(&map, &lattice, start, &d, &params).unwrap();
+        let psi = build_psi(&map, &Clearance::of(&map), &lattice, start, &d, &params).unwrap();
         for r in (0..psi.rows()).filter(|&r| !psi.is_uniform_row(r)) {
             let (_, w) = psi.row(r);
             assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
@@ -229,12 +251,20 @@ mod tests {
     #[test]
     fn the_two_rules_differ_only_on_rows_that_see_the_start() {
         let (map, lattice, d, start) = corridor();
-        let uniform = build_psi(&map, &lattice, start, &d, &CosParams::default()).unwrap();
+        let uniform = build_psi(
+            &map,
+            &Clearance::of(&map),
+            &lattice,
+            start,
+            &d,
+            &CosParams::default(),
+        )
+        .unwrap();
         let paper = CosParams {
             psi_rule: PsiRule::Paper,
             ..CosParams::default()
         };
-        let paper = build_psi(&map, &lattice, start, &d, &paper).unwrap();
+        let paper = build_psi(&map, &Clearance::of(&map), &lattice, start, &d, &paper).unwrap();
         let near = lattice.nearest(Point::new(3.25, 1.55)).unwrap();
         assert!(uniform.is_uniform_row(near.index()));
         assert!(uniform.row(near.index()).0.is_empty());
@@ -253,7 +283,7 @@ mod tests {
             psi_backward: 0.25,
             ..CosParams::default()
         };
-        let psi = build_psi(&map, &lattice, start, &d, &params).unwrap();
+        let psi = build_psi(&map, &Clearance::of(&map), &lattice, start, &d, &params).unwrap();
         for r in 0..psi.rows() {
             let total: f32 = psi.row(r).1.iter().sum::<f32>() + psi.uniform_weight(r);
             assert!((total - 1.0).abs() < 1e-5, "row {r} sums to {total}");

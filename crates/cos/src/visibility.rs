@@ -4,7 +4,7 @@
 //! exactly through a cell corner, both cells beside the corner are visited too, so a sight line
 //! never slips between two diagonal wall cells.
 
-use crate::{FreeSpace, GridMap, Point};
+use crate::{Clearance, FreeSpace, GridMap, Point};
 
 /// Whether `a` sees `b`: `|a - b| <= range_m` and every cell the segment touches is free on the
 /// un-inflated map (cells off the map are occupied).
@@ -14,6 +14,35 @@ pub fn sees(map: &GridMap, a: Point, b: Point, range_m: f64) -> bool {
     }
     walk(map.origin(), map.resolution(), a, b, |x, y| {
         !map.is_occupied_xy(x, y)
+    })
+}
+
+/// Whether a planning link holds between `a` and `b`: every point within `margin_m` of `a`
+/// sees every point within `margin_m` of `b` (a "fat" line of sight), so that two robots
+/// parked anywhere within the margin of their locations still see each other.
+///
+/// Conservative: the two farthest such points are `|a - b| + 2 margin` apart, which must be
+/// within `range_m`; every segment between the two discs lies within `margin` of the segment
+/// `ab`, so every cell the segment touches must be free with a clearance of at least `margin`
+/// plus one and a half cells (the distance from a cell's centre to any point of it, and from
+/// an occupied cell's centre to its edge, rounded up). A margin of 0 is [`sees`] itself.
+pub fn sees_with_margin(
+    map: &GridMap,
+    clearance: &Clearance,
+    a: Point,
+    b: Point,
+    range_m: f64,
+    margin_m: f64,
+) -> bool {
+    if margin_m <= 0.0 {
+        return sees(map, a, b, range_m);
+    }
+    if a.distance(b) + 2.0 * margin_m > range_m {
+        return false;
+    }
+    let need = (margin_m + 1.5 * map.resolution()) as f32;
+    walk(map.origin(), map.resolution(), a, b, |x, y| {
+        !map.is_occupied_xy(x, y) && clearance.at_xy(x, y) >= need
     })
 }
 
@@ -139,6 +168,28 @@ mod tests {
             20.0
         ));
         assert!(sees(&map, Point::new(2.0, 2.0), Point::new(3.0, 3.0), 20.0));
+    }
+
+    #[test]
+    fn a_link_at_the_edge_of_range_or_grazing_a_corner_holds_only_without_margin() {
+        // A 20 x 10 m room at 0.05 m with one wall cell column ending at y = 5 m.
+        let (w, h) = (400usize, 200usize);
+        let mut cells = vec![false; w * h];
+        for y in 0..100 {
+            cells[y * w + 200] = true;
+        }
+        let map = GridMap::new(w, h, 0.05, Point::default(), cells).unwrap();
+        let clearance = Clearance::of(&map);
+        let (a, b) = (Point::new(2.0, 8.0), Point::new(9.95, 8.0));
+        assert!(sees_with_margin(&map, &clearance, a, b, 8.0, 0.0));
+        assert!(!sees_with_margin(&map, &clearance, a, b, 8.0, 0.2));
+        // A line 5 cm above the wall's top end sees past it, the fat line does not.
+        let (c, d) = (Point::new(7.0, 5.08), Point::new(13.0, 5.08));
+        assert!(sees_with_margin(&map, &clearance, c, d, 8.0, 0.0));
+        assert!(!sees_with_margin(&map, &clearance, c, d, 8.0, 0.2));
+        // Well clear of the wall, both hold.
+        let (e, f) = (Point::new(7.0, 6.0), Point::new(13.0, 6.0));
+        assert!(sees_with_margin(&map, &clearance, e, f, 8.0, 0.2));
     }
 
     proptest! {

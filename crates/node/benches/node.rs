@@ -31,7 +31,8 @@ fn advice_from(sender: u32, sequence: u64, d: &Distribution) -> Vec<u8> {
     };
     let body = Outgoing::Advice {
         recipient: RobotId(0),
-        advice: d,
+        stage: None,
+        advice: Some(d),
         belief: d,
     };
     encode(stamp, &body, None, 1200).expect("fits").bytes

@@ -47,7 +47,8 @@ fn bench(c: &mut Criterion) {
     let d = peaked(10_000, 100);
     let body = Outgoing::Advice {
         recipient: RobotId(2),
-        advice: &d,
+        stage: None,
+        advice: Some(&d),
         belief: &d,
     };
     c.bench_function("encode+decode advice, L = 10,000, 1200 B, tagged", |b| {
@@ -59,7 +60,8 @@ fn bench(c: &mut Criterion) {
     let broad = broad(10_000);
     let body = Outgoing::Advice {
         recipient: RobotId(2),
-        advice: &broad,
+        stage: None,
+        advice: Some(&broad),
         belief: &broad,
     };
     c.bench_function(
@@ -74,7 +76,8 @@ fn bench(c: &mut Criterion) {
     let big = peaked(100_000, 316);
     let body = Outgoing::Advice {
         recipient: RobotId(2),
-        advice: &big,
+        stage: None,
+        advice: Some(&big),
         belief: &big,
     };
     let e = encode(stamp, &body, Some(&key), 1200).expect("fits");

@@ -5,6 +5,7 @@ use std::time::Duration;
 use thiserror::Error;
 
 use crate::wire::{HEADER_LEN, MAX_BUDGET, TAG_LEN};
+use crate::ChainRules;
 
 /// Settings of a node. [`Default`] gives the SPEC's values.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,6 +33,8 @@ pub struct NodeConfig {
     /// to its place, and whose travel-distance factor changes as it goes, from chattering
     /// between near-equal locations.
     pub allocation_hysteresis: f32,
+    /// The chain rules ([`ChainRules::PAPER`]: none, as SPEC has it).
+    pub rules: ChainRules,
     /// Largest datagram in bytes, tag included (1200).
     pub payload_budget: usize,
     /// The team's secret: datagrams are tagged with HMAC-SHA256 under it and untagged or
@@ -58,6 +61,7 @@ impl Default for NodeConfig {
             advice_floor: 1e-3,
             advice_damping: 0.0,
             allocation_hysteresis: 0.0,
+            rules: ChainRules::PAPER,
             payload_budget: 1200,
             team_key: None,
             epoch: 0,
@@ -126,6 +130,11 @@ impl NodeConfig {
             return Err(ConfigError::AllocationHysteresis(
                 self.allocation_hysteresis,
             ));
+        }
+        if self.rules.advice_expiry.is_some_and(|e| e.is_zero()) {
+            return Err(ConfigError::ZeroPeriod {
+                field: "rules.advice_expiry",
+            });
         }
         if !(MIN_BUDGET..=MAX_BUDGET).contains(&self.payload_budget) {
             return Err(ConfigError::PayloadBudget {

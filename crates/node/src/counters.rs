@@ -78,10 +78,14 @@ pub struct Counters {
     pub beacons_sent: u64,
     /// Advice messages sent.
     pub advice_sent: u64,
+    /// Messages sent that only share the belief (no advice), under the successor rule.
+    pub shares_sent: u64,
     /// Beacons received and accepted.
     pub beacons_received: u64,
     /// Advice messages addressed to this node, received and accepted.
     pub advice_received: u64,
+    /// Messages addressed to this node that only shared their sender's belief.
+    pub shares_received: u64,
     /// Advice messages for another recipient, whose shared belief was used.
     pub advice_overheard: u64,
     /// Beliefs or advice messages that came out zero everywhere.

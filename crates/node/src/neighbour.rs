@@ -14,8 +14,14 @@ pub(crate) struct Neighbour<A> {
     pub last_heard: Instant,
     /// Its last advice to this node `m_ji`, already mixed with the uniform floor.
     pub advice: Option<Distribution>,
+    /// When that advice arrived.
+    pub advice_at: Instant,
     /// The last belief it shared about itself `b_j`.
     pub belief: Option<Distribution>,
+    /// The argmax of that belief: where it allocates itself.
+    pub allocation: Option<usize>,
+    /// The stage it declared in its last message.
+    pub stage: Option<u32>,
 }
 
 impl<A> Neighbour<A> {
@@ -25,7 +31,10 @@ impl<A> Neighbour<A> {
             address,
             last_heard: now,
             advice: None,
+            advice_at: now,
             belief: None,
+            allocation: None,
+            stage: None,
         }
     }
 }

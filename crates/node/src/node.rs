@@ -8,20 +8,31 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::neighbour::Neighbour;
+use crate::rules::MAX_STAGE;
 use crate::wire::{self, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
 use crate::{
-    ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Transmit,
+    ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Role,
+    Transmit,
 };
 
 /// A message waiting to be encoded by [`Node::poll_transmit`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Pending {
     Beacon,
-    Advice(RobotId),
+    /// A message to `to`: advice and belief when `advise`, else the belief alone.
+    Message {
+        to: RobotId,
+        advise: bool,
+    },
 }
 
+/// A successor is replaced only by a neighbour whose score is this many times its own.
+const SUCCESSOR_SWITCH: f32 = 2.0;
+
 /// One robot's MRBP node (SPEC section 5): neighbours from beacons, advice to one random
-/// neighbour every message period, belief and allocation from what arrives.
+/// neighbour every message period, belief and allocation from what arrives; or, under the
+/// [`ChainRules`](crate::ChainRules) of its configuration, advice to one chosen successor,
+/// with stages from the root.
 ///
 /// `M` is the allocation problem; `A` is the driver's address of a peer (a robot id in the
 /// simulator, a socket address over UDP). The node does no I/O and reads no clock.
@@ -47,6 +58,8 @@ enum Pending {
 ///   dropped, so that its old datagrams cannot be replayed once it is gone.
 /// * A degenerate advice message (zero everywhere, sent as uniform) also counts as a
 ///   [`Event::DegenerateUpdate`].
+/// * Under the stage rules, the role is recomputed with the belief, from the observation and
+///   the neighbour table; the successor is chosen when a message is due.
 pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     id: RobotId,
     config: NodeConfig,
@@ -59,6 +72,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     evidence: Vec<f32>,
     belief: Distribution,
     allocation: Option<usize>,
+    role: Role,
+    successor: Option<RobotId>,
+    message_rounds: u64,
     next_beacon: Instant,
     startup_beacons_left: u32,
     next_message: Instant,
@@ -102,6 +118,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             evidence: vec![0.0; states],
             belief,
             allocation: None,
+            role: Role::Free,
+            successor: None,
+            message_rounds: 0,
             next_beacon: now,
             next_message: Instant::from_micros(now.as_micros().saturating_add(phase)),
             sequence: 0,
@@ -137,6 +156,16 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// observation.
     pub fn allocation(&self) -> Option<usize> {
         self.allocation
+    }
+
+    /// Where the node stands in the chain ([`Role::Free`] unless the stage rules are on).
+    pub fn role(&self) -> Role {
+        self.role
+    }
+
+    /// The neighbour the node advises, under the successor rule.
+    pub fn successor(&self) -> Option<RobotId> {
+        self.successor
     }
 
     /// The current neighbours, sorted by id.
@@ -204,18 +233,22 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         match datagram.message {
             Message::Beacon => self.counters.beacons_received += 1,
             Message::Advice(m) => {
-                if m.recipient == self.id {
-                    let mut advice = m.advice;
-                    advice.mix_uniform(self.config.advice_floor);
-                    let lambda = self.config.advice_damping;
-                    neighbour.advice = Some(match neighbour.advice.take() {
-                        Some(old) if lambda > 0.0 => damped(&advice, &old, lambda),
-                        _ => advice,
-                    });
-                    self.counters.advice_received += 1;
-                } else {
-                    self.counters.advice_overheard += 1;
+                match m.advice {
+                    Some(mut advice) if m.recipient == self.id => {
+                        advice.mix_uniform(self.config.advice_floor);
+                        let lambda = self.config.advice_damping;
+                        neighbour.advice = Some(match neighbour.advice.take() {
+                            Some(old) if lambda > 0.0 => damped(&advice, &old, lambda),
+                            _ => advice,
+                        });
+                        neighbour.advice_at = now;
+                        self.counters.advice_received += 1;
+                    }
+                    None if m.recipient == self.id => self.counters.shares_received += 1,
+                    _ => self.counters.advice_overheard += 1,
                 }
+                neighbour.stage = m.stage;
+                neighbour.allocation = Some(m.belief.argmax());
                 neighbour.belief = Some(m.belief);
                 self.refresh();
             }
@@ -246,10 +279,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         if self.next_message <= now {
             if self.observation.is_some() && !self.neighbours.is_empty() {
-                let pick = self.rng.random_range(0..self.neighbours.len());
-                // `pick` is below the table's length, so `nth` finds an entry.
-                if let Some(&j) = self.neighbours.keys().nth(pick) {
-                    self.pending.push_back(Pending::Advice(j));
+                if let Some(message) = self.next_message_to_send() {
+                    self.pending.push_back(message);
                 }
             }
             self.next_message = next_due(self.next_message, self.config.message_period, now);
@@ -263,10 +294,10 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         while let Some(pending) = self.pending.pop_front() {
             let (destination, outgoing) = match pending {
                 Pending::Beacon => (Destination::Broadcast, None),
-                Pending::Advice(j) => match self.neighbours.get(&j) {
+                Pending::Message { to: j, advise } => match self.neighbours.get(&j) {
                     Some(n) if now < n.last_heard + self.config.neighbour_timeout => (
                         Destination::Unicast(n.address),
-                        Some((j, self.advice_to(j))),
+                        Some((j, advise.then(|| self.advice_to(j)))),
                     ),
                     _ => {
                         self.counters.drop_one(DropReason::RecipientGone);
@@ -278,7 +309,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 None => Outgoing::Beacon,
                 Some((j, m)) => Outgoing::Advice {
                     recipient: *j,
-                    advice: m,
+                    stage: self.role.stage(),
+                    advice: m.as_ref(),
                     belief: &self.belief,
                 },
             };
@@ -290,12 +322,17 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             match wire::encode(stamp, &body, self.key.as_ref(), self.config.payload_budget) {
                 Ok(encoded) => {
                     self.sequence += 1;
-                    if outgoing.is_some() {
-                        self.counters.advice_sent += 1;
-                        self.counters.mass_dropped +=
-                            f64::from(encoded.advice_dropped) + f64::from(encoded.belief_dropped);
-                    } else {
-                        self.counters.beacons_sent += 1;
+                    match &outgoing {
+                        Some((_, advice)) => {
+                            if advice.is_some() {
+                                self.counters.advice_sent += 1;
+                            } else {
+                                self.counters.shares_sent += 1;
+                            }
+                            self.counters.mass_dropped += f64::from(encoded.advice_dropped)
+                                + f64::from(encoded.belief_dropped);
+                        }
+                        None => self.counters.beacons_sent += 1,
                     }
                     return Some(Transmit {
                         destination,
@@ -326,7 +363,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     // ----- helpers -----
 
-    /// Drops every neighbour not heard for the timeout at `now`.
+    /// Drops every neighbour not heard for the timeout at `now`, and advice older than the
+    /// expiry of the chain rules.
     fn expire(&mut self, now: Instant) {
         let timeout = self.config.neighbour_timeout;
         let gone: Vec<RobotId> = self
@@ -338,10 +376,170 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         for id in &gone {
             self.neighbours.remove(id);
             self.events.push_back(Event::NeighbourDown(*id));
+            if self.successor == Some(*id) {
+                self.successor = None;
+            }
         }
-        if !gone.is_empty() {
+        let mut expired = false;
+        if let Some(expiry) = self.config.rules.advice_expiry {
+            for n in self.neighbours.values_mut() {
+                if n.advice.is_some() && n.advice_at + expiry <= now {
+                    n.advice = None;
+                    expired = true;
+                }
+            }
+        }
+        if !gone.is_empty() || expired {
             self.refresh();
         }
+    }
+
+    /// The message of this period: under the successor rule, advice to the successor (or,
+    /// every other period when alternating, a share to another neighbour), a share when the
+    /// node has nobody to advise; otherwise advice to a random neighbour.
+    fn next_message_to_send(&mut self) -> Option<Pending> {
+        let rules = self.config.rules;
+        if !rules.successor {
+            let to = self.random_neighbour(None)?;
+            return Some(Pending::Message { to, advise: true });
+        }
+        self.message_rounds += 1;
+        self.successor = self.choose_successor();
+        let share_round = rules.alternate && self.message_rounds % 2 == 0;
+        match self.successor {
+            Some(s) if share_round => match self.random_neighbour(Some(s)) {
+                Some(to) => Some(Pending::Message { to, advise: false }),
+                None => Some(Pending::Message {
+                    to: s,
+                    advise: true,
+                }),
+            },
+            Some(s) => Some(Pending::Message {
+                to: s,
+                advise: true,
+            }),
+            None => {
+                let to = self.random_neighbour(None)?;
+                Some(Pending::Message { to, advise: false })
+            }
+        }
+    }
+
+    /// A neighbour drawn uniformly, other than `except`.
+    fn random_neighbour(&mut self, except: Option<RobotId>) -> Option<RobotId> {
+        let ids: Vec<RobotId> = self
+            .neighbours
+            .keys()
+            .copied()
+            .filter(|&j| Some(j) != except)
+            .collect();
+        if ids.is_empty() {
+            return None;
+        }
+        Some(ids[self.rng.random_range(0..ids.len())])
+    }
+
+    /// The neighbour to advise: the candidate whose shared belief puts most mass where this
+    /// node's advice points (its `psi` row), the current successor kept unless another scores
+    /// [`SUCCESSOR_SWITCH`] times as much; a random candidate when nobody's belief reaches
+    /// there. Under the stage rules only a staged node whose allocation advises something
+    /// has a successor, and candidates are of no stage or of the next one.
+    fn choose_successor(&mut self) -> Option<RobotId> {
+        let stages = self.config.rules.stages;
+        let state = self.allocation?;
+        let psi = self.model.compatibility();
+        if stages && (self.role.stage().is_none() || psi.is_uniform_row(state)) {
+            return None;
+        }
+        let predecessor = self.role.predecessor();
+        let next = self.role.stage().map(|s| s + 1);
+        let (columns, weights) = psi.row(state);
+        let score = |n: &Neighbour<A>| -> f32 {
+            n.belief.as_ref().map_or(0.0, |b| {
+                columns
+                    .iter()
+                    .zip(weights)
+                    .map(|(&c, &w)| w * b.get(c as usize))
+                    .sum()
+            })
+        };
+        let candidates: Vec<(RobotId, f32)> = self
+            .neighbours
+            .iter()
+            .filter(|(&j, n)| {
+                Some(j) != predecessor && (!stages || n.stage.is_none() || n.stage == next)
+            })
+            .map(|(&j, n)| (j, score(n)))
+            .collect();
+        let best = candidates
+            .iter()
+            .copied()
+            .fold(None, |best: Option<(RobotId, f32)>, c| match best {
+                Some(b) if b.1 >= c.1 => Some(b),
+                _ => Some(c),
+            })?;
+        let current = self
+            .successor
+            .and_then(|s| candidates.iter().find(|c| c.0 == s).copied());
+        match current {
+            Some(c) if best.1 <= SUCCESSOR_SWITCH * c.1 || best.1 <= 0.0 => Some(c.0),
+            _ if best.1 > 0.0 => Some(best.0),
+            _ => Some(candidates[self.rng.random_range(0..candidates.len())].0),
+        }
+    }
+
+    /// The node's role under the stage rules: a root when its observation anchors the chain
+    /// (unless it is a recruit that keeps its stage, or a better root is heard), a recruit of
+    /// the lowest-staged neighbour whose advice it holds, free otherwise.
+    fn decide_role(&self, observation: &M::Observation) -> Role {
+        let rules = self.config.rules;
+        if !rules.stages {
+            return Role::Free;
+        }
+        let predecessor = self
+            .neighbours
+            .iter()
+            .filter(|(&j, n)| n.advice.is_some() && Some(j) != self.successor)
+            .filter_map(|(&j, n)| n.stage.filter(|&s| s < MAX_STAGE).map(|s| (s, j)))
+            .min();
+        let keeps_stage = rules.recruits_keep_stage
+            && matches!(self.role, Role::Recruit { .. })
+            && predecessor.is_some();
+        let outranked = rules.single_root && self.outranked();
+        if self.model.is_root(observation) && !keeps_stage && !outranked {
+            return Role::Root;
+        }
+        match predecessor {
+            Some((stage, predecessor)) => Role::Recruit {
+                predecessor,
+                stage: stage + 1,
+            },
+            None => Role::Free,
+        }
+    }
+
+    /// Whether a neighbour that declares itself a root ranks better than this node would.
+    fn outranked(&self) -> bool {
+        let rank = |state: Option<usize>| state.map_or(f32::INFINITY, |s| self.model.root_rank(s));
+        let mine = (rank(self.allocation), self.id);
+        self.neighbours.iter().any(|(&j, n)| {
+            n.stage == Some(0)
+                && n.allocation.is_some()
+                && rank(n.allocation)
+                    .total_cmp(&mine.0)
+                    .then(j.cmp(&mine.1))
+                    .is_lt()
+        })
+    }
+
+    /// The advice the belief is made of: every neighbour's, or under the stage rules only the
+    /// predecessor's (none for a root or a free robot).
+    fn used_advice(&self) -> impl Iterator<Item = (RobotId, &Distribution)> {
+        let only = self.config.rules.stages.then(|| self.role.predecessor());
+        self.neighbours
+            .iter()
+            .filter(move |(&j, _)| only.is_none_or(|p| p == Some(j)))
+            .filter_map(|(&j, n)| n.advice.as_ref().map(|a| (j, a)))
     }
 
     /// Recomputes the local evidence, the belief and the allocation from the observation and
@@ -350,14 +548,20 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let Some(observation) = &self.observation else {
             return;
         };
+        self.role = self.decide_role(observation);
         let shared: Vec<&Distribution> = self
             .neighbours
             .values()
             .filter_map(|n| n.belief.as_ref())
             .collect();
-        self.model
-            .local_evidence(observation, &shared, &mut self.evidence);
-        let messages = self.neighbours.values().filter_map(|n| n.advice.as_ref());
+        if self.config.rules.stages && self.role != Role::Root {
+            self.model
+                .local_evidence_without_root(observation, &shared, &mut self.evidence);
+        } else {
+            self.model
+                .local_evidence(observation, &shared, &mut self.evidence);
+        }
+        let messages = self.used_advice().map(|(_, a)| a);
         let (b, how) = belief(&self.evidence, messages, self.model.allowed());
         let degenerate = how == Normalisation::Degenerate;
         if degenerate {
@@ -384,11 +588,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// The advice `m_{self, j}` (Eq. 2): the cavity product of the local evidence and every
     /// other neighbour's advice, through the compatibility kernel.
     fn advice_to(&mut self, j: RobotId) -> Distribution {
-        let others = self
-            .neighbours
-            .iter()
-            .filter(|(&k, _)| k != j)
-            .filter_map(|(_, n)| n.advice.as_ref());
+        let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
         let h = cavity(&self.evidence, others, usize::MAX);
         let (m, how) = advice(&h, self.model.compatibility(), self.model.allowed());
         if how == Normalisation::Degenerate {

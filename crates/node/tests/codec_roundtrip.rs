@@ -26,7 +26,7 @@ proptest! {
     ) {
         let key = keyed.then(|| TeamKey::new([key_byte; 32]));
         let stamp = Stamp { sender: RobotId(sender), epoch, sequence };
-        let body = Outgoing::Advice { recipient: RobotId(recipient), advice: &a, belief: &b };
+        let body = Outgoing::Advice { recipient: RobotId(recipient), stage: Some(recipient % 7), advice: Some(&a), belief: &b };
         let e = encode(stamp, &body, key.as_ref(), budget).expect("fits");
         prop_assert!(e.bytes.len() <= budget);
         let d = decode(&e.bytes, key.as_ref(), states).expect("decodes");
@@ -34,7 +34,9 @@ proptest! {
         prop_assert_eq!(d.header.sequence, sequence);
         let Message::Advice(m) = d.message else { panic!("advice decoded as another kind") };
         prop_assert_eq!(m.recipient, RobotId(recipient));
-        for (sent, got, dropped) in [(&a, &m.advice, e.advice_dropped), (&b, &m.belief, e.belief_dropped)] {
+        prop_assert_eq!(m.stage, Some(recipient % 7));
+        let advice = m.advice.as_ref().expect("advice was sent");
+        for (sent, got, dropped) in [(&a, advice, e.advice_dropped), (&b, &m.belief, e.belief_dropped)] {
             let sum: f32 = got.as_slice().iter().sum();
             prop_assert!((sum - 1.0).abs() < 1e-4);
             prop_assert!((0.0..=1.0).contains(&dropped));

@@ -25,7 +25,8 @@ fn advice_bytes(sender: u32, epoch: u32, sequence: u64, key: Option<&TeamKey>) -
     let (a, b) = (peak(3), peak(5));
     let body = Outgoing::Advice {
         recipient: RobotId(0),
-        advice: &a,
+        stage: None,
+        advice: Some(&a),
         belief: &b,
     };
     let stamp = Stamp {
@@ -191,7 +192,8 @@ fn huge_l() {
     };
     let body = Outgoing::Advice {
         recipient: RobotId(0),
-        advice: &big,
+        stage: None,
+        advice: Some(&big),
         belief: &big,
     };
     let stamp = Stamp {
@@ -238,20 +240,18 @@ fn index_beyond_l() {
 #[test]
 fn nan_bit_pattern_in_a_mass_still_decodes_to_a_finite_distribution() {
     // Masses are u16 levels, not floats: the bytes of an f16/f32 NaN are just a large level.
+    // The payload opens with the recipient, the stage (none) and the advice's presence.
     let mut bytes = plain(0);
-    let at = HEADER_LEN + 5;
+    let at = HEADER_LEN + 7;
     bytes[at] = 0xff;
     bytes[at + 1] = 0x7f;
     let d = decode(&bytes, None, STATES).expect("still a valid datagram");
     let mrbp_node::wire::Message::Advice(m) = d.message else {
         panic!("an advice datagram decoded as {:?}", d.message);
     };
-    assert!(m
-        .advice
-        .as_slice()
-        .iter()
-        .all(|p| p.is_finite() && *p >= 0.0));
-    let sum: f32 = m.advice.as_slice().iter().sum();
+    let advice = m.advice.expect("the advice is there");
+    assert!(advice.as_slice().iter().all(|p| p.is_finite() && *p >= 0.0));
+    let sum: f32 = advice.as_slice().iter().sum();
     assert!((sum - 1.0).abs() < 1e-4);
 }
 
@@ -262,7 +262,8 @@ fn all_masses_zero() {
         .0;
     let body = Outgoing::Advice {
         recipient: RobotId(0),
-        advice: &d,
+        stage: None,
+        advice: Some(&d),
         belief: &d,
     };
     let stamp = Stamp {

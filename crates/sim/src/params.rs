@@ -3,8 +3,9 @@
 use std::time::Duration;
 
 use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule};
-use mrbp_node::NodeConfig;
+use mrbp_node::{ChainRules, NodeConfig};
 
+use crate::nav::NavConfig;
 use crate::world::WorldConfig;
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +94,24 @@ pub struct MrbpParams {
     /// How much more probable a location must be than the current allocation before a
     /// robot re-allocates (0: always the argmax, as in the paper).
     pub allocation_hysteresis: f64,
+    /// How far a parked robot may stand off its location, metres: planning links hold with
+    /// this margin (see [`mrbp_cos::CosParams::link_margin_m`]); the navigator drives back
+    /// to a location it has drifted farther from.
+    pub link_margin_m: f64,
+    /// Chain rule: real advice only to one chosen successor ([`ChainRules::successor`]).
+    pub successor_advice: bool,
+    /// Chain rule: every other message shares the belief with another neighbour
+    /// ([`ChainRules::alternate`]).
+    pub alternate_successor: bool,
+    /// Chain rule: seconds after which advice not refreshed is dropped (0: never).
+    pub advice_expiry_s: f64,
+    /// Chain rule: stages from the root ([`ChainRules::stages`]).
+    pub stages: bool,
+    /// Chain rule: a recruit that glimpses the goal keeps its stage
+    /// ([`ChainRules::recruits_keep_stage`]).
+    pub recruits_keep_stage: bool,
+    /// Chain rule: one root among roots that hear each other ([`ChainRules::single_root`]).
+    pub single_root: bool,
 }
 
 impl Default for MrbpParams {
@@ -121,6 +140,13 @@ impl MrbpParams {
             advice_floor: 1e-3,
             advice_damping: 0.0,
             allocation_hysteresis: 0.0,
+            link_margin_m: 0.2,
+            successor_advice: false,
+            alternate_successor: false,
+            advice_expiry_s: 0.0,
+            stages: false,
+            recruits_keep_stage: false,
+            single_root: false,
         }
     }
 
@@ -132,10 +158,22 @@ impl MrbpParams {
     /// collapses toward the start. Narrower still (0.1 m) pins every robot that merely
     /// glimpses the goal, and they jam in the corridor. The measurements are in the issue
     /// notes of the simulator.
+    ///
+    /// And the chain rules ([`ChainRules::TUNED`]), which answer the paper's own open issues:
+    /// advice to one successor (alternating with shares), expiring after 3 s, stages from
+    /// the root, recruits that keep their stage, one root. Their measurements are in the
+    /// README and `docs/model.md`.
     pub fn tuned() -> Self {
+        let rules = ChainRules::TUNED;
         Self {
             variant: Variant::Tuned,
             sigma_goal_m: 0.25,
+            successor_advice: rules.successor,
+            alternate_successor: rules.alternate,
+            advice_expiry_s: rules.advice_expiry.map_or(0.0, |e| e.as_secs_f64()),
+            stages: rules.stages,
+            recruits_keep_stage: rules.recruits_keep_stage,
+            single_root: rules.single_root,
             ..Self::paper()
         }
     }
@@ -169,6 +207,13 @@ struct MrbpTable {
     advice_floor: Option<f64>,
     advice_damping: Option<f64>,
     allocation_hysteresis: Option<f64>,
+    link_margin_m: Option<f64>,
+    successor_advice: Option<bool>,
+    alternate_successor: Option<bool>,
+    advice_expiry_s: Option<f64>,
+    stages: Option<bool>,
+    recruits_keep_stage: Option<bool>,
+    single_root: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -191,6 +236,13 @@ impl From<MrbpTable> for MrbpParams {
             advice_floor: t.advice_floor.unwrap_or(d.advice_floor),
             advice_damping: t.advice_damping.unwrap_or(d.advice_damping),
             allocation_hysteresis: t.allocation_hysteresis.unwrap_or(d.allocation_hysteresis),
+            link_margin_m: t.link_margin_m.unwrap_or(d.link_margin_m),
+            successor_advice: t.successor_advice.unwrap_or(d.successor_advice),
+            alternate_successor: t.alternate_successor.unwrap_or(d.alternate_successor),
+            advice_expiry_s: t.advice_expiry_s.unwrap_or(d.advice_expiry_s),
+            stages: t.stages.unwrap_or(d.stages),
+            recruits_keep_stage: t.recruits_keep_stage.unwrap_or(d.recruits_keep_stage),
+            single_root: t.single_root.unwrap_or(d.single_root),
         }
     }
 }
@@ -232,6 +284,23 @@ impl MrbpParams {
                 ),
             ));
         }
+        for (name, value) in [
+            ("link_margin_m", self.link_margin_m),
+            ("advice_expiry_s", self.advice_expiry_s),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err((name, format!("must be a non-negative number, got {value}")));
+            }
+        }
+        if 2.0 * self.link_margin_m >= self.sight_range {
+            return Err((
+                "link_margin_m",
+                format!(
+                    "{} m leaves no sight range of {} m for a link",
+                    self.link_margin_m, self.sight_range
+                ),
+            ));
+        }
         if self.neighbour_timeout_s < self.beacon_period_s {
             return Err((
                 "neighbour_timeout_s",
@@ -251,6 +320,7 @@ impl MrbpParams {
         CosParams {
             spacing_m: self.spacing_m,
             sight_range_m: self.sight_range,
+            link_margin_m: self.link_margin_m,
             robot_radius_m: self.robot_radius_m,
             sigma_goal_m: self.sigma_goal_m,
             sigma_psi_m: self.sigma_psi_m,
@@ -283,6 +353,16 @@ impl MrbpParams {
         FreeSpace::inflate(map, self.robot_radius_m + NAV_MARGIN_M)
     }
 
+    /// Navigation's parameters: the defaults, with an arrived robot held within the link
+    /// margin (and never less than the arrival tolerance).
+    pub fn nav_config(&self) -> NavConfig {
+        let d = NavConfig::default();
+        NavConfig {
+            hold_tolerance_m: self.link_margin_m.max(d.arrive_tolerance_m),
+            ..d
+        }
+    }
+
     /// A robot node's configuration, with its own seed.
     pub fn node_config(&self, seed: u64) -> NodeConfig {
         NodeConfig {
@@ -292,8 +372,22 @@ impl MrbpParams {
             advice_floor: self.advice_floor as f32,
             advice_damping: self.advice_damping as f32,
             allocation_hysteresis: self.allocation_hysteresis as f32,
+            rules: self.chain_rules(),
             seed,
             ..NodeConfig::default()
+        }
+    }
+
+    /// The chain rules these parameters switch on.
+    pub fn chain_rules(&self) -> ChainRules {
+        ChainRules {
+            successor: self.successor_advice,
+            alternate: self.alternate_successor,
+            advice_expiry: (self.advice_expiry_s > 0.0)
+                .then(|| Duration::from_secs_f64(self.advice_expiry_s)),
+            stages: self.stages,
+            recruits_keep_stage: self.recruits_keep_stage,
+            single_root: self.single_root,
         }
     }
 }

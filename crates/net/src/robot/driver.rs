@@ -6,7 +6,7 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, FreeSpace, LocationId};
 use mrbp_node::{Destination, Event, Node, RobotId};
-use mrbp_sim::nav::{NavConfig, NavEvent, Navigator, Route};
+use mrbp_sim::nav::{NavEvent, Navigator, Route};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -92,7 +92,7 @@ impl Robot {
         node_config.validate()?;
         Ok(Self {
             own: socket.local_addr().ok(),
-            navigator: Navigator::new(free.clone(), &world, NavConfig::default()),
+            navigator: Navigator::new(free.clone(), &world, params.nav_config()),
             free,
             socket,
             model,

@@ -33,12 +33,16 @@ pub struct Stamp {
 pub enum Outgoing<'a> {
     /// A beacon.
     Beacon,
-    /// Advice `m_{sender, recipient}` and the sender's belief.
+    /// Advice `m_{sender, recipient}` (or none: the sender only shares its belief), the
+    /// sender's belief and its stage in the chain.
     Advice {
-        /// Whom the advice is for.
+        /// Whom the message is for.
         recipient: RobotId,
-        /// The advice message.
-        advice: &'a Distribution,
+        /// The sender's stage: 0 for a root, one more than its predecessor's for a recruit,
+        /// `None` for a robot in no chain (and always under the paper's rules).
+        stage: Option<u32>,
+        /// The advice message; `None` when the sender shares its belief without advising.
+        advice: Option<&'a Distribution>,
         /// The sender's own belief, shared.
         belief: &'a Distribution,
     },
@@ -56,10 +60,13 @@ pub enum Message {
 /// The content of an advice datagram.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AdviceMessage {
-    /// Whom the advice is for.
+    /// Whom the message is for.
     pub recipient: RobotId,
-    /// The advice, normalised (before the receiver's uniform floor).
-    pub advice: Distribution,
+    /// The sender's stage in the chain (`None`: in no chain).
+    pub stage: Option<u32>,
+    /// The advice, normalised (before the receiver's uniform floor); `None` when the sender
+    /// only shares its belief.
+    pub advice: Option<Distribution>,
     /// The sender's shared belief.
     pub belief: Distribution,
 }
@@ -150,10 +157,16 @@ pub const MAX_BUDGET: usize = HEADER_LEN + TAG_LEN + u16::MAX as usize;
 #[derive(Serialize, Deserialize)]
 struct AdviceWire<'a> {
     recipient: u32,
+    stage: Option<u32>,
     #[serde(borrow)]
-    advice: SparseWire<'a>,
+    advice: Option<SparseWire<'a>>,
     #[serde(borrow)]
     belief: SparseWire<'a>,
+}
+
+/// Bytes of the payload's fixed fields: the recipient, the stage and the advice's presence.
+fn fixed_len(recipient: RobotId, stage: Option<u32>) -> usize {
+    varint::len(recipient.0) + 1 + stage.map_or(0, varint::len) + 1
 }
 
 /// Encodes `body` into one datagram of at most `budget` bytes, tagged under `key` if given.
@@ -177,22 +190,34 @@ pub fn encode(
         Outgoing::Beacon => (Kind::Beacon, Vec::new(), 0.0, 0.0),
         Outgoing::Advice {
             recipient,
+            stage,
             advice,
             belief,
         } => {
+            let too_small = EncodeError::BudgetTooSmall { budget };
             let room = room
-                .checked_sub(varint::len(recipient.0))
-                .ok_or(EncodeError::BudgetTooSmall { budget })?;
-            let (a, b) =
-                pack_pair(advice, belief, room).ok_or(EncodeError::BudgetTooSmall { budget })?;
+                .checked_sub(fixed_len(recipient, stage))
+                .ok_or(too_small.clone())?;
+            let (a, b) = match advice {
+                Some(advice) => {
+                    let (a, b) = pack_pair(advice, belief, room).ok_or(too_small)?;
+                    (Some(a), b)
+                }
+                None => (
+                    None,
+                    Packing::new(belief, room).pack(room).ok_or(too_small)?,
+                ),
+            };
             let wire = AdviceWire {
                 recipient: recipient.0,
-                advice: a.as_wire(),
+                stage,
+                advice: a.as_ref().map(Packed::as_wire),
                 belief: b.as_wire(),
             };
             // Serialising into a Vec cannot fail: the types hold no maps or unsized sequences.
             let payload = postcard::to_allocvec(&wire).expect("postcard writes into a Vec");
-            (Kind::Advice, payload, a.dropped_mass, b.dropped_mass)
+            let advice_dropped = a.as_ref().map_or(0.0, |a| a.dropped_mass);
+            (Kind::Advice, payload, advice_dropped, b.dropped_mass)
         }
     };
     // `room` bounds the payload and the budget bounds `room` by `u16::MAX`.
@@ -260,9 +285,14 @@ fn decode_advice(payload: &[u8], states: usize) -> Result<AdviceMessage, DecodeE
         });
     }
     let field = |field| move |source| DecodeError::Distribution { field, source };
+    let advice = match &wire.advice {
+        Some(a) => Some(unpack(a, states).map_err(field("advice"))?),
+        None => None,
+    };
     Ok(AdviceMessage {
         recipient: RobotId(wire.recipient),
-        advice: unpack(&wire.advice, states).map_err(field("advice"))?,
+        stage: wire.stage,
+        advice,
         belief: unpack(&wire.belief, states).map_err(field("belief"))?,
     })
 }
@@ -322,7 +352,8 @@ mod tests {
         let d = peaked_2d(100_000);
         let body = Outgoing::Advice {
             recipient: RobotId(4),
-            advice: &d,
+            stage: Some(2),
+            advice: Some(&d),
             belief: &d,
         };
         let key = TeamKey::new([1; 32]);
@@ -342,7 +373,8 @@ mod tests {
         let Message::Advice(m) = back.message else {
             panic!("an advice datagram decoded as {:?}", back.message);
         };
-        assert_eq!(m.advice.argmax(), d.argmax());
+        assert_eq!(m.advice.unwrap().argmax(), d.argmax());
+        assert_eq!(m.stage, Some(2));
     }
 
     #[test]
@@ -353,7 +385,8 @@ mod tests {
         let broad = peaked_2d(100_000);
         let body = Outgoing::Advice {
             recipient: RobotId(4),
-            advice: &narrow,
+            stage: None,
+            advice: Some(&narrow),
             belief: &broad,
         };
         let e = encode(stamp(), &body, None, 400).unwrap();
@@ -363,6 +396,24 @@ mod tests {
             "{}",
             e.bytes.len()
         );
+    }
+
+    #[test]
+    fn a_share_without_advice_gives_the_belief_the_whole_budget_and_decodes_as_none() {
+        let broad = peaked_2d(100_000);
+        let body = Outgoing::Advice {
+            recipient: RobotId(4),
+            stage: Some(7),
+            advice: None,
+            belief: &broad,
+        };
+        let e = encode(stamp(), &body, None, 1200).unwrap();
+        assert!(e.bytes.len() <= 1200);
+        let Message::Advice(m) = decode(&e.bytes, None, 100_000).unwrap().message else {
+            panic!("a share decoded as a beacon");
+        };
+        assert_eq!((m.advice, m.stage), (None, Some(7)));
+        assert_eq!(m.belief.argmax(), broad.argmax());
     }
 
     #[test]

@@ -11,8 +11,10 @@ use crate::RobotId;
 
 /// The two bytes every MRBP datagram starts with.
 pub const MAGIC: [u8; 2] = *b"MR";
-/// The wire version this crate writes and accepts.
-pub const VERSION: u8 = 1;
+/// The wire version this crate writes and accepts. Version 2 added the sender's stage to
+/// the advice message and made its advice optional (a message that only shares the belief);
+/// a version 1 datagram is dropped as [`HeaderError::WrongVersion`], never read as version 2.
+pub const VERSION: u8 = 2;
 /// Bytes of the header.
 pub const HEADER_LEN: usize = 22;
 

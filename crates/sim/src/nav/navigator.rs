@@ -14,6 +14,11 @@ pub struct NavConfig {
     pub lookahead_cells: usize,
     /// Distance to the target that counts as arrived, metres.
     pub arrive_tolerance_m: f64,
+    /// An arrived robot that drifts (pushed by another, or by its own stopping) farther than
+    /// this from its target drives back, metres. Planning links carry this margin
+    /// ([`MrbpParams::nav_config`](crate::MrbpParams::nav_config) makes the two one number):
+    /// a robot that says it arrived is within the distance its links were planned for.
+    pub hold_tolerance_m: f64,
     /// Seconds without `stuck_progress_m` of progress along the field before `Stuck`.
     pub stuck_after_s: f64,
     /// Progress that resets the stuck timer, metres of field distance.
@@ -41,6 +46,7 @@ impl Default for NavConfig {
         Self {
             lookahead_cells: 12,
             arrive_tolerance_m: 0.15,
+            hold_tolerance_m: 0.2,
             stuck_after_s: 8.0,
             stuck_progress_m: 0.2,
             backoff_s: 1.0,
@@ -172,7 +178,7 @@ impl Navigator {
             return (VelocityCommand::STOP, event);
         }
         match self.mode {
-            Mode::Arrived if to_target <= 2.0 * self.cfg.arrive_tolerance_m => {
+            Mode::Arrived if to_target <= self.cfg.hold_tolerance_m => {
                 return (VelocityCommand::STOP, None)
             }
             Mode::Waiting { until } if now < until => return (VelocityCommand::STOP, None),

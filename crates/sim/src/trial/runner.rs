@@ -12,7 +12,7 @@ use super::{
     What,
 };
 
-use crate::nav::{Fleet, NavConfig, NavEvent};
+use crate::nav::{Fleet, NavEvent};
 use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
@@ -142,7 +142,7 @@ impl<'a> Trial<'a> {
         let params = &scenario.file.mrbp;
         let world = World::new(scenario.map.clone(), params.world_config(), &scenario.poses)?;
         let nav_free = Arc::new(params.nav_free_space(&scenario.map));
-        let mut fleet = Fleet::new(&world, nav_free, NavConfig::default());
+        let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
         let baseline = options

@@ -1,0 +1,71 @@
+//! The chain rules: how a node turns the paper's broadcast advice into a chain that holds.
+//!
+//! The paper's MRBP sends every neighbour the same advice, "be one stage toward the start
+//! from me", and multiplies all advice it receives. Robots at the same stage then advise each
+//! other onward and the chain dissolves (the paper's own open issues: recipient-specific
+//! advice, feedback on advice). Each rule here is one answer, and each can be switched on
+//! alone; [`ChainRules::PAPER`] has them all off, [`ChainRules::TUNED`] is the combination
+//! the project measured best.
+
+use std::time::Duration;
+
+/// Which chain rules a node follows. Every rule is local: a robot decides from its own
+/// observation and the messages it hears.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChainRules {
+    /// Advice to one successor: a robot sends real advice only to the neighbour it chose as
+    /// its successor (the one whose shared belief puts most mass where the advice points,
+    /// kept until another has twice as much); every other message only shares its belief.
+    pub successor: bool,
+    /// With `successor`: every other message period goes to a random neighbour other than
+    /// the successor (a share, so that everyone learns the sender's belief for occupancy);
+    /// off, every message goes to the successor.
+    pub alternate: bool,
+    /// Advice not refreshed for this long is dropped, as if never received (`None`: advice
+    /// is kept until its sender is dropped).
+    pub advice_expiry: Option<Duration>,
+    /// Stages: a robot whose observation makes it a root has stage 0; a robot that takes
+    /// advice from a staged predecessor has the predecessor's stage plus one, and uses only
+    /// that predecessor's advice (advice from its own stage or beyond is ignored); a robot in
+    /// no chain advises nobody, and successors are chosen only among robots of no stage or
+    /// of the next stage. Stages travel in every advice message.
+    pub stages: bool,
+    /// With `stages`: a recruit that glimpses the goal stays a recruit, and its evidence
+    /// drops the root term (it is not pinned where it glimpsed the goal).
+    pub recruits_keep_stage: bool,
+    /// With `stages`: of two roots that hear each other, the one with the worse rank (for
+    /// chain-of-sight, farther from the start) stops being a root.
+    pub single_root: bool,
+}
+
+impl ChainRules {
+    /// The paper's MRBP: no rule.
+    pub const PAPER: ChainRules = ChainRules {
+        successor: false,
+        alternate: false,
+        advice_expiry: None,
+        stages: false,
+        recruits_keep_stage: false,
+        single_root: false,
+    };
+
+    /// Every rule on, advice expiring after 3 s.
+    pub const TUNED: ChainRules = ChainRules {
+        successor: true,
+        alternate: true,
+        advice_expiry: Some(Duration::from_secs(3)),
+        stages: true,
+        recruits_keep_stage: true,
+        single_root: true,
+    };
+}
+
+impl Default for ChainRules {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+/// Stages beyond this are refused: a chain longer than this many robots is a stage counting
+/// up around a loop of stale advice, not a chain.
+pub(crate) const MAX_STAGE: u32 = 1024;
