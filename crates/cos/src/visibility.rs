@@ -21,11 +21,14 @@ pub fn sees(map: &GridMap, a: Point, b: Point, range_m: f64) -> bool {
 /// sees every point within `margin_m` of `b` (a "fat" line of sight), so that two robots
 /// parked anywhere within the margin of their locations still see each other.
 ///
-/// Conservative: the two farthest such points are `|a - b| + 2 margin` apart, which must be
-/// within `range_m`; every segment between the two discs lies within `margin` of the segment
-/// `ab`, so every cell the segment touches must be free with a clearance of at least `margin`
-/// plus one and a half cells (the distance from a cell's centre to any point of it, and from
-/// an occupied cell's centre to its edge, rounded up). A margin of 0 is [`sees`] itself.
+/// Conservative along the line: the two farthest such points are `|a - b| + 2 margin` apart,
+/// which must be within `range_m`, and every segment between the two discs lies within
+/// `margin` of the segment `ab`, so every cell the segment touches must be free with a
+/// clearance of at least `margin` plus one and a half cells (from a cell's centre to any
+/// point of it, and from an occupied cell's centre to its edge, rounded up). Within the
+/// margin of either end the plain line must be free: a location may stand closer than the
+/// margin to a wall (free space keeps only the robot's radius), and the robot parked there
+/// stands on the free side of it. A margin of 0 is [`sees`] itself.
 pub fn sees_with_margin(
     map: &GridMap,
     clearance: &Clearance,
@@ -40,9 +43,20 @@ pub fn sees_with_margin(
     if a.distance(b) + 2.0 * margin_m > range_m {
         return false;
     }
-    let need = (margin_m + 1.5 * map.resolution()) as f32;
-    walk(map.origin(), map.resolution(), a, b, |x, y| {
-        !map.is_occupied_xy(x, y) && clearance.at_xy(x, y) >= need
+    let res = map.resolution();
+    let need = (margin_m + 1.5 * res) as f32;
+    let near_end = margin_m + res;
+    let origin = map.origin();
+    walk(origin, res, a, b, |x, y| {
+        if map.is_occupied_xy(x, y) {
+            return false;
+        }
+        let centre = Point::new(
+            origin.x + (x as f64 + 0.5) * res,
+            origin.y + (y as f64 + 0.5) * res,
+        );
+        let at_an_end = centre.distance(a).min(centre.distance(b)) <= near_end;
+        at_an_end || clearance.at_xy(x, y) >= need
     })
 }
 
@@ -190,6 +204,10 @@ mod tests {
         // Well clear of the wall, both hold.
         let (e, f) = (Point::new(7.0, 6.0), Point::new(13.0, 6.0));
         assert!(sees_with_margin(&map, &clearance, e, f, 8.0, 0.2));
+        // Regression: a location nearer a wall than the margin linked to nothing, not even
+        // its neighbour, and psi advised robots onto the location itself.
+        let (g, k) = (Point::new(10.27, 2.0), Point::new(14.0, 2.0));
+        assert!(sees_with_margin(&map, &clearance, g, k, 8.0, 0.2));
     }
 
     proptest! {
