@@ -114,7 +114,10 @@ fn five_robot_processes_form_a_chain_on_the_floor() {
     for r in robots {
         assert!(r["pid"].as_u64().is_some_and(|p| p > 0), "{r}");
         let net = &r["net"];
-        assert!(net["advice_sent"].as_u64().unwrap_or(0) > 0, "{r}");
+        // Every robot talks: advice from the chain's robots, shared beliefs from all.
+        let sent =
+            net["advice_sent"].as_u64().unwrap_or(0) + net["shares_sent"].as_u64().unwrap_or(0);
+        assert!(sent > 0, "{r}");
         assert!(net["beacons_received"].as_u64().unwrap_or(0) > 0, "{r}");
         assert!(
             net["advice_bytes_max"].as_u64().unwrap_or(9999) <= 1200,

@@ -154,8 +154,12 @@ fn malformed_forged_and_replayed_datagrams_at_a_robot_are_counted_and_it_keeps_w
     assert!(dropped("Replayed") >= 5, "{net:#}");
     assert!(dropped("OldEpoch") >= 3, "{net:#}");
     // Still working: it kept talking with its team, which heard it.
-    assert!(net["advice_sent"].as_u64().unwrap_or(0) > 5, "{net:#}");
-    assert!(net["advice_received"].as_u64().unwrap_or(0) > 0, "{net:#}");
+    let sent = net["advice_sent"].as_u64().unwrap_or(0) + net["shares_sent"].as_u64().unwrap_or(0);
+    assert!(sent > 5, "{net:#}");
+    // Robot 0 sees the goal: a root takes no advice, but its team shares beliefs with it.
+    let heard =
+        net["advice_received"].as_u64().unwrap_or(0) + net["shares_received"].as_u64().unwrap_or(0);
+    assert!(heard > 0, "{net:#}");
     let team_bad_tags: u64 = (1..5)
         .map(|i| {
             run["robots"][i]["net"]["dropped"]["BadTag"]

@@ -101,12 +101,15 @@ pub fn greedy_assignment(
     finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
+/// A chain, the margin it was planned with, and each robot's cost to each of its locations.
+type Prepared = (Vec<LocationId>, f64, Vec<Vec<i64>>);
+
 /// The minimal chain and each robot's cost in centimetres to each chain location.
 fn prepare(
     model: &ChainOfSight,
     goal: Point,
     robots: &[Point],
-) -> Result<(Vec<LocationId>, f64, Vec<Vec<i64>>), AssignmentError> {
+) -> Result<Prepared, AssignmentError> {
     let (chain, margin_m) = chain_the_team_spans(model, goal, robots.len())?;
     let costs = robots
         .iter()

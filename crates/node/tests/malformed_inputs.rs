@@ -202,9 +202,9 @@ fn huge_l() {
         sequence: 0,
     };
     let mut bytes = encode(stamp, &body, None, 1200).expect("fits").bytes;
-    // Payload: recipient (1 byte), then the advice's states varint (64 = 1 byte): make it
-    // 10^9 as a 5-byte varint.
-    let at = HEADER_LEN + 1;
+    // Payload: recipient (1 byte), stage (none, 1 byte), the advice's presence (1 byte), then
+    // the advice's states varint (64 = 1 byte): make it 10^9 as a 5-byte varint.
+    let at = HEADER_LEN + 3;
     assert_eq!(bytes[at], 64);
     let huge = [0x80, 0x94, 0xeb, 0xdc, 0x03];
     bytes.splice(at..at + 1, huge);
@@ -224,8 +224,9 @@ fn huge_l() {
 #[test]
 fn index_beyond_l() {
     let mut bytes = plain(0);
-    // Advice: recipient, states (16), count, blob length, then the first entry's index.
-    let at = HEADER_LEN + 4;
+    // Recipient, stage (none), presence, then the advice: states (16), count, blob length,
+    // then the first entry's index.
+    let at = HEADER_LEN + 6;
     assert!(bytes[at] < 16);
     bytes[at] = 40;
     assert!(matches!(
@@ -272,8 +273,9 @@ fn all_masses_zero() {
         sequence: 0,
     };
     let mut bytes = encode(stamp, &body, None, 1200).expect("fits").bytes;
-    // recipient, states, count (1), blob length (3), index, mass (2 bytes).
-    let at = HEADER_LEN + 5;
+    // recipient, stage (none), presence, states, count (1), blob length (3), index, mass
+    // (2 bytes).
+    let at = HEADER_LEN + 7;
     bytes[at] = 0;
     bytes[at + 1] = 0;
     assert!(matches!(

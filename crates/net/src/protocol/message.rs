@@ -216,10 +216,14 @@ pub struct RobotStatus {
     pub beacons_sent: u64,
     /// Advice messages sent.
     pub advice_sent: u64,
+    /// Messages sent that only shared the belief (the successor rule).
+    pub shares_sent: u64,
     /// Beacons received and accepted.
     pub beacons_received: u64,
     /// Advice messages for this robot received and accepted.
     pub advice_received: u64,
+    /// Shared beliefs without advice for this robot received and accepted.
+    pub shares_received: u64,
     /// Beliefs or advice that fell back to uniform.
     pub degenerate_updates: u64,
     /// Allocation changes.

@@ -404,8 +404,10 @@ impl Robot {
             let c = node.counters();
             s.beacons_sent = c.beacons_sent;
             s.advice_sent = c.advice_sent;
+            s.shares_sent = c.shares_sent;
             s.beacons_received = c.beacons_received;
             s.advice_received = c.advice_received;
+            s.shares_received = c.shares_received;
             s.degenerate_updates = c.degenerate_updates;
             s.dropped = c.drops().map(|(r, n)| (format!("{r:?}"), n)).collect();
         }

@@ -115,11 +115,13 @@ impl Clients {
         self.clients.iter().map(|c| c.status.as_ref())
     }
 
-    /// Advice messages sent over the team, as last reported.
+    /// MRBP messages (advice and shares) sent over the team, as last reported: what the
+    /// simulator counts as a message.
     pub fn messages(&self) -> u64 {
-        self.statuses()
-            .flatten()
-            .fold(0, |acc: u64, s| acc.saturating_add(s.advice_sent))
+        self.statuses().flatten().fold(0, |acc: u64, s| {
+            acc.saturating_add(s.advice_sent)
+                .saturating_add(s.shares_sent)
+        })
     }
 }
 

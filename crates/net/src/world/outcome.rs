@@ -91,8 +91,10 @@ fn status_json(s: &RobotStatus) -> Value {
     serde_json::json!({
         "beacons_sent": s.beacons_sent,
         "advice_sent": s.advice_sent,
+        "shares_sent": s.shares_sent,
         "beacons_received": s.beacons_received,
         "advice_received": s.advice_received,
+        "shares_received": s.shares_received,
         "allocation_changes": s.allocation_changes,
         "degenerate_updates": s.degenerate_updates,
         "dropped": dropped,
