@@ -73,6 +73,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     belief: Distribution,
     allocation: Option<usize>,
     role: Role,
+    /// After losing stage `k` (until the instant given), predecessors of stage `k` or beyond
+    /// are refused.
+    hold_down: Option<(u32, Instant)>,
     successor: Option<RobotId>,
     message_rounds: u64,
     next_beacon: Instant,
@@ -119,6 +122,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             belief,
             allocation: None,
             role: Role::Free,
+            hold_down: None,
             successor: None,
             message_rounds: 0,
             next_beacon: now,
@@ -250,7 +254,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 neighbour.stage = m.stage;
                 neighbour.allocation = Some(m.belief.argmax());
                 neighbour.belief = Some(m.belief);
-                self.refresh();
+                self.refresh(now);
             }
         }
     }
@@ -260,7 +264,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     pub fn observe(&mut self, now: Instant, observation: M::Observation) {
         self.expire(now);
         self.observation = Some(observation);
-        self.refresh();
+        self.refresh(now);
     }
 
     /// Runs what is due at `now`: drops neighbours not heard for the timeout, queues the
@@ -390,7 +394,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             }
         }
         if !gone.is_empty() || expired {
-            self.refresh();
+            self.refresh(now);
         }
     }
 
@@ -490,17 +494,22 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// The node's role under the stage rules: a root when its observation anchors the chain
     /// (unless it is a recruit that keeps its stage, or a better root is heard), a recruit of
-    /// the lowest-staged neighbour whose advice it holds, free otherwise.
-    fn decide_role(&self, observation: &M::Observation) -> Role {
+    /// the lowest-staged neighbour whose advice it holds (below the stage bound, and below the
+    /// stage it lost while held down), free otherwise.
+    fn decide_role(&self, now: Instant, observation: &M::Observation) -> Role {
         let rules = self.config.rules;
         if !rules.stages {
             return Role::Free;
         }
+        let below = match self.hold_down {
+            Some((lost, until)) if now < until => lost,
+            _ => self.stage_bound(),
+        };
         let predecessor = self
             .neighbours
             .iter()
             .filter(|(&j, n)| n.advice.is_some() && Some(j) != self.successor)
-            .filter_map(|(&j, n)| n.stage.filter(|&s| s < MAX_STAGE).map(|s| (s, j)))
+            .filter_map(|(&j, n)| n.stage.filter(|&s| s < below).map(|s| (s, j)))
             .min();
         let keeps_stage = rules.recruits_keep_stage
             && matches!(self.role, Role::Recruit { .. })
@@ -516,6 +525,26 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             },
             None => Role::Free,
         }
+    }
+
+    /// Stages a predecessor may have: fewer than the robots this node ever heard (a chain
+    /// before it has that many distinct robots), and never [`MAX_STAGE`]. Stale advice
+    /// around a loop of robots counts stages up, as distance-vector routing counts to
+    /// infinity; the bound breaks the loop within a few messages.
+    fn stage_bound(&self) -> u32 {
+        u32::try_from(self.replay.len()).map_or(MAX_STAGE, |heard| heard.min(MAX_STAGE))
+    }
+
+    /// How long a recruit that lost its place refuses predecessors of its old stage or
+    /// beyond: twice the advice expiry (twice the neighbour timeout without one), time for
+    /// the robots downstream of it to learn that the chain through it is gone. Without this
+    /// hold-down the freed robot is recruited by its own former successors.
+    fn hold_down_time(&self) -> std::time::Duration {
+        2 * self
+            .config
+            .rules
+            .advice_expiry
+            .unwrap_or(self.config.neighbour_timeout)
     }
 
     /// Whether a neighbour that declares itself a root ranks better than this node would.
@@ -544,11 +573,17 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// Recomputes the local evidence, the belief and the allocation from the observation and
     /// what the neighbours sent (paper Eq. 1, 3, 4).
-    fn refresh(&mut self) {
+    fn refresh(&mut self, now: Instant) {
         let Some(observation) = &self.observation else {
             return;
         };
-        self.role = self.decide_role(observation);
+        let role = self.decide_role(now, observation);
+        if let (Some(lost), Role::Free) = (self.role.stage(), role) {
+            if lost > 0 {
+                self.hold_down = Some((lost, now + self.hold_down_time()));
+            }
+        }
+        self.role = role;
         let shared: Vec<&Distribution> = self
             .neighbours
             .values()

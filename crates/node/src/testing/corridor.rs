@@ -58,15 +58,15 @@ impl Corridor {
         if len < 2 || reach == 0 || u32::try_from(len).is_err() {
             return Err(CorridorError::Degenerate { len, reach });
         }
-        let uniform: Vec<(u32, f32)> = (0..len as u32).map(|c| (c, 1.0)).collect();
         let rows = (0..len).map(|x| {
             if x <= reach {
-                uniform.clone()
+                Vec::new()
             } else {
                 vec![((x - reach) as u32, 1.0)]
             }
         });
-        let kernel = SparseKernel::from_rows(len, rows)?;
+        let kernel =
+            SparseKernel::from_rows(len, rows)?.with_uniform_rows(0..=reach.min(len - 1))?;
         Ok(Self { len, reach, kernel })
     }
 
@@ -126,12 +126,47 @@ impl AllocationModel for Corridor {
         shared_beliefs: &[&Distribution],
         out: &mut [f32],
     ) {
+        self.evidence(observation, shared_beliefs, observation.sees_goal, out);
+    }
+
+    fn local_evidence_without_root(
+        &self,
+        observation: &CorridorObservation,
+        shared_beliefs: &[&Distribution],
+        out: &mut [f32],
+    ) {
+        self.evidence(observation, shared_beliefs, false, out);
+    }
+
+    fn is_root(&self, observation: &CorridorObservation) -> bool {
+        observation.sees_goal
+    }
+
+    /// A root nearer the start (cell 0) is the better one.
+    fn root_rank(&self, state: usize) -> f32 {
+        state as f32
+    }
+
+    fn compatibility(&self) -> &SparseKernel {
+        &self.kernel
+    }
+}
+
+impl Corridor {
+    /// `D * G * O`, with the goal peak `G` only when `goal_term`.
+    fn evidence(
+        &self,
+        observation: &CorridorObservation,
+        shared_beliefs: &[&Distribution],
+        goal_term: bool,
+        out: &mut [f32],
+    ) {
         let p = observation.position;
         let span = (self.len - 1) as f32;
         for (x, v) in out.iter_mut().enumerate() {
             let d = x.abs_diff(p) as f32 / span;
             *v = D_FLOOR + (1.0 - D_FLOOR) * (1.0 - d);
-            if observation.sees_goal {
+            if goal_term {
                 let z = x.abs_diff(p) as f32;
                 *v *= (-z * z / 0.5).exp();
             }
@@ -141,10 +176,6 @@ impl AllocationModel for Corridor {
                 *v *= (1.0 - q).max(0.0);
             }
         }
-    }
-
-    fn compatibility(&self) -> &SparseKernel {
-        &self.kernel
     }
 }
 
@@ -172,9 +203,8 @@ mod tests {
             .unwrap()
             .0];
         assert_eq!(best, 6);
-        assert_eq!(
-            c.compatibility().row(2).0.len(),
-            12,
+        assert!(
+            c.compatibility().is_uniform_row(2),
             "cells that see the start advise nothing"
         );
     }
