@@ -43,6 +43,9 @@ pub enum Variant {
     /// SPEC's model with the parameters tuned to hold the chain (see [`MrbpParams::tuned`]).
     #[default]
     Tuned,
+    /// The tuned parameters with the paper's broadcast advice: no chain rule (the default
+    /// before the chain rules; see [`MrbpParams::broadcast`]).
+    Broadcast,
 }
 
 impl Variant {
@@ -51,6 +54,7 @@ impl Variant {
         match self {
             Variant::Paper => "paper",
             Variant::Tuned => "tuned",
+            Variant::Broadcast => "broadcast",
         }
     }
 }
@@ -178,11 +182,22 @@ impl MrbpParams {
         }
     }
 
+    /// The tuned parameters without the chain rules: every robot advises a random
+    /// neighbour and multiplies all advice it holds, as in the paper.
+    pub fn broadcast() -> Self {
+        Self {
+            variant: Variant::Broadcast,
+            sigma_goal_m: 0.25,
+            ..Self::paper()
+        }
+    }
+
     /// The defaults of a variant.
     pub fn of(variant: Variant) -> Self {
         match variant {
             Variant::Paper => Self::paper(),
             Variant::Tuned => Self::tuned(),
+            Variant::Broadcast => Self::broadcast(),
         }
     }
 }

@@ -106,7 +106,7 @@ pub fn expand(suite: &Suite) -> Vec<TrialSpec> {
     }
     for fault in &f.faults {
         let seeds = fault.seeds.as_ref().unwrap_or(&f.seeds);
-        for scenario in &f.scenarios {
+        for scenario in fault.scenarios.as_ref().unwrap_or(&f.scenarios) {
             for &method in &fault.methods {
                 for &seed in seeds {
                     let fault = Some(fault_file(fault));

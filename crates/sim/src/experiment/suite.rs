@@ -89,6 +89,10 @@ pub struct SuiteFault {
     /// Seeds of the fault trials of each scenario; default: the suite's seeds.
     #[serde(default)]
     pub seeds: Option<Vec<u64>>,
+    /// Scenarios of the fault trials, relative to the suite file; default: the suite's.
+    /// A fault trial needs a team that can span a chain without the robot it kills.
+    #[serde(default)]
+    pub scenarios: Option<Vec<PathBuf>>,
     /// Methods of the fault trials; default: MRBP only.
     #[serde(default = "default_methods")]
     pub methods: Vec<Method>,
@@ -169,6 +173,19 @@ impl Suite {
         let base = path.parent().unwrap_or(Path::new("."));
         for s in &mut file.scenarios {
             *s = base.join(&*s);
+        }
+        for (i, fault) in file.faults.iter_mut().enumerate() {
+            if let Some(scenarios) = &mut fault.scenarios {
+                if scenarios.is_empty() {
+                    return Err(field(
+                        format!("fault[{i}].scenarios"),
+                        "name at least one scenario, or leave the key out",
+                    ));
+                }
+                for s in scenarios.iter_mut() {
+                    *s = base.join(&*s);
+                }
+            }
         }
         Ok(Self {
             path: path.to_owned(),
