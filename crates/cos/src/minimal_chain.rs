@@ -32,17 +32,18 @@ pub fn minimal_chain_with_margin(
     }
     let n = lattice.len();
     let rings = (range / lattice.spacing_m()).ceil() as i64 + 1;
-    let visible_from = |p: Point| -> Vec<LocationId> {
+    // Only locations not reached yet are tested: a link costs a ray walk, a look-up does not.
+    let linked_unseen = |p: Point, seen: &[bool]| -> Vec<LocationId> {
         lattice
             .around(lattice.coarse_near(p), rings)
             .into_iter()
-            .filter(|&x| model.links_with(p, lattice.point(x), margin_m))
+            .filter(|&x| !seen[x.index()] && model.links_with(p, lattice.point(x), margin_m))
             .collect()
     };
     let sees_goal = |id: LocationId| model.links_with(lattice.point(id), goal, margin_m);
     let mut parent: Vec<u32> = vec![u32::MAX; n];
     let mut seen = vec![false; n];
-    let mut frontier = visible_from(model.start());
+    let mut frontier = linked_unseen(model.start(), &seen);
     for id in &frontier {
         seen[id.index()] = true;
     }
@@ -59,12 +60,7 @@ pub fn minimal_chain_with_margin(
         }
         let expansions: Vec<Vec<LocationId>> = frontier
             .par_iter()
-            .map(|&u| {
-                visible_from(lattice.point(u))
-                    .into_iter()
-                    .filter(|x| !seen[x.index()])
-                    .collect()
-            })
+            .map(|&u| linked_unseen(lattice.point(u), &seen))
             .collect();
         let mut next = Vec::new();
         for (&u, vs) in frontier.iter().zip(expansions) {

@@ -45,18 +45,23 @@ pub fn sees_with_margin(
     }
     let res = map.resolution();
     let need = (margin_m + 1.5 * res) as f32;
-    let near_end = margin_m + res;
+    let near_end_sq = (margin_m + res).powi(2);
     let origin = map.origin();
+    let within =
+        |p: Point, cx: f64, cy: f64| (cx - p.x).powi(2) + (cy - p.y).powi(2) <= near_end_sq;
     walk(origin, res, a, b, |x, y| {
         if map.is_occupied_xy(x, y) {
             return false;
         }
-        let centre = Point::new(
+        if clearance.at_xy(x, y) >= need {
+            return true;
+        }
+        // Most cells have the clearance; only the others pay for the distance to the ends.
+        let (cx, cy) = (
             origin.x + (x as f64 + 0.5) * res,
             origin.y + (y as f64 + 0.5) * res,
         );
-        let at_an_end = centre.distance(a).min(centre.distance(b)) <= near_end;
-        at_an_end || clearance.at_xy(x, y) >= need
+        within(a, cx, cy) || within(b, cx, cy)
     })
 }
 
