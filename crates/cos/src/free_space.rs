@@ -101,6 +101,29 @@ impl FreeSpace {
         center_in(self.origin, self.resolution, cell)
     }
 
+    /// This free space with every cell whose centre lies within `radius_m` of one of
+    /// `centres` taken out: obstacles the map does not know (robots standing in the way), for
+    /// a plan around them.
+    pub fn without_discs(&self, centres: &[Point], radius_m: f64) -> FreeSpace {
+        let mut out = self.clone();
+        let reach = (radius_m / self.resolution).ceil() as i64;
+        for c in centres {
+            let Some(cell) = self.cell_of(*c) else {
+                continue;
+            };
+            let (cx, cy) = (i64::from(cell.x), i64::from(cell.y));
+            for y in (cy - reach).max(0)..=(cy + reach).min(self.height as i64 - 1) {
+                for x in (cx - reach).max(0)..=(cx + reach).min(self.width as i64 - 1) {
+                    let centre = self.center_of(Cell::new(x as u32, y as u32));
+                    if centre.distance(*c) <= radius_m {
+                        out.free[y as usize * self.width + x as usize] = false;
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// Number of free cells.
     pub fn free_count(&self) -> usize {
         self.free.iter().filter(|&&f| f).count()
@@ -110,6 +133,19 @@ impl FreeSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_disc_taken_out_is_not_free_and_the_rest_is_unchanged() {
+        let map = GridMap::new(40, 40, 0.1, Point::default(), vec![false; 1600]).unwrap();
+        let free = FreeSpace::inflate(&map, 0.2);
+        let c = Point::new(2.0, 2.0);
+        let out = free.without_discs(&[c], 0.5);
+        assert!(!out.is_free_point(c));
+        assert!(!out.is_free_point(Point::new(2.4, 2.0)));
+        assert!(out.is_free_point(Point::new(2.65, 2.0)));
+        // Cell centres sit at odd multiples of 0.05 m from the disc centre: 80 of them within 0.5 m.
+        assert_eq!(free.free_count() - out.free_count(), 80);
+    }
 
     #[test]
     fn cells_within_the_radius_of_a_wall_are_not_free() {

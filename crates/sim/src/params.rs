@@ -369,11 +369,16 @@ impl MrbpParams {
     }
 
     /// Navigation's parameters: the defaults, with an arrived robot held within the link
-    /// margin (and never less than the arrival tolerance).
+    /// margin (and never less than the arrival tolerance); the `paper` variant drives with
+    /// the Player-style wavefront and VFH alone, without detours.
     pub fn nav_config(&self) -> NavConfig {
         let d = NavConfig::default();
         NavConfig {
             hold_tolerance_m: self.link_margin_m.max(d.arrive_tolerance_m),
+            detour_s: match self.variant {
+                Variant::Paper => 0.0,
+                Variant::Tuned | Variant::Broadcast => d.detour_s,
+            },
             ..d
         }
     }

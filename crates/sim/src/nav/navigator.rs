@@ -25,6 +25,10 @@ pub struct NavConfig {
     pub stuck_progress_m: f64,
     /// Seconds of backing off after `Stuck`.
     pub backoff_s: f64,
+    /// Seconds a detour is followed: after `Stuck`, a route planned around what the laser
+    /// finds standing in the way (and the robots the navigator is told of), to the same
+    /// target. 0: no detours (the Player-style wavefront and VFH alone).
+    pub detour_s: f64,
     /// Seconds to wait before retrying an unreachable target.
     pub retry_after_s: f64,
     /// Turn rate per radian of steering error, 1/s.
@@ -50,6 +54,7 @@ impl Default for NavConfig {
             stuck_after_s: 8.0,
             stuck_progress_m: 0.2,
             backoff_s: 1.0,
+            detour_s: 15.0,
             retry_after_s: 5.0,
             heading_gain: 2.0,
             slow_down_m: 0.6,
@@ -88,6 +93,8 @@ pub struct Navigator {
     max_speed: f64,
     max_turn_rate: f64,
     route: Option<Route>,
+    /// A route around obstacles not on the map, its free space, and until when it is followed.
+    detour: Option<(Route, Arc<FreeSpace>, f64)>,
     vfh: Vfh,
     mode: Mode,
     best: f64,
@@ -106,6 +113,7 @@ impl Navigator {
             max_speed: world.max_speed,
             max_turn_rate: world.max_turn_rate,
             route: None,
+            detour: None,
             mode: Mode::Driving,
             best: f64::INFINITY,
             best_at: 0.0,
@@ -128,6 +136,7 @@ impl Navigator {
         };
         self.route = route;
         if !same {
+            self.detour = None;
             self.mode = Mode::Driving;
             self.best = f64::INFINITY;
             self.best_at = now_s;
@@ -192,14 +201,23 @@ impl Navigator {
             _ => {}
         }
         self.mode = Mode::Driving;
-        let Some(look) = route.lookahead(&self.free, p, self.cfg.lookahead_cells) else {
+        if self.detour.as_ref().is_some_and(|d| now >= d.2) {
+            self.detour = None;
+            self.best = f64::INFINITY;
+            self.best_at = now;
+        }
+        let (route, free) = match &self.detour {
+            Some((detour, free, _)) => (detour.clone(), free.clone()),
+            None => (route, self.free.clone()),
+        };
+        let Some(look) = route.lookahead(&free, p, self.cfg.lookahead_cells) else {
             self.mode = Mode::Waiting {
                 until: now + self.cfg.retry_after_s,
             };
             return (VelocityCommand::STOP, Some(NavEvent::Unreachable));
         };
         // Progress along the field (straight-line distance while off it).
-        let field = route.distance_at(&self.free, p) as f64;
+        let field = route.distance_at(&free, p) as f64;
         let progress = if field.is_finite() { field } else { to_target };
         if progress < self.best - self.cfg.stuck_progress_m {
             self.best = progress;
@@ -208,9 +226,65 @@ impl Navigator {
             self.mode = Mode::BackingOff {
                 until: now + self.cfg.backoff_s,
             };
+            self.plan_detour(now, pose, scan, robots, route.target());
             return (VelocityCommand::STOP, Some(NavEvent::Stuck));
         }
+        // A detour is planned around the robots already: the rule of the road would only
+        // pull the robot back behind the one it is passing.
+        let robots = if self.detour.is_some() {
+            &[][..]
+        } else {
+            robots
+        };
         (self.steer(pose, look, to_target, scan, robots), None)
+    }
+
+    /// After `Stuck`: a route to `target` around the bodies in the way, followed for
+    /// [`NavConfig::detour_s`]. The bodies are the other robots the navigator is told of and
+    /// whatever the laser hits within 3 m that is not a wall (a hit whose cell just beyond is
+    /// still free space), each taken as a body one radius behind its hit, except those on the
+    /// target. No detour when none reaches.
+    fn plan_detour(
+        &mut self,
+        now: f64,
+        pose: Pose,
+        scan: &LaserScan,
+        robots: &[Point],
+        target: Point,
+    ) {
+        if self.cfg.detour_s <= 0.0 {
+            return;
+        }
+        let r = self.radius;
+        let mut bodies: Vec<Point> = robots.to_vec();
+        let beyond = self.free.resolution();
+        for (k, &range) in scan.ranges.iter().enumerate() {
+            let range = f64::from(range);
+            if !range.is_finite() || range >= scan.range_max || range > 3.0 {
+                continue;
+            }
+            let (s, c) = (pose.theta + scan.angle(k)).sin_cos();
+            let past = Point::new(pose.x + (range + beyond) * c, pose.y + (range + beyond) * s);
+            if self.free.is_free_point(past) {
+                bodies.push(Point::new(
+                    pose.x + (range + r) * c,
+                    pose.y + (range + r) * s,
+                ));
+            }
+        }
+        // A body on the target itself would leave no route at all: the detour goes around
+        // the others, and the laser tells the robot's node that the target is taken.
+        let keep_out = 2.0 * r + 0.05;
+        bodies.retain(|b| b.distance(target) > keep_out);
+        if bodies.is_empty() {
+            return;
+        }
+        let free = Arc::new(self.free.without_discs(&bodies, keep_out));
+        self.detour = Route::plan(&free, target)
+            .filter(|d| d.lookahead(&free, pose.position(), 1).is_some())
+            .map(|d| (d, free, now + self.cfg.detour_s));
+        self.best = f64::INFINITY;
+        self.best_at = now;
     }
 
     /// VFH+ toward `look`, or a turn on the spot when it lies outside the laser's view or
