@@ -52,4 +52,4 @@ pub use observation::{CosObservation, EvidenceParts};
 pub use params::{CosParams, OccupancyRule, PsiRule};
 pub use psi::build_psi;
 pub use psi_cache::cache_key;
-pub use visibility::{sees, sees_with_margin, segment_is_free, walk};
+pub use visibility::{sees, sees_fixed_with_margin, sees_with_margin, segment_is_free, walk};

@@ -1,8 +1,8 @@
 //! The minimal chain: the fewest robots on lattice locations that link start and goal.
 //!
-//! Every link, also those to the start and the goal, is a planning link with a margin
-//! ([`ChainOfSight::links_with`]): conservative at the fixed ends, where only the robot may
-//! stand off its location.
+//! Every link is a planning link with a margin ([`ChainOfSight::links_with`]); a link to
+//! the start or the goal loses one margin of range, not two, since only the robot may stand
+//! off its place ([`ChainOfSight::links_to_fixed`]).
 //!
 //! Breadth-first search over the `sees` graph on `L`, level by level. The neighbours of a
 //! frontier are found in parallel (each location's visible locations in range), then merged
@@ -33,17 +33,25 @@ pub fn minimal_chain_with_margin(
     let n = lattice.len();
     let rings = (range / lattice.spacing_m()).ceil() as i64 + 1;
     // Only locations not reached yet are tested: a link costs a ray walk, a look-up does not.
-    let linked_unseen = |p: Point, seen: &[bool]| -> Vec<LocationId> {
+    let linked_unseen = |p: Point, seen: &[bool], fixed: bool| -> Vec<LocationId> {
         lattice
             .around(lattice.coarse_near(p), rings)
             .into_iter()
-            .filter(|&x| !seen[x.index()] && model.links_with(p, lattice.point(x), margin_m))
+            .filter(|&x| {
+                let q = lattice.point(x);
+                !seen[x.index()]
+                    && if fixed {
+                        model.links_to_fixed(q, p, margin_m)
+                    } else {
+                        model.links_with(p, q, margin_m)
+                    }
+            })
             .collect()
     };
-    let sees_goal = |id: LocationId| model.links_with(lattice.point(id), goal, margin_m);
+    let sees_goal = |id: LocationId| model.links_to_fixed(lattice.point(id), goal, margin_m);
     let mut parent: Vec<u32> = vec![u32::MAX; n];
     let mut seen = vec![false; n];
-    let mut frontier = linked_unseen(model.start(), &seen);
+    let mut frontier = linked_unseen(model.start(), &seen, true);
     for id in &frontier {
         seen[id.index()] = true;
     }
@@ -60,7 +68,7 @@ pub fn minimal_chain_with_margin(
         }
         let expansions: Vec<Vec<LocationId>> = frontier
             .par_iter()
-            .map(|&u| linked_unseen(lattice.point(u), &seen))
+            .map(|&u| linked_unseen(lattice.point(u), &seen, false))
             .collect();
         let mut next = Vec::new();
         for (&u, vs) in frontier.iter().zip(expansions) {

@@ -8,8 +8,8 @@ use thiserror::Error;
 
 use crate::psi_cache::{cache_key, cache_path, load, store};
 use crate::{
-    build_psi, sees, sees_with_margin, Clearance, CosObservation, CosParams, DistanceField,
-    FreeSpace, GridMap, Lattice, LatticeGraph, LocationId, Point,
+    build_psi, sees, sees_fixed_with_margin, sees_with_margin, Clearance, CosObservation,
+    CosParams, DistanceField, FreeSpace, GridMap, Lattice, LatticeGraph, LocationId, Point,
 };
 
 /// The chain-of-sight model could not be built.
@@ -223,6 +223,19 @@ impl ChainOfSight {
             &self.clearance,
             a,
             b,
+            self.params.sight_range_m,
+            margin_m,
+        )
+    }
+
+    /// Whether a planning link holds between a robot's location `a` and a point that does
+    /// not move (the start, the goal), with `margin_m` (see [`sees_fixed_with_margin`]).
+    pub fn links_to_fixed(&self, a: Point, fixed: Point, margin_m: f64) -> bool {
+        sees_fixed_with_margin(
+            &self.map,
+            &self.clearance,
+            a,
+            fixed,
             self.params.sight_range_m,
             margin_m,
         )

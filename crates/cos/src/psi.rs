@@ -9,7 +9,10 @@
 use mrbp_bp::{KernelError, SparseKernel};
 use rayon::prelude::*;
 
-use crate::{sees_with_margin, Clearance, CosParams, GridMap, Lattice, LocationId, Point, PsiRule};
+use crate::{
+    sees_fixed_with_margin, sees_with_margin, Clearance, CosParams, GridMap, Lattice, LocationId,
+    Point, PsiRule,
+};
 
 /// Builds `psi` for a lattice. `start_distance` holds each location's geodesic distance to
 /// the start (`f32::INFINITY` when unreachable).
@@ -109,6 +112,11 @@ impl Sight<'_> {
     fn links(&self, a: Point, b: Point) -> bool {
         sees_with_margin(self.map, self.clearance, a, b, self.range, self.margin)
     }
+
+    /// A link to the start, which does not move: one margin of range lost, not two.
+    fn links_to_fixed(&self, a: Point, fixed: Point) -> bool {
+        sees_fixed_with_margin(self.map, self.clearance, a, fixed, self.range, self.margin)
+    }
 }
 
 /// One row of `psi`, normalised to sum 1.
@@ -129,7 +137,7 @@ fn row(
         .filter(|&x| lattice.point(x).distance(p) <= range)
         .collect();
     let mut entries = Vec::new();
-    if sight.links(p, start) {
+    if sight.links_to_fixed(p, start) {
         match params.psi_rule {
             PsiRule::SeesStartUniform => {
                 return Row {

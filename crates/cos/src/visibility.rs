@@ -37,10 +37,37 @@ pub fn sees_with_margin(
     range_m: f64,
     margin_m: f64,
 ) -> bool {
+    fat_sight(map, clearance, a, b, range_m, margin_m, 2.0 * margin_m)
+}
+
+/// [`sees_with_margin`] between a robot's location `a` and a point that does not move (the
+/// start, the goal): only the robot may stand off its place, so the range loses one margin,
+/// not two.
+pub fn sees_fixed_with_margin(
+    map: &GridMap,
+    clearance: &Clearance,
+    a: Point,
+    fixed: Point,
+    range_m: f64,
+    margin_m: f64,
+) -> bool {
+    fat_sight(map, clearance, a, fixed, range_m, margin_m, margin_m)
+}
+
+/// The fat line of sight with `range_loss` taken off the range.
+fn fat_sight(
+    map: &GridMap,
+    clearance: &Clearance,
+    a: Point,
+    b: Point,
+    range_m: f64,
+    margin_m: f64,
+    range_loss: f64,
+) -> bool {
     if margin_m <= 0.0 {
         return sees(map, a, b, range_m);
     }
-    if a.distance(b) + 2.0 * margin_m > range_m {
+    if a.distance(b) + range_loss > range_m {
         return false;
     }
     let res = map.resolution();
@@ -202,6 +229,24 @@ mod tests {
         let (a, b) = (Point::new(2.0, 8.0), Point::new(9.95, 8.0));
         assert!(sees_with_margin(&map, &clearance, a, b, 8.0, 0.0));
         assert!(!sees_with_margin(&map, &clearance, a, b, 8.0, 0.2));
+        // To a point that does not move only one margin is lost: 7.75 m holds, 7.85 m not.
+        let fixed = Point::new(2.0, 8.0);
+        assert!(sees_fixed_with_margin(
+            &map,
+            &clearance,
+            Point::new(9.75, 8.0),
+            fixed,
+            8.0,
+            0.2
+        ));
+        assert!(!sees_fixed_with_margin(
+            &map,
+            &clearance,
+            Point::new(9.85, 8.0),
+            fixed,
+            8.0,
+            0.2
+        ));
         // A line 5 cm above the wall's top end sees past it, the fat line does not.
         let (c, d) = (Point::new(7.0, 5.08), Point::new(13.0, 5.08));
         assert!(sees_with_margin(&map, &clearance, c, d, 8.0, 0.0));
