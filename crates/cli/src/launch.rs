@@ -73,6 +73,14 @@ pub enum KillSpec {
         /// Sim seconds after formation.
         after_s: f64,
     },
+    /// The robot at place `member` (from the start side) of the chain, `after_s` sim
+    /// seconds after the chain first stands.
+    ChainMember {
+        /// The place in the chain.
+        member: u32,
+        /// Sim seconds after formation.
+        after_s: f64,
+    },
 }
 
 impl FromStr for KillSpec {
@@ -264,6 +272,13 @@ fn kill_plan(args: &LaunchArgs, scenario: &Scenario) -> anyhow::Result<Vec<KillS
             Fault::KillCutVertex { after_chain_s } => KillSpec::CutVertex {
                 after_s: after_chain_s,
             },
+            Fault::KillChainMember {
+                member,
+                after_chain_s,
+            } => KillSpec::ChainMember {
+                member,
+                after_s: after_chain_s,
+            },
         })
         .collect())
 }
@@ -310,6 +325,15 @@ impl Killer {
                     }
                     None => true,
                 }
+            }
+            KillSpec::ChainMember { member, after_s }
+                if formed_at.is_some_and(|f| tick.t >= f + after_s) =>
+            {
+                // With no chain standing, or a shorter one, nobody: the kill is dropped.
+                if let Some(&id) = tick.chain.as_ref().and_then(|c| c.get(member as usize)) {
+                    now.push(id);
+                }
+                false
             }
             _ => true,
         });

@@ -126,9 +126,13 @@ pub struct FaultFile {
     /// For a robot id: the simulated time of the kill, seconds.
     #[serde(default)]
     pub at_s: Option<f64>,
-    /// For `"cut-vertex"`: seconds after the chain first stands.
+    /// For `"cut-vertex"` and `"chain-member"`: seconds after the chain first stands.
     #[serde(default)]
     pub after_chain_s: Option<f64>,
+    /// For `"chain-member"`: which robot of the standing chain, counted from the start side
+    /// from 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub member: Option<u32>,
 }
 
 /// The robot a fault kills.
@@ -141,12 +145,14 @@ pub enum KillTarget {
     Named(CutVertex),
 }
 
-/// The literal `"cut-vertex"`.
+/// The named kill targets, `"cut-vertex"` and `"chain-member"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CutVertex {
     /// The robot whose loss breaks the standing chain.
     CutVertex,
+    /// The robot at place `member` of the standing chain (from the start side).
+    ChainMember,
 }
 
 /// A fault, checked.
@@ -161,6 +167,15 @@ pub enum Fault {
     },
     /// Kill the cut vertex of the chain `after_chain_s` seconds after the chain first stands.
     KillCutVertex {
+        /// Delay after the chain first stands.
+        after_chain_s: f64,
+    },
+    /// Kill the robot at place `member` of the standing chain (from the start side, from 0)
+    /// `after_chain_s` seconds after the chain first stands; no kill when the chain is
+    /// shorter.
+    KillChainMember {
+        /// The place in the chain.
+        member: u32,
         /// Delay after the chain first stands.
         after_chain_s: f64,
     },
@@ -400,6 +415,9 @@ fn overlapping(poses: &[Pose], p: Point, radius: f64) -> Option<usize> {
 }
 
 fn checked_fault(f: &FaultFile, robots: usize) -> Result<Fault, String> {
+    if f.member.is_some() && f.kill != KillTarget::Named(CutVertex::ChainMember) {
+        return Err("`member` belongs to kill = \"chain-member\" only".into());
+    }
     match (f.kill, f.at_s, f.after_chain_s) {
         (KillTarget::Robot(id), Some(at_s), None) => {
             if id as usize >= robots {
@@ -421,12 +439,30 @@ fn checked_fault(f: &FaultFile, robots: usize) -> Result<Fault, String> {
                 after_chain_s: after,
             })
         }
+        (KillTarget::Named(CutVertex::ChainMember), None, Some(after)) => {
+            if !(after.is_finite() && after >= 0.0) {
+                return Err("after_chain_s must be a non-negative number of seconds".into());
+            }
+            let member = f
+                .member
+                .ok_or("kill = \"chain-member\" needs `member` (0: the robot nearest the start)")?;
+            if member as usize >= robots {
+                return Err(format!(
+                    "member = {member}, but the team has {robots} robots"
+                ));
+            }
+            Ok(Fault::KillChainMember {
+                member,
+                after_chain_s: after,
+            })
+        }
         (KillTarget::Robot(_), _, _) => {
             Err("a kill by robot id needs `at_s` (and no `after_chain_s`)".into())
         }
-        (KillTarget::Named(_), _, _) => {
-            Err("kill = \"cut-vertex\" needs `after_chain_s` (and no `at_s`)".into())
-        }
+        (KillTarget::Named(_), _, _) => Err(
+            "kill = \"cut-vertex\" or \"chain-member\" needs `after_chain_s` (and no `at_s`)"
+                .into(),
+        ),
     }
 }
 

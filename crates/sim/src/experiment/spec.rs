@@ -106,19 +106,25 @@ pub fn expand(suite: &Suite) -> Vec<TrialSpec> {
     }
     for fault in &f.faults {
         let seeds = fault.seeds.as_ref().unwrap_or(&f.seeds);
+        let members: Vec<Option<u32>> = match &fault.members {
+            Some(m) => m.iter().copied().map(Some).collect(),
+            None => vec![None],
+        };
         for scenario in fault.scenarios.as_ref().unwrap_or(&f.scenarios) {
             for &method in &fault.methods {
                 for &seed in seeds {
-                    let fault = Some(fault_file(fault));
-                    specs.push(spec(
-                        "fault",
-                        scenario,
-                        method,
-                        seed,
-                        &[],
-                        fault,
-                        f.duration_s,
-                    ));
+                    for &member in &members {
+                        let fault = Some(fault_file(fault, member));
+                        specs.push(spec(
+                            "fault",
+                            scenario,
+                            method,
+                            seed,
+                            &[],
+                            fault,
+                            f.duration_s,
+                        ));
+                    }
                 }
             }
         }
@@ -158,11 +164,12 @@ fn spec(
     }
 }
 
-fn fault_file(f: &SuiteFault) -> FaultFile {
+fn fault_file(f: &SuiteFault, member: Option<u32>) -> FaultFile {
     FaultFile {
         kill: f.kill,
         at_s: f.at_s,
         after_chain_s: f.after_chain_s,
+        member,
     }
 }
 
@@ -170,7 +177,10 @@ fn fault_file(f: &SuiteFault) -> FaultFile {
 pub fn kill_label(f: &FaultFile) -> String {
     match f.kill {
         crate::KillTarget::Robot(id) => format!("robot{id}"),
-        crate::KillTarget::Named(_) => "cut-vertex".into(),
+        crate::KillTarget::Named(crate::CutVertex::CutVertex) => "cut-vertex".into(),
+        crate::KillTarget::Named(crate::CutVertex::ChainMember) => {
+            format!("member{}", f.member.unwrap_or(0))
+        }
     }
 }
 

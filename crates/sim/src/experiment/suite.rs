@@ -83,9 +83,13 @@ pub struct SuiteFault {
     /// For a robot id: the simulated time of the kill, seconds.
     #[serde(default)]
     pub at_s: Option<f64>,
-    /// For `"cut-vertex"`: seconds after the chain first stands.
+    /// For `"cut-vertex"` and `"chain-member"`: seconds after the chain first stands.
     #[serde(default)]
     pub after_chain_s: Option<f64>,
+    /// For `"chain-member"`: the places in the standing chain (from the start side, from
+    /// 0) to kill, one trial each.
+    #[serde(default)]
+    pub members: Option<Vec<u32>>,
     /// Seeds of the fault trials of each scenario; default: the suite's seeds.
     #[serde(default)]
     pub seeds: Option<Vec<u64>>,

@@ -105,6 +105,8 @@ enum Victim {
     Robot(usize),
     /// Whichever robot is the cut vertex of the chain when the kill is due.
     CutVertex,
+    /// The robot at this place (from the start side) of the chain when the kill is due.
+    ChainMember(usize),
 }
 
 /// A trial in progress.
@@ -122,7 +124,8 @@ struct Trial<'a> {
     watch: ChainWatch,
     recovery: Option<ChainWatch>,
     killed: Option<(usize, f64)>,
-    pending_cut_vertex_kill: Option<f64>,
+    /// A kill to schedule once the chain stands: whom, and how long after.
+    pending_chain_kill: Option<(Victim, f64)>,
     kills: Vec<(Victim, f64)>,
     last_chain: Option<Vec<usize>>,
     last_positions: Vec<Point>,
@@ -171,14 +174,20 @@ impl<'a> Trial<'a> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let mut kills = Vec::new();
-        let mut pending_cut_vertex_kill = None;
+        let mut pending_chain_kill = None;
         for fault in &scenario.faults {
             match *fault {
                 Fault::KillRobot { robot, at_s } => {
                     kills.push((Victim::Robot(robot as usize), at_s))
                 }
                 Fault::KillCutVertex { after_chain_s } => {
-                    pending_cut_vertex_kill = Some(after_chain_s)
+                    pending_chain_kill = Some((Victim::CutVertex, after_chain_s))
+                }
+                Fault::KillChainMember {
+                    member,
+                    after_chain_s,
+                } => {
+                    pending_chain_kill = Some((Victim::ChainMember(member as usize), after_chain_s))
                 }
             }
         }
@@ -195,7 +204,7 @@ impl<'a> Trial<'a> {
             watch: ChainWatch::default(),
             recovery: None,
             killed: None,
-            pending_cut_vertex_kill,
+            pending_chain_kill,
             kills,
             last_chain: None,
             last_positions: Vec::new(),
@@ -375,8 +384,8 @@ impl<'a> Trial<'a> {
                     chain: ids(&f.robots),
                 },
             );
-            if let Some(after) = self.pending_cut_vertex_kill {
-                self.kills.push((Victim::CutVertex, t + after));
+            if let Some((victim, after)) = self.pending_chain_kill {
+                self.kills.push((victim, t + after));
             }
         }
         if let Some(recovery) = &mut self.recovery {
@@ -417,6 +426,7 @@ impl<'a> Trial<'a> {
         for (victim, _) in due {
             let victim = match victim {
                 Victim::CutVertex => self.cut_vertex(),
+                Victim::ChainMember(k) => self.chain_member(k),
                 Victim::Robot(robot) => Some(robot),
             };
             let Some(victim) = victim.filter(|&v| self.world.alive(v)) else {
@@ -452,6 +462,15 @@ impl<'a> Trial<'a> {
             &chain,
         )
         .or_else(|| self.watch.formed().and_then(|f| f.robots.first().copied()))
+    }
+
+    /// The robot at place `k` (from the start side) of the standing chain, or of the chain
+    /// at formation when none stands now; `None` when that chain is shorter.
+    fn chain_member(&mut self, k: usize) -> Option<usize> {
+        let chain = self
+            .position_chain()
+            .or_else(|| self.watch.formed().map(|f| f.robots.clone()))?;
+        chain.get(k).copied()
     }
 
     fn log(&mut self, t: f64, robot: Option<usize>, what: What) {
