@@ -79,6 +79,6 @@ pub use event::Event;
 pub use node::Node;
 pub use robot_id::RobotId;
 pub use role::Role;
-pub use rules::ChainRules;
+pub use rules::{ChainRules, ROOT_SUCCESSION};
 pub use time::Instant;
 pub use transmit::{Destination, Transmit};

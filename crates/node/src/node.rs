@@ -76,6 +76,8 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     /// After losing stage `k` (until the instant given), predecessors of stage `k` or beyond
     /// are refused.
     hold_down: Option<(u32, Instant)>,
+    /// A lost root's last shared belief, followed until the instant given (root succession).
+    inherited: Option<(Distribution, Instant)>,
     successor: Option<RobotId>,
     message_rounds: u64,
     next_beacon: Instant,
@@ -123,6 +125,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             allocation: None,
             role: Role::Free,
             hold_down: None,
+            inherited: None,
             successor: None,
             message_rounds: 0,
             next_beacon: now,
@@ -378,7 +381,14 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .map(|(&id, _)| id)
             .collect();
         for id in &gone {
-            self.neighbours.remove(id);
+            let lost = self.neighbours.remove(id);
+            let was_root =
+                matches!(self.role, Role::Recruit { predecessor, stage: 1 } if predecessor == *id);
+            if was_root && self.config.rules.root_succession {
+                self.inherited = lost
+                    .and_then(|n| n.belief)
+                    .map(|b| (b, now + crate::ROOT_SUCCESSION));
+            }
             self.events.push_back(Event::NeighbourDown(*id));
             if self.successor == Some(*id) {
                 self.successor = None;
@@ -584,6 +594,14 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             }
         }
         self.role = role;
+        if role != Role::Free
+            || self
+                .inherited
+                .as_ref()
+                .is_some_and(|(_, until)| now >= *until)
+        {
+            self.inherited = None;
+        }
         let shared: Vec<&Distribution> = self
             .neighbours
             .values()
@@ -596,7 +614,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             self.model
                 .local_evidence(observation, &shared, &mut self.evidence);
         }
-        let messages = self.used_advice().map(|(_, a)| a);
+        let inherited = self.inherited.as_ref().map(|(b, _)| b);
+        let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
         let (b, how) = belief(&self.evidence, messages, self.model.allowed());
         let degenerate = how == Normalisation::Degenerate;
         if degenerate {

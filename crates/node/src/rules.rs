@@ -36,7 +36,15 @@ pub struct ChainRules {
     /// With `stages`: of two roots that hear each other, the one with the worse rank (for
     /// chain-of-sight, farther from the start) stops being a root.
     pub single_root: bool,
+    /// With `stages`: a root's recruit that loses its root takes the root's place: it keeps
+    /// the root's last shared belief as advice (for chain-of-sight, the place from which the
+    /// goal was seen) until it becomes a root or is recruited again, for at most
+    /// [`ROOT_SUCCESSION`]. Without it, nobody else knows where the goal is.
+    pub root_succession: bool,
 }
+
+/// How long a successor follows a lost root's last belief.
+pub const ROOT_SUCCESSION: Duration = Duration::from_secs(120);
 
 impl ChainRules {
     /// The paper's MRBP: no rule.
@@ -47,6 +55,7 @@ impl ChainRules {
         stages: false,
         recruits_keep_stage: false,
         single_root: false,
+        root_succession: false,
     };
 
     /// Every rule on, advice expiring after 3 s.
@@ -57,6 +66,7 @@ impl ChainRules {
         stages: true,
         recruits_keep_stage: true,
         single_root: true,
+        root_succession: true,
     };
 }
 

@@ -116,6 +116,9 @@ pub struct MrbpParams {
     pub recruits_keep_stage: bool,
     /// Chain rule: one root among roots that hear each other ([`ChainRules::single_root`]).
     pub single_root: bool,
+    /// Chain rule: a root's recruit takes the place of a lost root
+    /// ([`ChainRules::root_succession`]).
+    pub root_succession: bool,
 }
 
 impl Default for MrbpParams {
@@ -151,6 +154,7 @@ impl MrbpParams {
             stages: false,
             recruits_keep_stage: false,
             single_root: false,
+            root_succession: false,
         }
     }
 
@@ -178,6 +182,7 @@ impl MrbpParams {
             stages: rules.stages,
             recruits_keep_stage: rules.recruits_keep_stage,
             single_root: rules.single_root,
+            root_succession: rules.root_succession,
             ..Self::paper()
         }
     }
@@ -229,6 +234,7 @@ struct MrbpTable {
     stages: Option<bool>,
     recruits_keep_stage: Option<bool>,
     single_root: Option<bool>,
+    root_succession: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -258,6 +264,7 @@ impl From<MrbpTable> for MrbpParams {
             stages: t.stages.unwrap_or(d.stages),
             recruits_keep_stage: t.recruits_keep_stage.unwrap_or(d.recruits_keep_stage),
             single_root: t.single_root.unwrap_or(d.single_root),
+            root_succession: t.root_succession.unwrap_or(d.root_succession),
         }
     }
 }
@@ -408,6 +415,7 @@ impl MrbpParams {
             stages: self.stages,
             recruits_keep_stage: self.recruits_keep_stage,
             single_root: self.single_root,
+            root_succession: self.root_succession,
         }
     }
 }
