@@ -240,10 +240,10 @@ impl Navigator {
     }
 
     /// After `Stuck`: a route to `target` around the bodies in the way, followed for
-    /// [`NavConfig::detour_s`]. The bodies are the other robots the navigator is told of and
-    /// whatever the laser hits within 3 m that is not a wall (a hit whose cell just beyond is
-    /// still free space), each taken as a body one radius behind its hit, except those on the
-    /// target. No detour when none reaches.
+    /// [`NavConfig::detour_s`]. The bodies are the other robots the navigator is told of or,
+    /// when it is told of none, whatever the laser hits within 3 m that is not a wall (a hit
+    /// whose cell just beyond is still free space), each taken as a body one radius behind its
+    /// hit; bodies on the target are left out. No detour when none reaches.
     fn plan_detour(
         &mut self,
         now: f64,
@@ -258,7 +258,14 @@ impl Navigator {
         let r = self.radius;
         let mut bodies: Vec<Point> = robots.to_vec();
         let beyond = self.free.resolution();
-        for (k, &range) in scan.ranges.iter().enumerate() {
+        // Robots the navigator is told of are where they are; only without them is the body
+        // guessed from laser hits (each hit smears it by up to a radius sideways).
+        let hits = if robots.is_empty() {
+            &scan.ranges[..]
+        } else {
+            &[][..]
+        };
+        for (k, &range) in hits.iter().enumerate() {
             let range = f64::from(range);
             if !range.is_finite() || range >= scan.range_max || range > 3.0 {
                 continue;
