@@ -1,7 +1,7 @@
 //! Free space: the cells a robot's centre may occupy once obstacles are inflated by its radius.
 
 use crate::grid::{cell_in, center_in};
-use crate::{Cell, Clearance, GridMap, Point};
+use crate::{Cell, Clearance, DistanceField, GridMap, Point};
 
 /// The cells whose centre is farther than the robot radius from every occupied cell (and
 /// from the map edge), from the map's [`Clearance`] field.
@@ -120,6 +120,16 @@ impl FreeSpace {
                     }
                 }
             }
+        }
+        out
+    }
+
+    /// This free space with only the cells `field` reaches: a pocket of free space sealed
+    /// off from the field's source is taken out.
+    pub fn reachable(&self, field: &DistanceField) -> FreeSpace {
+        let mut out = self.clone();
+        for (f, d) in out.free.iter_mut().zip(field.as_slice()) {
+            *f &= d.is_finite();
         }
         out
     }

@@ -98,7 +98,11 @@ impl ChainOfSight {
             return Err(CosError::StartInWall { x, y });
         }
         let clearance = Clearance::of(&map);
-        let free = FreeSpace::from_clearance(&map, &clearance, params.robot_radius_m);
+        let inflated = FreeSpace::from_clearance(&map, &clearance, params.robot_radius_m);
+        // Only what a robot can reach from the start's region: a sealed pocket of free space
+        // holds no location, so nobody is ever advised into it.
+        let field = DistanceField::from_cell(&inflated, cell);
+        let free = inflated.reachable(&field);
         let lattice = Lattice::new(&free, params.spacing_m);
         if lattice.is_empty() {
             return Err(CosError::NoLocations {
@@ -116,7 +120,6 @@ impl ChainOfSight {
             return Err(CosError::StartUnseen { x, y });
         }
         let graph = LatticeGraph::new(&lattice, &free);
-        let field = DistanceField::from_cell(&free, cell);
         let start_distance: Vec<f32> = lattice
             .ids()
             .map(|id| field.distance(lattice.cell(id)))
@@ -165,7 +168,7 @@ impl ChainOfSight {
         &self.clearance
     }
 
-    /// Free space after inflating by the robot radius.
+    /// Free space after inflating by the robot radius, reachable from the start's region.
     pub fn free_space(&self) -> &FreeSpace {
         &self.free
     }

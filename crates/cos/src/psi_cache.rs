@@ -22,7 +22,7 @@ const MAGIC: &[u8; 8] = b"MRBPPSI3";
 /// The cache key of a `psi`: every input it depends on.
 pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
     let mut h = Sha256::new();
-    h.update(b"mrbp-cos psi v6");
+    h.update(b"mrbp-cos psi v7");
     h.update((map.width() as u64).to_le_bytes());
     h.update((map.height() as u64).to_le_bytes());
     h.update(map.resolution().to_le_bytes());

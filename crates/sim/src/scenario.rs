@@ -24,7 +24,9 @@
 
 use std::path::{Path, PathBuf};
 
-use mrbp_cos::{load_map, minimal_chain, ChainOfSight, FreeSpace, GridMap, MapError, Point};
+use mrbp_cos::{
+    load_map, minimal_chain, ChainOfSight, DistanceField, FreeSpace, GridMap, MapError, Point,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -261,7 +263,13 @@ impl Scenario {
             ));
         }
         let radius = file.mrbp.robot_radius_m;
-        let free = FreeSpace::inflate(&map, radius);
+        // Robots stand only where they can drive to the start's region from: a sealed pocket
+        // of free space is no place for a robot of the team.
+        let inflated = FreeSpace::inflate(&map, radius);
+        let free = map
+            .cell_of(start)
+            .map(|c| inflated.reachable(&DistanceField::from_cell(&inflated, c)))
+            .unwrap_or(inflated);
         let mut poses: Vec<Pose> = Vec::new();
         for (i, &[x, y, theta]) in file.team.poses.iter().enumerate() {
             let name = format!("team.poses[{i}]");
@@ -279,6 +287,12 @@ impl Scenario {
                 return Err(field(
                     &name,
                     format!("({x}, {y}) is inside a wall or closer to one than the robot radius {radius} m"),
+                ));
+            }
+            if !free.is_free_point(position) {
+                return Err(field(
+                    &name,
+                    format!("({x}, {y}) is sealed off: no path from there to the start's region"),
                 ));
             }
             if let Some(j) = overlapping(&poses, position, radius) {

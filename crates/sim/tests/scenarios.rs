@@ -139,9 +139,8 @@ fn a_bad_radio_probability_is_named() {
     assert!(reason.contains("loss"), "{reason}");
 }
 
-#[test]
-fn a_goal_no_chain_can_reach_is_refused_when_the_model_is_built() {
-    // Two rooms, 3 m each, with no door between them: the goal's room is sealed off.
+/// Two rooms, 3 m x 2 m each, with no door between them, in a temporary folder.
+fn two_sealed_rooms() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let (w, h) = (60usize, 20usize);
     let mut pixels = vec![254u8; w * h];
@@ -158,6 +157,39 @@ fn a_goal_no_chain_can_reach_is_refused_when_the_model_is_built() {
         "image: rooms.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
     )
     .unwrap();
+    dir
+}
+
+#[test]
+fn a_sealed_pocket_holds_no_location_no_random_pose_and_a_pose_in_it_is_refused_by_name() {
+    let dir = two_sealed_rooms();
+    let path = dir.path().join("s.toml");
+    let text = "map = \"rooms.yaml\"\nstart = [1.0, 1.0]\ngoal = [2.5, 1.5]\n[team]\nrobots = 4\n";
+    std::fs::write(&path, text).unwrap();
+    for seed in 0..20 {
+        let s = Scenario::load(&path, Some(seed)).unwrap();
+        assert!(
+            s.poses.iter().all(|p| p.x < 3.0),
+            "seed {seed}: a random pose in the sealed room: {:?}",
+            s.poses
+        );
+    }
+    let model = Scenario::load(&path, None).unwrap().model(None).unwrap();
+    assert!(model.lattice().points().iter().all(|p| p.x < 3.0));
+    std::fs::write(&path, format!("{text}poses = [[4.5, 1.0, 0.0]]\n")).unwrap();
+    match Scenario::load(&path, None) {
+        Err(ScenarioError::Field { field, reason, .. }) => {
+            assert_eq!(field, "team.poses[0]");
+            assert!(reason.contains("sealed off"), "{reason}");
+        }
+        other => panic!("expected the pose named, got {:?}", other.map(|_| ())),
+    }
+}
+
+#[test]
+fn a_goal_no_chain_can_reach_is_refused_when_the_model_is_built() {
+    // The goal's room is sealed off.
+    let dir = two_sealed_rooms();
     let path = dir.path().join("s.toml");
     std::fs::write(
         &path,
