@@ -85,3 +85,22 @@ fn a_run_never_puts_a_robot_in_a_wall_or_on_another_robot_and_never_teleports() 
         "the robots drove ({moved} m): the checks saw motion"
     );
 }
+
+/// Regression: a baseline that could assign nobody (a chain of five for a team of three)
+/// ran its trial with every robot standing still and reported status ok.
+#[test]
+fn a_baseline_that_cannot_assign_says_why_instead_of_running_a_trial() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-5.toml");
+    let mut s = Scenario::load(&path, Some(0)).unwrap();
+    s.poses.truncate(3);
+    let model = Arc::new(s.model(None).unwrap());
+    let options = TrialOptions {
+        method: mrbp_sim::trial::Method::Optimal,
+        ..TrialOptions::default()
+    };
+    let err = run_trial(&s, &model, &options, |_| {})
+        .err()
+        .expect("no trial without a plan");
+    let text = err.to_string();
+    assert!(text.contains("needs 5 robots, the team has 3"), "{text}");
+}

@@ -8,7 +8,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use mrbp_cos::{greedy_assignment, optimal_assignment, ChainOfSight, Point};
+use mrbp_cos::{greedy_assignment, optimal_assignment, AssignmentError, ChainOfSight, Point};
 use serde::{Deserialize, Serialize};
 
 /// How the robots of a trial are allocated.
@@ -46,28 +46,27 @@ impl Method {
 
     /// A baseline's target per robot for robots standing at `positions`: `None` for MRBP,
     /// `Some(targets)` for a baseline, where a robot without a target stays where it is.
-    /// An assignment that cannot be made (too few robots, no chain) gives no robot a target,
-    /// so the trial runs and fails as MRBP would.
+    /// An assignment that cannot be made (too few robots, no chain, a chain location no
+    /// robot reaches) is an error that says why: a trial in which nothing was planned is
+    /// never reported as one that ran.
     pub fn baseline_targets(
         self,
         model: &ChainOfSight,
         goal: Point,
         positions: &[Point],
-    ) -> Option<Vec<Option<Point>>> {
+    ) -> Result<Option<Vec<Option<Point>>>, AssignmentError> {
         let assignment = match self {
-            Method::Mrbp => return None,
-            Method::Optimal => optimal_assignment(model, goal, positions),
-            Method::Greedy => greedy_assignment(model, goal, positions),
+            Method::Mrbp => return Ok(None),
+            Method::Optimal => optimal_assignment(model, goal, positions)?,
+            Method::Greedy => greedy_assignment(model, goal, positions)?,
         };
-        let targets = match assignment {
-            Ok(a) => a
+        Ok(Some(
+            assignment
                 .targets
                 .iter()
                 .map(|t| t.map(|id| model.lattice().point(id)))
                 .collect(),
-            Err(_) => vec![None; positions.len()],
-        };
-        Some(targets)
+        ))
     }
 }
 

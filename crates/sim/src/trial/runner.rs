@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{chain, ChainOfSight, LocationId, Point};
+use mrbp_cos::{chain, AssignmentError, ChainOfSight, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
@@ -32,6 +32,9 @@ pub enum TrialError {
     /// The radio refused its configuration.
     #[error("cannot set up the radio")]
     Radio(#[from] RadioError),
+    /// A centralised baseline could not assign the robots.
+    #[error("the baseline cannot assign the robots: {0}")]
+    Assignment(#[from] AssignmentError),
 }
 
 /// How a trial runs and what it records.
@@ -150,7 +153,7 @@ impl<'a> Trial<'a> {
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
         let baseline = options
             .method
-            .baseline_targets(model, scenario.goal, &starts);
+            .baseline_targets(model, scenario.goal, &starts)?;
         for (i, target) in baseline.iter().flatten().enumerate() {
             fleet.set_target(i, *target, 0.0);
         }
