@@ -98,9 +98,9 @@ fn a_baseline_that_cannot_assign_says_why_instead_of_running_a_trial() {
         method: mrbp_sim::trial::Method::Optimal,
         ..TrialOptions::default()
     };
-    let err = run_trial(&s, &model, &options, |_| {})
-        .err()
-        .expect("no trial without a plan");
+    let Err(err) = run_trial(&s, &model, &options, |_| {}) else {
+        panic!("no trial without a plan");
+    };
     let text = err.to_string();
     assert!(text.contains("needs 5 robots, the team has 3"), "{text}");
 }
