@@ -1,8 +1,11 @@
 //! # mrbp-node: one robot's MRBP node, sans-IO, and its wire protocol
 //!
-//! [`Node`] is the state machine a robot runs (SPEC section 5): it finds neighbours from
-//! beacons, drops the silent ones, sends advice to one random neighbour every message period
-//! and recomputes its belief and allocation from every message it receives. Time
+//! [`Node`] is the state machine a robot runs (`docs/model.md`, section 5): it finds
+//! neighbours from beacons, drops the silent ones, sends one message every message period and
+//! recomputes its belief and allocation from every message it receives. Under the paper's
+//! rules the message is advice to a random neighbour; under the [`ChainRules`] (section 6)
+//! it is advice to one chosen successor or a shared belief, with stages counted from the
+//! root, advice that expires, one root and a successor for a lost root. Time
 //! ([`Instant`]), randomness (a seed in [`NodeConfig`]), observations and bytes go in;
 //! [`Transmit`]s, [`Event`]s and timeouts come out. The problem is seen only through
 //! [`mrbp_bp::AllocationModel`].
