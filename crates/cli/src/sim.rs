@@ -97,7 +97,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         _ => String::new(),
     };
     eprintln!(
-        "{}: {} (seed {}): chain formed {formed}, after {} advice messages ({} until the allocations formed one); robots in chain {} (minimal {}); held {:.0}%, standing at end: {}{recovery}; wrote {}",
+        "{}: {} (seed {}): chain formed {formed}, after {} messages ({} until the allocations formed one); robots in chain {} (minimal {}); held {:.0}%, standing at end: {}{recovery}; wrote {}",
         if r.success { "success" } else { "failure" },
         r.scenario,
         r.seed,

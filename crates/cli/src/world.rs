@@ -79,7 +79,7 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
     write_run_folder(&scenario, &outcome, &dir, !args.no_render)?;
     let r = &outcome.report;
     eprintln!(
-        "{}: {} over UDP ({}): chain formed {}, {} advice messages in all; wrote {}",
+        "{}: {} over UDP ({}): chain formed {}, {} messages in all; wrote {}",
         if r.success { "success" } else { "failure" },
         r.scenario,
         outcome.server.radio,

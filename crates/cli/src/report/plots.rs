@@ -59,7 +59,7 @@ pub fn plots(rows: &[ResultRow]) -> Vec<Plot> {
         },
         Plot {
             name: "messages",
-            caption: format!("MRBP's advice messages until the allocations first formed a chain (dots: trials; bar: median; band: the paper's {lo} to {hi})."),
+            caption: format!("MRBP's messages (advice and shared beliefs) until the allocations first formed a chain (dots: trials; bar: median; band: the paper's {lo} to {hi})."),
             chart: chart(
                 "Messages until the chain",
                 "messages",
