@@ -50,6 +50,6 @@ pub use minimal_chain::{minimal_chain, minimal_chain_with_margin};
 pub use model::{ChainOfSight, CosError, PsiSource};
 pub use observation::{CosObservation, EvidenceParts};
 pub use params::{CosParams, OccupancyRule, PsiRule};
-pub use psi::build_psi;
+pub use psi::{build_psi, PSI_VERSION};
 pub use psi_cache::cache_key;
 pub use visibility::{sees, sees_fixed_with_margin, sees_with_margin, segment_is_free, walk};

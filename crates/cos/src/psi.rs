@@ -14,6 +14,12 @@ use crate::{
     Point, PsiRule,
 };
 
+/// The version of what [`build_psi`] computes, part of the psi cache key: bump it with every
+/// change to the rows `build_psi` returns (or to the lattice they are over), or a cache
+/// written before the change is served after it. 7: planning links with a margin, one margin
+/// to the start, locations reachable from the start only.
+pub const PSI_VERSION: u32 = 7;
+
 /// Builds `psi` for a lattice. `start_distance` holds each location's geodesic distance to
 /// the start (`f32::INFINITY` when unreachable).
 pub fn build_psi(

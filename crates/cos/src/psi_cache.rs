@@ -15,14 +15,15 @@ use std::path::{Path, PathBuf};
 use mrbp_bp::SparseKernel;
 use sha2::{Digest, Sha256};
 
-use crate::{CosParams, GridMap, Point, PsiRule};
+use crate::{CosParams, GridMap, Point, PsiRule, PSI_VERSION};
 
 const MAGIC: &[u8; 8] = b"MRBPPSI3";
 
 /// The cache key of a `psi`: every input it depends on.
 pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
     let mut h = Sha256::new();
-    h.update(b"mrbp-cos psi v7");
+    h.update(b"mrbp-cos psi");
+    h.update(PSI_VERSION.to_le_bytes());
     h.update((map.width() as u64).to_le_bytes());
     h.update((map.height() as u64).to_le_bytes());
     h.update(map.resolution().to_le_bytes());
