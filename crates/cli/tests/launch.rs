@@ -129,12 +129,14 @@ fn five_robot_processes_form_a_chain_on_the_floor() {
     }
 }
 
+/// paper-3 (a chain of three) with the seed every launch test uses: the kill takes a robot of
+/// a chain of three processes, and a chain of processes must stand again.
 #[test]
 fn killing_the_cut_vertex_process_the_chain_re_forms() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let out = tempfile::tempdir().expect("temp dir");
     let run = launch(
-        "paper-1.toml",
+        "paper-3.toml",
         out.path(),
         &[
             "--seed",
@@ -142,7 +144,7 @@ fn killing_the_cut_vertex_process_the_chain_re_forms() {
             "--time-scale",
             "15",
             "--duration",
-            "130",
+            "200",
             "--kill",
             "cut-vertex@2",
         ],
