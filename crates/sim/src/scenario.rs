@@ -262,77 +262,8 @@ impl Scenario {
                 ),
             ));
         }
-        let radius = file.mrbp.robot_radius_m;
-        // Robots stand only where they can drive to the start's region from: a sealed pocket
-        // of free space is no place for a robot of the team.
-        let inflated = FreeSpace::inflate(&map, radius);
-        let free = map
-            .cell_of(start)
-            .map(|c| inflated.reachable(&DistanceField::from_cell(&inflated, c)))
-            .unwrap_or(inflated);
-        let mut poses: Vec<Pose> = Vec::new();
-        for (i, &[x, y, theta]) in file.team.poses.iter().enumerate() {
-            let name = format!("team.poses[{i}]");
-            let position = Point::new(x, y);
-            if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
-                return Err(field(
-                    &name,
-                    "must be three finite numbers [x, y, theta]".into(),
-                ));
-            }
-            if map.cell_of(position).is_none() {
-                return Err(field(&name, format!("({x}, {y}) is off the map")));
-            }
-            if !body_fits(&map, position, radius) {
-                return Err(field(
-                    &name,
-                    format!("({x}, {y}) is inside a wall or closer to one than the robot radius {radius} m"),
-                ));
-            }
-            if !free.is_free_point(position) {
-                return Err(field(
-                    &name,
-                    format!("({x}, {y}) is sealed off: no path from there to the start's region"),
-                ));
-            }
-            if let Some(j) = overlapping(&poses, position, radius) {
-                return Err(field(&name, format!("robot {i} overlaps robot {j}")));
-            }
-            poses.push(Pose::new(x, y, theta));
-        }
-        let mut rng = ChaCha8Rng::seed_from_u64(file.seed);
-        let free_cells: Vec<usize> = (0..map.len())
-            .filter(|&i| free.is_free(map.cell_at(i)))
-            .collect();
-        if free_cells.is_empty() {
-            return Err(field(
-                "map",
-                "the map has no free space a robot fits in".into(),
-            ));
-        }
-        while poses.len() < file.team.robots {
-            let placed = (0..10_000).find_map(|_| {
-                let cell = map.cell_at(free_cells[rng.random_range(0..free_cells.len())]);
-                let position = map.center_of(cell);
-                let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-                (body_fits(&map, position, radius)
-                    && overlapping(&poses, position, radius).is_none())
-                .then(|| Pose::new(position.x, position.y, theta))
-            });
-            match placed {
-                Some(pose) => poses.push(pose),
-                None => {
-                    return Err(field(
-                        "team.robots",
-                        format!(
-                            "no free pose left for robot {} of {}: more robots than free space",
-                            poses.len(),
-                            file.team.robots
-                        ),
-                    ))
-                }
-            }
-        }
+        let poses =
+            team_poses(&file, &map, start).map_err(|(name, reason)| field(&name, reason))?;
         let faults = file
             .faults
             .iter()
@@ -420,6 +351,89 @@ fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, S
 /// scenario that passes here is one the world accepts.
 fn body_fits(map: &GridMap, p: Point, radius: f64) -> bool {
     clearance(map, p, radius) >= radius
+}
+
+/// A field of the scenario file and why it is wrong.
+type FieldError = (String, String);
+
+/// The team's poses: the fixed ones checked, then random ones drawn from the seed. Robots
+/// stand only where they can drive to the start's region from: a sealed pocket of free space
+/// is no place for a robot of the team.
+fn team_poses(file: &ScenarioFile, map: &GridMap, start: Point) -> Result<Vec<Pose>, FieldError> {
+    let radius = file.mrbp.robot_radius_m;
+    let inflated = FreeSpace::inflate(map, radius);
+    let free = match map.cell_of(start) {
+        Some(c) => inflated.reachable(&DistanceField::from_cell(&inflated, c)),
+        None => inflated,
+    };
+    let mut poses = fixed_poses(&file.team.poses, map, &free, radius)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(file.seed);
+    let free_cells: Vec<usize> = (0..map.len())
+        .filter(|&i| free.is_free(map.cell_at(i)))
+        .collect();
+    if free_cells.is_empty() {
+        return Err((
+            "map".into(),
+            "the map has no free space a robot fits in".into(),
+        ));
+    }
+    while poses.len() < file.team.robots {
+        let placed = (0..10_000).find_map(|_| {
+            let cell = map.cell_at(free_cells[rng.random_range(0..free_cells.len())]);
+            let position = map.center_of(cell);
+            let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            (body_fits(map, position, radius) && overlapping(&poses, position, radius).is_none())
+                .then(|| Pose::new(position.x, position.y, theta))
+        });
+        let Some(pose) = placed else {
+            return Err((
+                "team.robots".into(),
+                format!(
+                    "no free pose left for robot {} of {}: more robots than free space",
+                    poses.len(),
+                    file.team.robots
+                ),
+            ));
+        };
+        poses.push(pose);
+    }
+    Ok(poses)
+}
+
+/// The poses the file fixes, each on the map, clear of walls and of the others, and in
+/// `free` (the free space reachable from the start's region).
+fn fixed_poses(
+    given: &[[f64; 3]],
+    map: &GridMap,
+    free: &FreeSpace,
+    radius: f64,
+) -> Result<Vec<Pose>, FieldError> {
+    let mut poses: Vec<Pose> = Vec::new();
+    for (i, &[x, y, theta]) in given.iter().enumerate() {
+        let wrong = |reason: String| (format!("team.poses[{i}]"), reason);
+        let position = Point::new(x, y);
+        if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
+            return Err(wrong("must be three finite numbers [x, y, theta]".into()));
+        }
+        if map.cell_of(position).is_none() {
+            return Err(wrong(format!("({x}, {y}) is off the map")));
+        }
+        if !body_fits(map, position, radius) {
+            return Err(wrong(format!(
+                "({x}, {y}) is inside a wall or closer to one than the robot radius {radius} m"
+            )));
+        }
+        if !free.is_free_point(position) {
+            return Err(wrong(format!(
+                "({x}, {y}) is sealed off: no path from there to the start's region"
+            )));
+        }
+        if let Some(j) = overlapping(&poses, position, radius) {
+            return Err(wrong(format!("robot {i} overlaps robot {j}")));
+        }
+        poses.push(Pose::new(x, y, theta));
+    }
+    Ok(poses)
 }
 
 fn overlapping(poses: &[Pose], p: Point, radius: f64) -> Option<usize> {
