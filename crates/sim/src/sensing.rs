@@ -42,14 +42,7 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
     let rings = (reach / lattice.spacing_m()).ceil() as i64;
     let beyond = 0.5 * map.resolution();
     let mut blocked = Vec::new();
-    for (k, &range) in scan.ranges.iter().enumerate() {
-        let range = f64::from(range);
-        if !range.is_finite() || range >= scan.range_max {
-            continue;
-        }
-        let a = pose.theta + scan.angle(k);
-        let (dx, dy) = (a.cos(), a.sin());
-        let hit = Point::new(pose.x + range * dx, pose.y + range * dy);
+    for (hit, _, (dx, dy)) in scan.hits(pose) {
         let past = Point::new(hit.x + beyond * dx, hit.y + beyond * dy);
         if !map.is_free_point(past) {
             continue;

@@ -260,23 +260,12 @@ impl Navigator {
         let beyond = self.free.resolution();
         // Robots the navigator is told of are where they are; only without them is the body
         // guessed from laser hits (each hit smears it by up to a radius sideways).
-        let hits = if robots.is_empty() {
-            &scan.ranges[..]
-        } else {
-            &[][..]
-        };
-        for (k, &range) in hits.iter().enumerate() {
-            let range = f64::from(range);
-            if !range.is_finite() || range >= scan.range_max || range > 3.0 {
-                continue;
-            }
-            let (s, c) = (pose.theta + scan.angle(k)).sin_cos();
-            let past = Point::new(pose.x + (range + beyond) * c, pose.y + (range + beyond) * s);
-            if self.free.is_free_point(past) {
-                bodies.push(Point::new(
-                    pose.x + (range + r) * c,
-                    pose.y + (range + r) * s,
-                ));
+        if robots.is_empty() {
+            for (hit, _, (c, s)) in scan.hits(pose).filter(|&(_, range, _)| range <= 3.0) {
+                let past = Point::new(hit.x + beyond * c, hit.y + beyond * s);
+                if self.free.is_free_point(past) {
+                    bodies.push(Point::new(hit.x + r * c, hit.y + r * s));
+                }
             }
         }
         // A body on the target itself would leave no route at all: the detour goes around

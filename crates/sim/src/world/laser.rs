@@ -23,6 +23,27 @@ impl LaserScan {
     pub fn angle(&self, k: usize) -> f64 {
         self.angle_min + k as f64 * self.angle_increment
     }
+
+    /// Where the beams of a scan taken at `pose` hit something, in the map frame, each with
+    /// its range and the unit direction of its beam: beams that hit nothing (at the maximum
+    /// range) and beams with a non-finite range (a scan from a broken sender) are left out.
+    pub fn hits(&self, pose: Pose) -> impl Iterator<Item = (Point, f64, (f64, f64))> + '_ {
+        self.ranges
+            .iter()
+            .enumerate()
+            .filter_map(move |(k, &range)| {
+                let range = f64::from(range);
+                if !range.is_finite() || range >= self.range_max {
+                    return None;
+                }
+                let (s, c) = (pose.theta + self.angle(k)).sin_cos();
+                Some((
+                    Point::new(pose.x + range * c, pose.y + range * s),
+                    range,
+                    (c, s),
+                ))
+            })
+    }
 }
 
 /// Sweep the laser of a robot at `pose` against the caster's map and the discs of `radius` centred at
