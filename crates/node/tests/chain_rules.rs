@@ -179,11 +179,7 @@ fn under_the_tuned_rules_a_chain_re_forms_after_its_cut_robot_stops_with_30_perc
             continue;
         }
         let allocations = s.allocations();
-        let Some(cut) = (1..POSITIONS.len()).find(|&i| {
-            let mut without = allocations.clone();
-            without[i] = None;
-            !c.is_chain(GOAL, &without)
-        }) else {
+        let Some(cut) = c.cut_robot(GOAL, &allocations, 1) else {
             continue;
         };
         trials += 1;

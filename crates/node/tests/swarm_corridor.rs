@@ -97,11 +97,7 @@ fn stopping_the_robot_whose_loss_breaks_the_chain_is_noticed_and_a_chain_forms_a
         let allocations = s.allocations();
         // The goal is only seen from where robot 0 stands: stopping it leaves no chain to
         // form, so the robot stopped is a cut vertex among the others.
-        let Some(cut) = (1..POSITIONS.len()).find(|&i| {
-            let mut without = allocations.clone();
-            without[i] = None;
-            !c.is_chain(GOAL, &without)
-        }) else {
+        let Some(cut) = c.cut_robot(GOAL, &allocations, 1) else {
             continue;
         };
         trials += 1;

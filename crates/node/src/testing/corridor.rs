@@ -93,6 +93,21 @@ impl Corridor {
         }
     }
 
+    /// The first robot from index `from` on whose loss alone breaks the chain the
+    /// allocations form (a cut vertex), if any.
+    pub fn cut_robot(
+        &self,
+        goal: usize,
+        allocations: &[Option<usize>],
+        from: usize,
+    ) -> Option<usize> {
+        (from..allocations.len()).find(|&i| {
+            let mut without = allocations.to_vec();
+            without[i] = None;
+            !self.is_chain(goal, &without)
+        })
+    }
+
     /// Whether the start (cell 0) and `goal` are connected through the allocated cells.
     /// Unallocated robots (`None`) do not count.
     pub fn is_chain(&self, goal: usize, allocations: &[Option<usize>]) -> bool {
