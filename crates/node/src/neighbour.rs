@@ -18,7 +18,8 @@ pub(crate) struct Neighbour<A> {
     pub advice_at: Instant,
     /// The last belief it shared about itself `b_j`.
     pub belief: Option<Distribution>,
-    /// The argmax of that belief: where it allocates itself.
+    /// The argmax of that belief: where it allocates itself. Kept (it is derivable) so that
+    /// the root election at every belief update costs no argmax over every state.
     pub allocation: Option<usize>,
     /// The stage it declared in its last message.
     pub stage: Option<u32>,
