@@ -380,12 +380,15 @@ impl MrbpParams {
     /// the Player-style wavefront and VFH alone, without detours.
     pub fn nav_config(&self) -> NavConfig {
         let d = NavConfig::default();
+        // The paper's robots ran Player's wavefront and VFH alone: no detours, no giving way.
+        let recoveries = match self.variant {
+            Variant::Paper => 0.0,
+            Variant::Tuned | Variant::Broadcast => 1.0,
+        };
         NavConfig {
             hold_tolerance_m: self.link_margin_m.max(d.arrive_tolerance_m),
-            detour_s: match self.variant {
-                Variant::Paper => 0.0,
-                Variant::Tuned | Variant::Broadcast => d.detour_s,
-            },
+            detour_s: recoveries * d.detour_s,
+            give_way_s: recoveries * d.give_way_s,
             ..d
         }
     }

@@ -71,3 +71,74 @@ fn a_robot_passes_one_parked_in_the_middle_of_the_corridor() {
     );
     assert!(steps.is_some_and(|s| s < 1_500), "{steps:?}");
 }
+
+/// Two 4 m x 4 m rooms side by side, 5 cm cells, walled all round, joined by a door
+/// `door_m` wide in the middle of the wall between them (at x = 4 m).
+fn two_rooms(door_m: f64) -> GridMap {
+    let (w, h) = (160usize, 80usize);
+    let half_door = door_m / 2.0 / 0.05;
+    let cells = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let in_door = (y as f64 + 0.5 - h as f64 / 2.0).abs() < half_door;
+            x == 0 || y == 0 || x == w - 1 || y == h - 1 || (x == w / 2 && !in_door)
+        })
+        .collect();
+    GridMap::new(w, h, 0.05, Point::new(0.0, 0.0), cells).expect("valid map")
+}
+
+/// A robot parked in a 1 m door (no room beside it) and one that must go through: the one
+/// behind gets stuck, the parked one gives way, and both end at their targets.
+#[test]
+fn a_robot_parked_in_a_doorway_gives_way_and_both_arrive() {
+    let map = two_rooms(1.0);
+    let cfg = WorldConfig::default();
+    let free = Arc::new(FreeSpace::inflate(&map, cfg.radius_m + 0.05));
+    let (parked, through) = (Point::new(4.2, 2.0), Point::new(7.0, 2.0));
+    let starts = [Pose::new(3.6, 2.0, 0.0), Pose::new(1.0, 2.0, 0.0)];
+    let mut world = World::new(map, cfg.clone(), &starts).expect("valid poses");
+    let mut fleet = Fleet::new(&world, free, NavConfig::default());
+    fleet.set_target(0, Some(parked), 0.0);
+    fleet.set_target(1, Some(through), 0.0);
+    let mut gave_way = 0;
+    let mut passed = false;
+    for _ in 0..4_000 {
+        for (i, e) in fleet.step(&mut world).events {
+            gave_way += usize::from(i == 0 && e == NavEvent::GaveWay);
+        }
+        passed |= world.pose(1).position().distance(through) < 0.15;
+    }
+    assert!(gave_way >= 1, "the parked robot never gave way");
+    assert!(
+        passed,
+        "robot 1 never got through: {:?}",
+        world.pose(1).position()
+    );
+    assert!(
+        world.pose(0).position().distance(parked) < 0.2,
+        "robot 0 did not return"
+    );
+    assert!(!fleet.navigator(0).is_giving_way());
+}
+
+/// Without giving way (the paper's navigation) the same door stays shut: the test above
+/// measures the rule, not the map.
+#[test]
+fn without_giving_way_the_robot_behind_the_doorway_never_arrives() {
+    let map = two_rooms(1.0);
+    let cfg = WorldConfig::default();
+    let free = Arc::new(FreeSpace::inflate(&map, cfg.radius_m + 0.05));
+    let starts = [Pose::new(3.6, 2.0, 0.0), Pose::new(1.0, 2.0, 0.0)];
+    let mut world = World::new(map, cfg.clone(), &starts).expect("valid poses");
+    let nav = NavConfig {
+        give_way_s: 0.0,
+        ..NavConfig::default()
+    };
+    let mut fleet = Fleet::new(&world, free, nav);
+    fleet.set_target(0, Some(Point::new(4.2, 2.0)), 0.0);
+    fleet.set_target(1, Some(Point::new(7.0, 2.0)), 0.0);
+    for _ in 0..4_000 {
+        fleet.step(&mut world);
+    }
+    assert!(world.pose(1).position().distance(Point::new(7.0, 2.0)) > 1.0);
+}

@@ -205,6 +205,8 @@ pub enum NetEvent {
     Unreachable,
     /// Navigation made no progress for a while.
     Stuck,
+    /// Parked, the robot stood aside for one stuck behind it.
+    GaveWay,
 }
 
 /// A robot's running totals, as it reports them to the world.

@@ -288,6 +288,7 @@ impl Robot {
                 NavEvent::Arrived => NetEvent::Arrived,
                 NavEvent::Unreachable => NetEvent::Unreachable,
                 NavEvent::Stuck => NetEvent::Stuck,
+                NavEvent::GaveWay => NetEvent::GaveWay,
             };
             self.note(time_us, event);
         }

@@ -304,6 +304,7 @@ impl<'a> WorldServer<'a> {
             NetEvent::Arrived => What::Arrived,
             NetEvent::Unreachable => What::Unreachable,
             NetEvent::Stuck => What::Stuck,
+            NetEvent::GaveWay => What::GaveWay,
         };
         self.metrics.log(t, Some(i), what);
     }

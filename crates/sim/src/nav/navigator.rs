@@ -3,7 +3,7 @@
 
 use super::{Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
-use mrbp_cos::{FreeSpace, Point};
+use mrbp_cos::{Cell, DistanceField, FreeSpace, Point};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
@@ -29,6 +29,12 @@ pub struct NavConfig {
     /// finds standing in the way (and the robots the navigator is told of), to the same
     /// target. 0: no detours (the Player-style wavefront and VFH alone).
     pub detour_s: f64,
+    /// Seconds a parked robot stands aside for a robot stuck behind it
+    /// ([`Navigator::give_way`]) before it drives back to its target. 0: parked robots never
+    /// give way.
+    pub give_way_s: f64,
+    /// How far (geodesic metres) a parked robot may go to stand aside.
+    pub give_way_radius_m: f64,
     /// Seconds to wait before retrying an unreachable target.
     pub retry_after_s: f64,
     /// Turn rate per radian of steering error, 1/s.
@@ -55,6 +61,8 @@ impl Default for NavConfig {
             stuck_progress_m: 0.2,
             backoff_s: 1.0,
             detour_s: 15.0,
+            give_way_s: 10.0,
+            give_way_radius_m: 3.0,
             retry_after_s: 5.0,
             heading_gain: 2.0,
             slow_down_m: 0.6,
@@ -74,6 +82,8 @@ pub enum NavEvent {
     Unreachable,
     /// No progress for a while; the robot backs off and tries again.
     Stuck,
+    /// Parked, it stands aside for a robot stuck behind it, then returns.
+    GaveWay,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,6 +92,16 @@ enum Mode {
     Arrived,
     Waiting { until: f64 },
     BackingOff { until: f64 },
+}
+
+/// A parked robot standing aside for one stuck behind it.
+#[derive(Debug, Clone)]
+struct Aside {
+    route: Route,
+    /// From when it returns to its target, once no robot stands there.
+    return_at: f64,
+    /// When it returns whatever stands there.
+    return_by: f64,
 }
 
 /// Drives one robot to its target. Pure: time, pose and scan go in, a command comes out.
@@ -95,6 +115,8 @@ pub struct Navigator {
     route: Option<Route>,
     /// A route around obstacles not on the map, its free space, and until when it is followed.
     detour: Option<(Route, Arc<FreeSpace>, f64)>,
+    /// Where the robot stands aside for another, while it does.
+    aside: Option<Aside>,
     vfh: Vfh,
     mode: Mode,
     best: f64,
@@ -114,6 +136,7 @@ impl Navigator {
             max_turn_rate: world.max_turn_rate,
             route: None,
             detour: None,
+            aside: None,
             mode: Mode::Driving,
             best: f64::INFINITY,
             best_at: 0.0,
@@ -137,6 +160,7 @@ impl Navigator {
         self.route = route;
         if !same {
             self.detour = None;
+            self.aside = None;
             self.mode = Mode::Driving;
             self.best = f64::INFINITY;
             self.best_at = now_s;
@@ -164,9 +188,128 @@ impl Navigator {
         scan: &LaserScan,
         robots: &[Point],
     ) -> (VelocityCommand, Option<NavEvent>) {
-        let (cmd, event) = self.decide(now_s, pose, scan, robots);
+        let (cmd, event) = match self.stand_aside(now_s, pose, scan, robots) {
+            Some(cmd) => (cmd, None),
+            None => self.decide(now_s, pose, scan, robots),
+        };
         self.last_v = cmd.v;
         (cmd, event)
+    }
+
+    /// Whether the robot is standing aside for another ([`Navigator::give_way`]).
+    pub fn is_giving_way(&self) -> bool {
+        self.aside.is_some()
+    }
+
+    /// The way this robot will drive from `position`: at most `metres` down its route (not
+    /// its detour), empty without a route.
+    pub fn path_ahead(&self, position: Point, metres: f64) -> Vec<Point> {
+        let cells = (metres / self.free.resolution()).ceil() as usize;
+        self.route
+            .as_ref()
+            .map_or_else(Vec::new, |r| r.path(&self.free, position, cells))
+    }
+
+    /// Forget the detour: the robot it went around is getting out of the way.
+    pub fn drop_detour(&mut self) {
+        self.detour = None;
+    }
+
+    /// Another robot is stuck and `blocked_path` is the way it wants to go. If this robot is
+    /// parked on it, it stands aside: it drives to the nearest point it can reach within
+    /// [`NavConfig::give_way_radius_m`] that clears the path by a passing distance, stays there
+    /// [`NavConfig::give_way_s`], and returns once its target is clear (at the latest three
+    /// times as long). Returns whether it gave way; a robot that is driving, already aside,
+    /// off the path or with nowhere to go does not.
+    pub fn give_way(&mut self, now_s: f64, pose: Pose, blocked_path: &[Point]) -> bool {
+        if self.cfg.give_way_s <= 0.0 || self.mode != Mode::Arrived || self.aside.is_some() {
+            return false;
+        }
+        let p = pose.position();
+        let pass = self.passing_distance();
+        if !blocked_path.iter().any(|q| q.distance(p) < pass) {
+            return false;
+        }
+        let Some(route) = self
+            .aside_point(p, blocked_path, pass)
+            .and_then(|a| Route::plan(&self.free, a))
+        else {
+            return false;
+        };
+        self.aside = Some(Aside {
+            route,
+            return_at: now_s + self.cfg.give_way_s,
+            return_by: now_s + 3.0 * self.cfg.give_way_s,
+        });
+        self.detour = None;
+        true
+    }
+
+    /// Centre to centre, how far a robot passing another keeps from it.
+    fn passing_distance(&self) -> f64 {
+        2.0 * self.radius + self.cfg.vfh.safety_m + 0.1
+    }
+
+    /// The free point nearest `p` (geodesically, within the give-way radius) that is at least
+    /// `pass` from every point of `path`; ties go to the first cell in row-major order.
+    fn aside_point(&self, p: Point, path: &[Point], pass: f64) -> Option<Point> {
+        let field = DistanceField::from_point(&self.free, p)?;
+        let here = self.free.cell_of(p)?;
+        let reach = self.cfg.give_way_radius_m;
+        let span = (reach / self.free.resolution()).ceil() as i64;
+        let mut best: Option<(f32, Point)> = None;
+        for dy in -span..=span {
+            for dx in -span..=span {
+                let (x, y) = (here.x as i64 + dx, here.y as i64 + dy);
+                if x < 0 || y < 0 {
+                    continue;
+                }
+                let cell = Cell::new(x as u32, y as u32);
+                let d = field.distance(cell);
+                let within = d.is_finite() && d as f64 <= reach;
+                if !within || best.is_some_and(|(b, _)| d >= b) {
+                    continue;
+                }
+                let c = self.free.center_of(cell);
+                if path.iter().all(|q| q.distance(c) >= pass) {
+                    best = Some((d, c));
+                }
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// While standing aside: the command to get to (or stay at) the aside point, or `None`
+    /// when the robot is not aside or its time is up (it then drives back to its target).
+    fn stand_aside(
+        &mut self,
+        now: f64,
+        pose: Pose,
+        scan: &LaserScan,
+        robots: &[Point],
+    ) -> Option<VelocityCommand> {
+        let aside = self.aside.as_ref()?;
+        let target = self.route.as_ref()?.target();
+        let keep_out = 2.0 * self.radius + 0.05;
+        let clear = robots.iter().all(|q| q.distance(target) > keep_out);
+        if now >= aside.return_by || (now >= aside.return_at && clear) {
+            self.aside = None;
+            self.mode = Mode::Driving;
+            self.best = f64::INFINITY;
+            self.best_at = now;
+            return None;
+        }
+        let p = pose.position();
+        let route = aside.route.clone();
+        let to_aside = p.distance(route.target());
+        if to_aside <= self.cfg.arrive_tolerance_m {
+            return Some(VelocityCommand::STOP);
+        }
+        let cmd = match route.lookahead(&self.free, p, self.cfg.lookahead_cells) {
+            Some(look) => self.steer(pose, look, to_aside, scan, robots),
+            None => VelocityCommand::STOP,
+        };
+        Some(cmd)
     }
 
     fn decide(
@@ -307,7 +450,21 @@ impl Navigator {
         if bearing.abs() > face_first {
             return turn_on_spot(bearing);
         }
-        let pass = 2.0 * self.radius + self.cfg.vfh.safety_m + 0.1;
+        // The last stretch, when nothing the laser sees comes within a body of the straight
+        // line: drive it. VFH's safety margin would keep the robot out of the band along a
+        // wall where locations still lie, and it would stop short, turning to and fro.
+        if to_target < FINAL_APPROACH_M && line_clear(pose, look, scan, self.radius + 0.01) {
+            let w =
+                (self.cfg.heading_gain * bearing).clamp(-self.max_turn_rate, self.max_turn_rate);
+            let near = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
+            let align = if bearing.abs() > 0.3 {
+                0.0
+            } else {
+                bearing.cos().powi(2)
+            };
+            return VelocityCommand::new(self.max_speed * align * near, w);
+        }
+        let pass = self.passing_distance();
         let ahead = robot_ahead(pose, bearing, robots, self.cfg.keep_right_m, pass);
         let (target, keep_right, yield_speed) = match ahead {
             Some((along, lateral)) => (
@@ -338,6 +495,29 @@ impl Navigator {
         };
         VelocityCommand::new(self.max_speed * align * room * near * yield_speed, w)
     }
+}
+
+/// Within this distance of its target a robot drives straight at it when the way is clear,
+/// metres.
+const FINAL_APPROACH_M: f64 = 0.6;
+
+/// Whether no laser hit lies within `clearance` of the segment from the robot to `to`.
+fn line_clear(pose: Pose, to: Point, scan: &LaserScan, clearance: f64) -> bool {
+    let from = pose.position();
+    scan.hits(pose)
+        .all(|(hit, _, _)| segment_distance(hit, from, to) >= clearance)
+}
+
+/// The distance from `p` to the segment `a`-`b`.
+fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p.x - a.x) * dx + (p.y - a.y) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(Point::new(a.x + t * dx, a.y + t * dy))
 }
 
 /// The nearest other robot in the band `pass` either side of the ray from `pose` at `bearing`

@@ -51,20 +51,32 @@ impl Route {
     /// target itself once the descent reaches its cell. `None` when nothing near `p` reaches
     /// the target.
     pub fn lookahead(&self, free: &FreeSpace, p: Point, cells: usize) -> Option<Point> {
-        let mut cell = self.entry(free, p)?;
-        for _ in 0..cells {
-            if cell == self.field.source() {
-                return Some(self.target);
-            }
-            match self.downhill(cell) {
-                Some(next) => cell = next,
-                None => break,
-            }
-        }
+        let cell = self.descent(free, p)?.take(cells + 1).last()?;
         if cell == self.field.source() {
             return Some(self.target);
         }
         Some(free.center_of(cell))
+    }
+
+    /// The way a robot at `p` will drive: the centres of the cells down the field from `p`'s
+    /// entry cell, at most `cells` of them after it, ending at the target's cell. Empty when
+    /// nothing near `p` reaches the target.
+    pub fn path(&self, free: &FreeSpace, p: Point, cells: usize) -> Vec<Point> {
+        self.descent(free, p)
+            .into_iter()
+            .flatten()
+            .take(cells + 1)
+            .map(|c| free.center_of(c))
+            .collect()
+    }
+
+    /// The cells down the field from `p`'s entry cell (itself first) to the source.
+    fn descent(&self, free: &FreeSpace, p: Point) -> Option<impl Iterator<Item = Cell> + '_> {
+        let entry = self.entry(free, p)?;
+        let source = self.field.source();
+        Some(std::iter::successors(Some(entry), move |&c| {
+            (c != source).then(|| self.downhill(c)).flatten()
+        }))
     }
 
     /// `p`'s own cell if it reaches the target, else the nearby cell minimising field

@@ -76,6 +76,8 @@ pub enum What {
     Unreachable,
     /// The robot made no progress toward its allocation for a while; it keeps trying.
     Stuck,
+    /// Parked at its allocation, the robot stood aside for one stuck behind it.
+    GaveWay,
     /// The robot's positions formed a chain that stood for the hold time (from `t`).
     ChainFormed {
         /// The chain's robots from start to goal.

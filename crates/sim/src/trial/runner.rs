@@ -269,6 +269,7 @@ impl<'a> Trial<'a> {
                 NavEvent::Arrived => What::Arrived,
                 NavEvent::Unreachable => What::Unreachable,
                 NavEvent::Stuck => What::Stuck,
+                NavEvent::GaveWay => What::GaveWay,
             };
             self.log(t, Some(i), what);
         }

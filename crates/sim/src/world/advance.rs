@@ -21,6 +21,8 @@ const SAFETY: f64 = 0.99;
 /// Free distance below which a disc that is not gaining room is in contact, in metres; also
 /// the probing move with which a disc at contact tries to back away.
 const CONTACT_M: f64 = 1e-9;
+/// An arc shorter than this, metres, is a turn on the spot.
+const MIN_ARC_M: f64 = 1e-12;
 
 /// What cut a motion short.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,8 +56,10 @@ pub fn advance(
 ) -> Advance {
     let speed = v.abs();
     let length = speed * dt;
-    if length <= 0.0 {
-        // Turning on the spot never changes what a disc covers.
+    if length <= MIN_ARC_M {
+        // Turning on the spot never changes what a disc covers. (An arc shorter than this is
+        // below the precision of the clearance test: `radius + length` rounds to `radius`,
+        // and the disc would be stopped from turning as well.)
         return Advance {
             pose: drive(start, 0.0, w, dt),
             driven_m: 0.0,
@@ -147,6 +151,22 @@ mod tests {
         let back = advance(&map, 0.2, pose, (-0.5, 0.0), 0.05, &other);
         assert_eq!(back.blocked, None);
         assert!((back.driven_m - 0.025).abs() < 1e-12);
+    }
+
+    /// A command with a vanishing forward speed still turns the robot: it once froze a robot
+    /// in place, turning neither way, because its arc was shorter than the clearance test
+    /// can resolve.
+    #[test]
+    fn a_vanishing_forward_speed_still_turns_the_disc() {
+        let map = open_map();
+        let start = Pose::new(2.5, 2.5, 0.3);
+        let a = advance(&map, 0.2, start, (5.6e-34, 1.5), 0.05, &[]);
+        assert_eq!(a.blocked, None);
+        assert!(
+            (a.pose.theta - (0.3 + 1.5 * 0.05)).abs() < 1e-12,
+            "{:?}",
+            a.pose
+        );
     }
 
     #[test]
