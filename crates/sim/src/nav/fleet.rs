@@ -122,17 +122,19 @@ impl Fleet {
         }
     }
 
-    /// Robot `i` is stuck: it tells the robots near it the way it wants to go, as a real one
-    /// would over its radio, and a parked robot standing on that way gives way
+    /// Robot `i` is stuck: it tells the robots near it its route, as a real one would over
+    /// its radio, and a parked robot standing on its way gives way
     /// ([`Navigator::give_way`]). `i` then drops its detour around the robot moving off.
     fn ask_to_give_way(&mut self, world: &World, i: usize, events: &mut Vec<(usize, NavEvent)>) {
         let from = world.pose(i).position();
-        let path = self.navigators[i].path_ahead(from, GIVE_WAY_ASK_M);
+        let Some(route) = self.navigators[i].route().cloned() else {
+            return;
+        };
         let mut any = false;
         for j in (0..world.len()).filter(|&j| j != i && world.alive(j)) {
             let pose = world.pose(j);
             if pose.position().distance(from) <= GIVE_WAY_ASK_M
-                && self.navigators[j].give_way(world.time(), pose, &path)
+                && self.navigators[j].give_way(world.time(), pose, from, &route)
             {
                 events.push((j, NavEvent::GaveWay));
                 any = true;
@@ -144,8 +146,7 @@ impl Fleet {
     }
 }
 
-/// How far a stuck robot's request to give way reaches, and how far down its route the way
-/// it describes goes, metres.
+/// How far a stuck robot's request to give way reaches, metres.
 const GIVE_WAY_ASK_M: f64 = 4.0;
 
 /// The bits a scan depends on besides the map: the robot's pose and every robot's position.

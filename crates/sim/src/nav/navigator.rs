@@ -201,38 +201,50 @@ impl Navigator {
         self.aside.is_some()
     }
 
-    /// The way this robot will drive from `position`: at most `metres` down its route (not
-    /// its detour), empty without a route.
-    pub fn path_ahead(&self, position: Point, metres: f64) -> Vec<Point> {
-        let cells = (metres / self.free.resolution()).ceil() as usize;
-        self.route
-            .as_ref()
-            .map_or_else(Vec::new, |r| r.path(&self.free, position, cells))
-    }
-
     /// Forget the detour: the robot it went around is getting out of the way.
     pub fn drop_detour(&mut self) {
         self.detour = None;
     }
 
-    /// Another robot is stuck and `blocked_path` is the way it wants to go. If this robot is
-    /// parked on it, it stands aside: it drives to the nearest point it can reach within
-    /// [`NavConfig::give_way_radius_m`] that clears the path by a passing distance, stays there
-    /// [`NavConfig::give_way_s`], and returns once its target is clear (at the latest three
+    /// Another robot, at `blocked_at`, is stuck on `blocked_route`. If this robot is parked
+    /// (arrived, or without a target) on the way that route takes from there (its next [`GIVE_WAY_PATH_M`]), it stands
+    /// aside: it drives to the nearest point it can reach within
+    /// [`NavConfig::give_way_radius_m`] that clears that way by a passing distance and, with
+    /// this robot standing there, still leaves the other a way to its target; it stays there
+    /// [`NavConfig::give_way_s`] and returns once its target is clear (at the latest three
     /// times as long). Returns whether it gave way; a robot that is driving, already aside,
-    /// off the path or with nowhere to go does not.
-    pub fn give_way(&mut self, now_s: f64, pose: Pose, blocked_path: &[Point]) -> bool {
-        if self.cfg.give_way_s <= 0.0 || self.mode != Mode::Arrived || self.aside.is_some() {
+    /// off the way or with nowhere to go does not.
+    pub fn give_way(
+        &mut self,
+        now_s: f64,
+        pose: Pose,
+        blocked_at: Point,
+        blocked_route: &Route,
+    ) -> bool {
+        let parked = self.mode == Mode::Arrived || self.route.is_none();
+        if self.cfg.give_way_s <= 0.0 || !parked || self.aside.is_some() {
             return false;
         }
         let p = pose.position();
         let pass = self.passing_distance();
-        if !blocked_path.iter().any(|q| q.distance(p) < pass) {
+        let cells = (GIVE_WAY_PATH_M / self.free.resolution()).ceil() as usize;
+        let path = blocked_route.path(&self.free, blocked_at, cells);
+        if !path.iter().any(|q| q.distance(p) < pass) {
             return false;
         }
+        let lets_pass = |c: Point| {
+            let free = self.free.without_discs(&[c], pass);
+            let field = DistanceField::from_point(&free, blocked_route.target());
+            let from = free.cell_of(blocked_at);
+            field
+                .zip(from)
+                .is_some_and(|(f, cell)| f.distance(cell).is_finite())
+        };
         let Some(route) = self
-            .aside_point(p, blocked_path, pass)
-            .and_then(|a| Route::plan(&self.free, a))
+            .aside_candidates(p, &path, pass)
+            .into_iter()
+            .find(|&c| lets_pass(c))
+            .and_then(|c| Route::plan(&self.free, c))
         else {
             return false;
         };
@@ -250,14 +262,20 @@ impl Navigator {
         2.0 * self.radius + self.cfg.vfh.safety_m + 0.1
     }
 
-    /// The free point nearest `p` (geodesically, within the give-way radius) that is at least
-    /// `pass` from every point of `path`; ties go to the first cell in row-major order.
-    fn aside_point(&self, p: Point, path: &[Point], pass: f64) -> Option<Point> {
-        let field = DistanceField::from_point(&self.free, p)?;
-        let here = self.free.cell_of(p)?;
+    /// Free points within the give-way radius of `p` (geodesically) that are at least `pass`
+    /// from every point of `path`: nearest first, at most [`ASIDE_CANDIDATES`] of them, each
+    /// [`ASIDE_SPREAD_M`] from the ones before (neighbouring cells would pass or fail the
+    /// same test).
+    fn aside_candidates(&self, p: Point, path: &[Point], pass: f64) -> Vec<Point> {
+        let (Some(field), Some(here)) = (
+            DistanceField::from_point(&self.free, p),
+            self.free.cell_of(p),
+        ) else {
+            return Vec::new();
+        };
         let reach = self.cfg.give_way_radius_m;
         let span = (reach / self.free.resolution()).ceil() as i64;
-        let mut best: Option<(f32, Point)> = None;
+        let mut clear: Vec<(f32, Point)> = Vec::new();
         for dy in -span..=span {
             for dx in -span..=span {
                 let (x, y) = (here.x as i64 + dx, here.y as i64 + dy);
@@ -266,17 +284,27 @@ impl Navigator {
                 }
                 let cell = Cell::new(x as u32, y as u32);
                 let d = field.distance(cell);
-                let within = d.is_finite() && d as f64 <= reach;
-                if !within || best.is_some_and(|(b, _)| d >= b) {
+                if !(d.is_finite() && d as f64 <= reach) {
                     continue;
                 }
                 let c = self.free.center_of(cell);
                 if path.iter().all(|q| q.distance(c) >= pass) {
-                    best = Some((d, c));
+                    clear.push((d, c));
                 }
             }
         }
-        best.map(|(_, c)| c)
+        // A stable sort: equal distances keep row-major order, so the choice is reproducible.
+        clear.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut out: Vec<Point> = Vec::new();
+        for (_, c) in clear {
+            if out.len() == ASIDE_CANDIDATES {
+                break;
+            }
+            if out.iter().all(|o| o.distance(c) >= ASIDE_SPREAD_M) {
+                out.push(c);
+            }
+        }
+        out
     }
 
     /// While standing aside: the command to get to (or stay at) the aside point, or `None`
@@ -289,9 +317,10 @@ impl Navigator {
         robots: &[Point],
     ) -> Option<VelocityCommand> {
         let aside = self.aside.as_ref()?;
-        let target = self.route.as_ref()?.target();
+        // A robot without a target stays where it stood aside.
+        let target = self.route.as_ref().map(Route::target);
         let keep_out = 2.0 * self.radius + 0.05;
-        let clear = robots.iter().all(|q| q.distance(target) > keep_out);
+        let clear = target.is_none_or(|t| robots.iter().all(|q| q.distance(t) > keep_out));
         if now >= aside.return_by || (now >= aside.return_at && clear) {
             self.aside = None;
             self.mode = Mode::Driving;
@@ -496,6 +525,13 @@ impl Navigator {
         VelocityCommand::new(self.max_speed * align * room * near * yield_speed, w)
     }
 }
+
+/// How far down a stuck robot's route the way a parked robot clears for it goes, metres.
+pub const GIVE_WAY_PATH_M: f64 = 4.0;
+/// How many places to stand aside a parked robot tries before it gives up giving way.
+const ASIDE_CANDIDATES: usize = 10;
+/// How far apart the places tried are, metres.
+const ASIDE_SPREAD_M: f64 = 0.3;
 
 /// Within this distance of its target a robot drives straight at it when the way is clear,
 /// metres.
