@@ -4,7 +4,8 @@
 //! (planned once per target, shared, and kept in a [`RouteCache`]); a [`Navigator`] steers toward a lookahead point
 //! down that field, lets [`Vfh`] pick a free direction on the laser scan, stops on arrival
 //! and reports [`NavEvent`]s. A [`Fleet`] runs every robot's navigator against a
-//! [`crate::world::World`].
+//! [`crate::world::World`], and passes a stuck robot's route to the robots near it, so that
+//! one parked in its way gives way ([`Navigator::give_way`]).
 //!
 //! ```
 //! use mrbp_cos::{FreeSpace, GridMap, Point};

@@ -1,5 +1,6 @@
 //! One robot's navigator: follows its route's lookahead point, avoids obstacles with VFH+,
-//! stops on arrival and says when it cannot get on.
+//! stops on arrival, says when it cannot get on, and, parked, stands aside for a robot stuck
+//! behind it.
 
 use super::{Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
