@@ -122,26 +122,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let mut children = Children::new();
 
-    let mut world = Command::new(&exe);
-    world
-        .arg("world")
-        .arg(&args.scenario)
-        .args(["--listen", "127.0.0.1:0", "--radio", radio_name(args.radio)])
-        .arg("--time-scale")
-        .arg(args.time_scale.to_string())
-        .arg("--out")
-        .arg(&args.out)
-        .arg("--cache-dir")
-        .arg(&cache);
-    if let Some(d) = args.duration {
-        world.arg("--duration").arg(d.to_string());
-    }
-    if let Some(s) = args.seed {
-        world.arg("--seed").arg(s.to_string());
-    }
-    if args.no_render {
-        world.arg("--no-render");
-    }
+    let mut world = world_command(&exe, &args, &cache);
     world
         .stdout(Stdio::piped())
         .stderr(log_file(&dir, "world.log")?);
@@ -161,26 +142,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     };
     let mut robots = Vec::with_capacity(n);
     for id in 0..n {
-        let mut robot = Command::new(&exe);
-        robot
-            .arg("robot")
-            .arg("--scenario")
-            .arg(&args.scenario)
-            .args(["--id", &id.to_string(), "--world", &world_addr.to_string()])
-            .args(["--radio", radio_name(args.radio)])
-            .arg("--cache-dir")
-            .arg(&cache);
-        if let Some(s) = args.seed {
-            robot.arg("--seed").arg(s.to_string());
-        }
-        if let Some(k) = &args.key_file {
-            robot.arg("--key-file").arg(k);
-        }
-        if !peers.is_empty() {
-            robot.args(["--bind", &peers[id].to_string()]);
-            let list: Vec<String> = peers.iter().map(|p| p.to_string()).collect();
-            robot.arg("--peers").arg(list.join(","));
-        }
+        let mut robot = robot_command(&exe, &args, &cache, id, world_addr, &peers);
         robot
             .stdout(Stdio::null())
             .stderr(log_file(&dir, &format!("robot-{id}.log"))?);
@@ -195,29 +157,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let deadline =
         Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
     let mut killer = Killer::new(kills, world_addr)?;
-    let mut success = false;
-    while Instant::now() < deadline {
-        match lines.recv_timeout(Duration::from_millis(500)) {
-            Ok(WorldLine::Tick(tick)) => {
-                for id in killer.due(&tick) {
-                    if let Some(&k) = robots.get(id as usize) {
-                        children.kill(k)?;
-                        killer.announce(id);
-                        eprintln!(
-                            "killed robot {id} (pid {}) at {:.1} s",
-                            pids[id as usize], tick.t
-                        );
-                    }
-                }
-            }
-            Ok(WorldLine::Finished { success: s }) => {
-                success = s;
-                break;
-            }
-            Ok(_) | Err(mpsc::RecvTimeoutError::Timeout) => {}
-            Err(mpsc::RecvTimeoutError::Disconnected) => break,
-        }
-    }
+    let success = watch(&lines, deadline, &mut killer, &mut children, &robots, &pids)?;
     let world_status = children.wait_timeout(w, EXIT_GRACE + Duration::from_secs(30))?;
     for &k in &robots {
         children.wait_timeout(k, EXIT_GRACE)?;
@@ -242,6 +182,97 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The world process's command line (its output and log are the caller's).
+fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
+    let mut world = Command::new(exe);
+    world
+        .arg("world")
+        .arg(&args.scenario)
+        .args(["--listen", "127.0.0.1:0", "--radio", radio_name(args.radio)])
+        .arg("--time-scale")
+        .arg(args.time_scale.to_string())
+        .arg("--out")
+        .arg(&args.out)
+        .arg("--cache-dir")
+        .arg(cache);
+    if let Some(d) = args.duration {
+        world.arg("--duration").arg(d.to_string());
+    }
+    if let Some(s) = args.seed {
+        world.arg("--seed").arg(s.to_string());
+    }
+    if args.no_render {
+        world.arg("--no-render");
+    }
+    world
+}
+
+/// Robot `id`'s command line: the world at `world_addr`, and in direct mode its own port
+/// and every robot's (`peers`, empty for the relay).
+fn robot_command(
+    exe: &Path,
+    args: &LaunchArgs,
+    cache: &Path,
+    id: usize,
+    world_addr: SocketAddr,
+    peers: &[SocketAddr],
+) -> Command {
+    let mut robot = Command::new(exe);
+    robot
+        .arg("robot")
+        .arg("--scenario")
+        .arg(&args.scenario)
+        .args(["--id", &id.to_string(), "--world", &world_addr.to_string()])
+        .args(["--radio", radio_name(args.radio)])
+        .arg("--cache-dir")
+        .arg(cache);
+    if let Some(s) = args.seed {
+        robot.arg("--seed").arg(s.to_string());
+    }
+    if let Some(k) = &args.key_file {
+        robot.arg("--key-file").arg(k);
+    }
+    if !peers.is_empty() {
+        robot.args(["--bind", &peers[id].to_string()]);
+        let list: Vec<String> = peers.iter().map(|p| p.to_string()).collect();
+        robot.arg("--peers").arg(list.join(","));
+    }
+    robot
+}
+
+/// Follows the world's lines until it says the run finished (or the deadline passes, or it
+/// goes silent for good), killing robots as the kill plan falls due. Returns whether the
+/// world reported a success.
+fn watch(
+    lines: &mpsc::Receiver<WorldLine>,
+    deadline: Instant,
+    killer: &mut Killer,
+    children: &mut Children,
+    robots: &[usize],
+    pids: &[u32],
+) -> anyhow::Result<bool> {
+    while Instant::now() < deadline {
+        match lines.recv_timeout(Duration::from_millis(500)) {
+            Ok(WorldLine::Tick(tick)) => {
+                for id in killer.due(&tick) {
+                    if let Some(&k) = robots.get(id as usize) {
+                        children.kill(k)?;
+                        killer.announce(id);
+                        eprintln!(
+                            "killed robot {id} (pid {}) at {:.1} s",
+                            pids[id as usize], tick.t
+                        );
+                    }
+                }
+            }
+            Ok(WorldLine::Finished { success }) => return Ok(success),
+            Ok(_) | Err(mpsc::RecvTimeoutError::Timeout) => {}
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    Ok(false)
 }
 
 fn radio_name(r: RadioArg) -> &'static str {

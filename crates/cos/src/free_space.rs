@@ -101,6 +101,15 @@ impl FreeSpace {
         center_in(self.origin, self.resolution, cell)
     }
 
+    /// The cells of the grid within `span` cells of `centre` in both directions (a square
+    /// window clipped to the grid), in row-major order.
+    pub fn cells_around(&self, centre: Cell, span: i64) -> impl Iterator<Item = Cell> {
+        let (cx, cy) = (i64::from(centre.x), i64::from(centre.y));
+        let xs = (cx - span).max(0)..=(cx + span).min(self.width as i64 - 1);
+        let ys = (cy - span).max(0)..=(cy + span).min(self.height as i64 - 1);
+        ys.flat_map(move |y| xs.clone().map(move |x| Cell::new(x as u32, y as u32)))
+    }
+
     /// This free space with every cell whose centre lies within `radius_m` of one of
     /// `centres` taken out: obstacles the map does not know (robots standing in the way), for
     /// a plan around them.
@@ -111,13 +120,9 @@ impl FreeSpace {
             let Some(cell) = self.cell_of(*c) else {
                 continue;
             };
-            let (cx, cy) = (i64::from(cell.x), i64::from(cell.y));
-            for y in (cy - reach).max(0)..=(cy + reach).min(self.height as i64 - 1) {
-                for x in (cx - reach).max(0)..=(cx + reach).min(self.width as i64 - 1) {
-                    let centre = self.center_of(Cell::new(x as u32, y as u32));
-                    if centre.distance(*c) <= radius_m {
-                        out.free[y as usize * self.width + x as usize] = false;
-                    }
+            for near in self.cells_around(cell, reach) {
+                if self.center_of(near).distance(*c) <= radius_m {
+                    out.free[near.y as usize * self.width + near.x as usize] = false;
                 }
             }
         }
@@ -155,6 +160,16 @@ mod tests {
         assert!(out.is_free_point(Point::new(2.65, 2.0)));
         // Cell centres sit at odd multiples of 0.05 m from the disc centre: 80 of them within 0.5 m.
         assert_eq!(free.free_count() - out.free_count(), 80);
+    }
+
+    #[test]
+    fn the_window_around_a_cell_is_clipped_to_the_grid_and_row_major() {
+        let map = GridMap::new(10, 4, 0.1, Point::default(), vec![false; 40]).unwrap();
+        let free = FreeSpace::inflate(&map, 0.0);
+        let corner: Vec<Cell> = free.cells_around(Cell::new(0, 0), 1).collect();
+        let expected = [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(x, y)| Cell::new(x, y));
+        assert_eq!(corner, expected);
+        assert_eq!(free.cells_around(Cell::new(5, 2), 2).count(), 5 * 4);
     }
 
     #[test]

@@ -173,13 +173,7 @@ fn under_the_tuned_rules_a_chain_re_forms_after_its_cut_robot_stops_with_30_perc
             ..NetworkConfig::default()
         };
         let (c, mut s) = swarm(seed, ChainRules::TUNED, &POSITIONS, network);
-        if s.drive_until(secs(60), |s| c.is_chain(GOAL, &s.allocations()))
-            .is_none()
-        {
-            continue;
-        }
-        let allocations = s.allocations();
-        let Some(cut) = c.cut_robot(GOAL, &allocations, 1) else {
+        let Some((cut, allocations)) = c.chain_and_cut_robot(&mut s, GOAL, secs(60), 1) else {
             continue;
         };
         trials += 1;

@@ -89,15 +89,9 @@ fn stopping_the_robot_whose_loss_breaks_the_chain_is_noticed_and_a_chain_forms_a
                 ..NetworkConfig::default()
             },
         );
-        if s.drive_until(secs(60), |s| c.is_chain(GOAL, &s.allocations()))
-            .is_none()
-        {
-            continue;
-        }
-        let allocations = s.allocations();
         // The goal is only seen from where robot 0 stands: stopping it leaves no chain to
         // form, so the robot stopped is a cut vertex among the others.
-        let Some(cut) = c.cut_robot(GOAL, &allocations, 1) else {
+        let Some((cut, _)) = c.chain_and_cut_robot(&mut s, GOAL, secs(60), 1) else {
             continue;
         };
         trials += 1;

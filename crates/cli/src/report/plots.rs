@@ -85,29 +85,7 @@ pub fn plots(rows: &[ResultRow]) -> Vec<Plot> {
             chart: chart("Distance driven", "metres", metric(&|r| r.distance_m, None), Kind::Strip, None, None),
         },
     ];
-    if !faults.is_empty() {
-        let cats = categories(&faults);
-        let recovery = series(&faults, &cats, None, &|set| {
-            set.iter().filter_map(|r| r.recovery_s()).collect()
-        });
-        let recovered = faults.iter().filter(|r| r.success).count();
-        out.push(Plot {
-            name: "faults",
-            caption: format!(
-                "Fault trials: seconds from killing the cut-vertex robot until a chain stood again; {recovered} of {} recovered (a trial that never recovered has no dot).",
-                faults.len()
-            ),
-            chart: Chart {
-                title: "Recovery after a kill".into(),
-                y_label: "seconds".into(),
-                categories: cats,
-                series: recovery,
-                kind: Kind::Strip,
-                y_max: None,
-                band: None,
-            },
-        });
-    }
+    out.extend(fault_plot(&faults));
     out.retain(|p| {
         p.chart
             .series
@@ -115,6 +93,34 @@ pub fn plots(rows: &[ResultRow]) -> Vec<Plot> {
             .any(|s| s.values.iter().any(|v| !v.is_empty()))
     });
     out
+}
+
+/// Seconds from the kill to the re-formed chain, per fault trial; `None` without fault trials.
+fn fault_plot(faults: &[&ResultRow]) -> Option<Plot> {
+    if faults.is_empty() {
+        return None;
+    }
+    let cats = categories(faults);
+    let recovery = series(faults, &cats, None, &|set| {
+        set.iter().filter_map(|r| r.recovery_s()).collect()
+    });
+    let recovered = faults.iter().filter(|r| r.success).count();
+    Some(Plot {
+        name: "faults",
+        caption: format!(
+            "Fault trials: seconds from killing the cut-vertex robot until a chain stood again; {recovered} of {} recovered (a trial that never recovered has no dot).",
+            faults.len()
+        ),
+        chart: Chart {
+            title: "Recovery after a kill".into(),
+            y_label: "seconds".into(),
+            categories: cats,
+            series: recovery,
+            kind: Kind::Strip,
+            y_max: None,
+            band: None,
+        },
+    })
 }
 
 /// A row's category: its grid point, or its scenario when it has none.

@@ -16,6 +16,9 @@ use thiserror::Error;
 
 use mrbp_bp::AllocationModel;
 
+use super::Swarm;
+use crate::Instant;
+
 /// Floor of the distance preference `D` (SPEC: `eps = 0.01`).
 const D_FLOOR: f32 = 0.01;
 
@@ -106,6 +109,23 @@ impl Corridor {
             without[i] = None;
             !self.is_chain(goal, &without)
         })
+    }
+
+    /// Drives `swarm` until its allocations form a chain to `goal` (or the clock reaches
+    /// `until`), then finds that chain's cut robot from index `from` on
+    /// ([`Corridor::cut_robot`]). Returns the cut robot and the chain's allocations; `None`
+    /// when no chain formed or it has no cut robot.
+    pub fn chain_and_cut_robot(
+        &self,
+        swarm: &mut Swarm<Corridor>,
+        goal: usize,
+        until: Instant,
+        from: usize,
+    ) -> Option<(usize, Vec<Option<usize>>)> {
+        swarm.drive_until(until, |s| self.is_chain(goal, &s.allocations()))?;
+        let allocations = swarm.allocations();
+        let cut = self.cut_robot(goal, &allocations, from)?;
+        Some((cut, allocations))
     }
 
     /// Whether the start (cell 0) and `goal` are connected through the allocated cells.

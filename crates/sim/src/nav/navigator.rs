@@ -4,7 +4,7 @@
 
 use super::{Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
-use mrbp_cos::{Cell, DistanceField, FreeSpace, Point};
+use mrbp_cos::{DistanceField, FreeSpace, Point};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
@@ -277,21 +277,14 @@ impl Navigator {
         let reach = self.cfg.give_way_radius_m;
         let span = (reach / self.free.resolution()).ceil() as i64;
         let mut clear: Vec<(f32, Point)> = Vec::new();
-        for dy in -span..=span {
-            for dx in -span..=span {
-                let (x, y) = (here.x as i64 + dx, here.y as i64 + dy);
-                if x < 0 || y < 0 {
-                    continue;
-                }
-                let cell = Cell::new(x as u32, y as u32);
-                let d = field.distance(cell);
-                if !(d.is_finite() && d as f64 <= reach) {
-                    continue;
-                }
-                let c = self.free.center_of(cell);
-                if path.iter().all(|q| q.distance(c) >= pass) {
-                    clear.push((d, c));
-                }
+        for cell in self.free.cells_around(here, span) {
+            let d = field.distance(cell);
+            if !(d.is_finite() && d as f64 <= reach) {
+                continue;
+            }
+            let c = self.free.center_of(cell);
+            if path.iter().all(|q| q.distance(c) >= pass) {
+                clear.push((d, c));
             }
         }
         // A stable sort: equal distances keep row-major order, so the choice is reproducible.

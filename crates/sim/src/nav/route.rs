@@ -87,19 +87,12 @@ impl Route {
             return Some(here);
         }
         let mut best: Option<(f64, Cell)> = None;
-        for dy in -REJOIN_CELLS..=REJOIN_CELLS {
-            for dx in -REJOIN_CELLS..=REJOIN_CELLS {
-                let (x, y) = (here.x as i64 + dx, here.y as i64 + dy);
-                if x < 0 || y < 0 {
-                    continue;
-                }
-                let c = Cell::new(x as u32, y as u32);
-                let d = self.field.distance(c) as f64;
-                if d.is_finite() {
-                    let cost = d + p.distance(free.center_of(c));
-                    if best.is_none_or(|(b, _)| cost < b) {
-                        best = Some((cost, c));
-                    }
+        for c in free.cells_around(here, REJOIN_CELLS) {
+            let d = self.field.distance(c) as f64;
+            if d.is_finite() {
+                let cost = d + p.distance(free.center_of(c));
+                if best.is_none_or(|(b, _)| cost < b) {
+                    best = Some((cost, c));
                 }
             }
         }
