@@ -87,10 +87,10 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
 fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
     let _ = writeln!(
         md,
-        "| group | grid point | method | trials | successes | messages (median, min-max) | time to chain, s | robots beyond minimal | distance, m | held | {} |",
+        "| group | grid point | method | trials | successes | messages (median, min-max) | time to chain, s | robots beyond minimal | distance, m | held | longest stuck, s (median, min-max) | {} |",
         if fault { "recovery, s" } else { "not completed" }
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for g in groups {
         let f: &Figures = &g.figures;
         let last = if fault {
@@ -100,7 +100,7 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {last} |",
+            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {} | {last} |",
             g.group,
             if g.overrides.is_empty() {
                 "-"
@@ -117,6 +117,7 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
             median(&f.extra_robots, 1),
             median(&f.distance_m, 1),
             median(&f.chain_held_fraction, 2),
+            range(&f.longest_stuck_s),
         );
     }
     let _ = writeln!(md);

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, Measured, RunReport, What};
+use mrbp_sim::trial::{Counts, Measured, RunReport, StuckSpells, What};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -38,6 +38,7 @@ pub struct WorldServer<'a> {
     metrics: Metrics,
     stats: ServerStats,
     counts: Counts,
+    stuck: StuckSpells,
     scan_period: u64,
 }
 
@@ -82,6 +83,7 @@ impl<'a> WorldServer<'a> {
                 ..ServerStats::default()
             },
             counts: Counts::default(),
+            stuck: StuckSpells::new(&scenario.file.mrbp.nav_config()),
             scan_period,
             world,
             config,
@@ -303,7 +305,10 @@ impl<'a> WorldServer<'a> {
             NetEvent::NeighbourDown(j) => What::NeighbourDown { neighbour: j },
             NetEvent::Arrived => What::Arrived,
             NetEvent::Unreachable => What::Unreachable,
-            NetEvent::Stuck => What::Stuck,
+            NetEvent::Stuck => {
+                self.stuck.stuck(i, t);
+                What::Stuck
+            }
             NetEvent::GaveWay => What::GaveWay,
         };
         self.metrics.log(t, Some(i), what);
@@ -393,6 +398,7 @@ impl<'a> WorldServer<'a> {
         let statuses: Vec<_> = self.clients.statuses().map(|s| s.cloned()).collect();
         let reported = statuses.iter().flatten();
         let mut counts = self.counts.clone();
+        counts.longest_stuck_s = self.stuck.longest_s();
         for st in reported.clone() {
             add_status(&mut counts, st);
         }

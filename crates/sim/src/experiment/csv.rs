@@ -9,7 +9,7 @@ use super::row::{ResultRow, Status};
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 28] = [
+pub const COLUMNS: [&str; 29] = [
     "id",
     "group",
     "method",
@@ -37,6 +37,7 @@ pub const COLUMNS: [&str; 28] = [
     "killed_at_s",
     "recovered_at_s",
     "collisions",
+    "longest_stuck_s",
     "wall_s",
 ];
 
@@ -78,6 +79,7 @@ pub fn line(r: &ResultRow) -> String {
         opt(&r.killed_at_s),
         opt(&r.recovered_at_s),
         opt(&r.collisions),
+        opt(&r.longest_stuck_s),
         format!("{:.3}", r.wall_s),
     ];
     let quoted: Vec<String> = fields.iter().map(|f| quote(f)).collect();
@@ -158,6 +160,7 @@ fn row(f: &[String]) -> Result<ResultRow, String> {
         killed_at_s: opt(col("killed_at_s"))?,
         recovered_at_s: opt(col("recovered_at_s"))?,
         collisions: opt(col("collisions"))?,
+        longest_stuck_s: opt(col("longest_stuck_s"))?,
         wall_s: req(col("wall_s"))?,
     })
 }

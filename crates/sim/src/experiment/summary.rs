@@ -92,6 +92,8 @@ pub struct Figures {
     pub chain_held_fraction: Option<Stats>,
     /// Seconds from the kill until a chain stood again (fault trials).
     pub recovery_s: Option<Stats>,
+    /// Per trial, the longest time one robot went without progress, seconds.
+    pub longest_stuck_s: Option<Stats>,
 }
 
 impl Figures {
@@ -122,6 +124,7 @@ impl Figures {
             distance_m: stat(&|r| r.distance_m),
             chain_held_fraction: stat(&|r| r.chain_formed_at_s.and(r.chain_held_fraction)),
             recovery_s: stat(&ResultRow::recovery_s),
+            longest_stuck_s: stat(&|r| r.longest_stuck_s),
         }
     }
 }

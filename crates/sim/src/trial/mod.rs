@@ -16,6 +16,7 @@ mod method;
 mod record;
 mod report;
 mod runner;
+mod stuck_spells;
 mod victim;
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
@@ -25,3 +26,4 @@ pub use report::{Counts, Measured, RobotReport, RunReport};
 pub use victim::cut_vertex_victim;
 
 pub use runner::{run_trial, TrialError, TrialOptions, TrialOutcome};
+pub use stuck_spells::StuckSpells;

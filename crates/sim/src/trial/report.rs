@@ -84,6 +84,9 @@ pub struct Counts {
     pub allocation_changes: u64,
     /// Motions cut short at contact.
     pub collisions: u64,
+    /// The longest time one robot went without progress toward its target, seconds
+    /// ([`StuckSpells`](crate::trial::StuckSpells)); 0 when none was ever stuck.
+    pub longest_stuck_s: f64,
 }
 
 /// What a run measured beyond the world's own state: the ingredients of a [`RunReport`]

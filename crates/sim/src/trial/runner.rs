@@ -9,7 +9,7 @@ use thiserror::Error;
 
 use super::{
     cut_vertex_victim, ChainWatch, Counts, Frame, Measured, Method, PoseLog, RunEvent, RunReport,
-    What,
+    StuckSpells, What,
 };
 
 use crate::nav::{Fleet, NavEvent};
@@ -137,6 +137,7 @@ struct Trial<'a> {
     frames: Vec<Frame>,
     trajectories: Vec<Vec<Point>>,
     counts: Counts,
+    stuck: StuckSpells,
 }
 
 impl<'a> Trial<'a> {
@@ -216,6 +217,7 @@ impl<'a> Trial<'a> {
             frames: Vec::new(),
             trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
             counts: Counts::default(),
+            stuck: StuckSpells::new(&params.nav_config()),
             world,
         })
     }
@@ -268,7 +270,10 @@ impl<'a> Trial<'a> {
             let what = match e {
                 NavEvent::Arrived => What::Arrived,
                 NavEvent::Unreachable => What::Unreachable,
-                NavEvent::Stuck => What::Stuck,
+                NavEvent::Stuck => {
+                    self.stuck.stuck(i, t);
+                    What::Stuck
+                }
                 NavEvent::GaveWay => What::GaveWay,
             };
             self.log(t, Some(i), what);
@@ -490,6 +495,7 @@ impl<'a> Trial<'a> {
         let chain_at_end = final_chain.is_some();
         let radio = self.radio.counters();
         self.counts.datagrams_delivered = radio.delivered;
+        self.counts.longest_stuck_s = self.stuck.longest_s();
         self.counts.datagrams_dropped_by_radio = radio.dropped_loss
             + radio.dropped_range
             + radio.dropped_partition
