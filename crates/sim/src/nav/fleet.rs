@@ -124,24 +124,19 @@ impl Fleet {
 
     /// Robot `i` is stuck: it tells the robots near it its route, as a real one would over
     /// its radio, and a parked robot standing on its way gives way
-    /// ([`Navigator::give_way`]). `i` then drops its detour around the robot moving off.
+    /// ([`Navigator::give_way`]). `i` keeps the detour it planned, if it found one.
     fn ask_to_give_way(&mut self, world: &World, i: usize, events: &mut Vec<(usize, NavEvent)>) {
         let from = world.pose(i).position();
         let Some(route) = self.navigators[i].route().cloned() else {
             return;
         };
-        let mut any = false;
         for j in (0..world.len()).filter(|&j| j != i && world.alive(j)) {
             let pose = world.pose(j);
             if pose.position().distance(from) <= GIVE_WAY_ASK_M
                 && self.navigators[j].give_way(world.time(), pose, from, &route)
             {
                 events.push((j, NavEvent::GaveWay));
-                any = true;
             }
-        }
-        if any {
-            self.navigators[i].drop_detour();
         }
     }
 }

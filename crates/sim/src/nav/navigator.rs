@@ -202,11 +202,6 @@ impl Navigator {
         self.aside.is_some()
     }
 
-    /// Forget the detour: the robot it went around is getting out of the way.
-    pub fn drop_detour(&mut self) {
-        self.detour = None;
-    }
-
     /// Another robot, at `blocked_at`, is stuck on `blocked_route`. If this robot is parked
     /// (arrived, or without a target) on the way that route takes from there (its next [`GIVE_WAY_PATH_M`]), it stands
     /// aside: it drives to the nearest point it can reach within
@@ -234,7 +229,9 @@ impl Navigator {
             return false;
         }
         let lets_pass = |c: Point| {
-            let free = self.free.without_discs(&[c], pass);
+            // With room to spare: a way through a gap that only a centre line fits is a way
+            // the other robot's VFH, keeping its safety margin, will not take.
+            let free = self.free.without_discs(&[c], pass + PASSING_ROOM_M);
             let field = DistanceField::from_point(&free, blocked_route.target());
             let from = free.cell_of(blocked_at);
             field
@@ -526,6 +523,10 @@ pub const GIVE_WAY_PATH_M: f64 = 4.0;
 const ASIDE_CANDIDATES: usize = 10;
 /// How far apart the places tried are, metres.
 const ASIDE_SPREAD_M: f64 = 0.3;
+
+/// How much wider than the passing distance the way a robot standing aside leaves must be,
+/// metres.
+const PASSING_ROOM_M: f64 = 0.2;
 
 /// Within this distance of its target a robot drives straight at it when the way is clear,
 /// metres.
