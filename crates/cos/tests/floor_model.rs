@@ -114,3 +114,24 @@ fn a_start_in_a_wall_or_off_the_map_is_an_error() {
     assert!(ChainOfSight::build(floor(), Point::new(0.1, 0.1), p, None).is_err());
     assert!(ChainOfSight::build(floor(), Point::new(-3.0, 1.0), p, None).is_err());
 }
+
+/// Where the link margin costs a robot on the shipped floor: the paper's five goals need as
+/// many robots with it as without, a goal at (21, 15) one more.
+#[test]
+fn the_margin_costs_a_robot_only_where_a_link_grazes_the_edge() {
+    let m = model();
+    let len = |goal: (f64, f64), margin: f64| {
+        mrbp_cos::minimal_chain_with_margin(&m, Point::new(goal.0, goal.1), margin).map(|c| c.len())
+    };
+    for goal in [
+        (13.0, 15.0),
+        (13.0, 2.0),
+        (21.0, 2.0),
+        (25.0, 2.0),
+        (38.5, 2.0),
+    ] {
+        assert_eq!(len(goal, 0.2), len(goal, 0.0), "goal {goal:?}");
+    }
+    assert_eq!(len((21.0, 15.0), 0.2), Some(3));
+    assert_eq!(len((21.0, 15.0), 0.1), Some(2));
+}

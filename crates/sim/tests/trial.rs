@@ -104,3 +104,23 @@ fn a_baseline_that_cannot_assign_says_why_instead_of_running_a_trial() {
     let text = err.to_string();
     assert!(text.contains("needs 5 robots, the team has 3"), "{text}");
 }
+
+/// On the shipped floor a goal at (21, 15) needs a chain of three with the full link margin
+/// and of two with half of it: a team of two plans with half, and the trial says so.
+#[test]
+fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
+    let mut s = scenario(0, 5.0);
+    s.goal = mrbp_cos::Point::new(21.0, 15.0);
+    s.poses.truncate(2);
+    let model = Arc::new(s.model(None).unwrap());
+    let options = TrialOptions {
+        method: mrbp_sim::trial::Method::Optimal,
+        ..TrialOptions::default()
+    };
+    let outcome = run_trial(&s, &model, &options, |_| {}).unwrap();
+    let half = s.file.mrbp.link_margin_m / 2.0;
+    assert!(outcome
+        .events
+        .iter()
+        .any(|e| e.what == mrbp_sim::trial::What::ReducedMargin { margin_m: half }));
+}

@@ -44,8 +44,8 @@ impl Method {
         self != Method::Mrbp
     }
 
-    /// A baseline's target per robot for robots standing at `positions`: `None` for MRBP,
-    /// `Some(targets)` for a baseline, where a robot without a target stays where it is.
+    /// A baseline's plan for robots standing at `positions`: `None` for MRBP, else a target
+    /// per robot (a robot without one stays where it is) and the link margin planned with.
     /// An assignment that cannot be made (too few robots, no chain, a chain location no
     /// robot reaches) is an error that says why: a trial in which nothing was planned is
     /// never reported as one that ran.
@@ -54,20 +54,31 @@ impl Method {
         model: &ChainOfSight,
         goal: Point,
         positions: &[Point],
-    ) -> Result<Option<Vec<Option<Point>>>, AssignmentError> {
+    ) -> Result<Option<BaselinePlan>, AssignmentError> {
         let assignment = match self {
             Method::Mrbp => return Ok(None),
             Method::Optimal => optimal_assignment(model, goal, positions)?,
             Method::Greedy => greedy_assignment(model, goal, positions)?,
         };
-        Ok(Some(
-            assignment
+        Ok(Some(BaselinePlan {
+            targets: assignment
                 .targets
                 .iter()
                 .map(|t| t.map(|id| model.lattice().point(id)))
                 .collect(),
-        ))
+            margin_m: assignment.margin_m,
+        }))
     }
+}
+
+/// What a centralised baseline hands its robots at the start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselinePlan {
+    /// Per robot, its chain location, or `None` when it stays where it is.
+    pub targets: Vec<Option<Point>>,
+    /// The link margin the chain was planned with: less than the model's when the team
+    /// cannot span a chain with the full margin.
+    pub margin_m: f64,
 }
 
 impl fmt::Display for Method {

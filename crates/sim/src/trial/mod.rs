@@ -20,7 +20,7 @@ mod stuck_spells;
 mod victim;
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
-pub use method::{Method, UnknownMethod};
+pub use method::{BaselinePlan, Method, UnknownMethod};
 pub use record::{Frame, PoseLog, RunEvent, What};
 pub use report::{Counts, Measured, RobotReport, RunReport};
 pub use victim::cut_vertex_victim;

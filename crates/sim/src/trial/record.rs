@@ -90,6 +90,12 @@ pub enum What {
     },
     /// A fault killed the robot.
     Killed,
+    /// The baseline's team cannot span a chain with the model's link margin; it planned with
+    /// this smaller one.
+    ReducedMargin {
+        /// The margin planned with, metres.
+        margin_m: f64,
+    },
 }
 
 /// One frame of the run's animation.

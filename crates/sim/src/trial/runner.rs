@@ -155,7 +155,7 @@ impl<'a> Trial<'a> {
         let baseline = options
             .method
             .baseline_targets(model, scenario.goal, &starts)?;
-        for (i, target) in baseline.iter().flatten().enumerate() {
+        for (i, target) in baseline.iter().flat_map(|b| &b.targets).enumerate() {
             fleet.set_target(i, *target, 0.0);
         }
         let radio = Radio::new(
@@ -195,7 +195,7 @@ impl<'a> Trial<'a> {
                 }
             }
         }
-        Ok(Self {
+        let mut trial = Self {
             scenario,
             model,
             options,
@@ -219,7 +219,13 @@ impl<'a> Trial<'a> {
             counts: Counts::default(),
             stuck: StuckSpells::new(&params.nav_config()),
             world,
-        })
+        };
+        // A baseline that had to plan with a smaller margin says so.
+        if let Some(plan) = baseline.filter(|b| b.margin_m < params.link_margin_m) {
+            let margin_m = plan.margin_m;
+            trial.log(0.0, None, What::ReducedMargin { margin_m });
+        }
+        Ok(trial)
     }
 
     fn step(&mut self) {
