@@ -56,6 +56,14 @@ pub trait AllocationModel {
         self.local_evidence(observation, shared_beliefs, out);
     }
 
+    /// Whether the robot that observed `observation` stands at `state` (for chain-of-sight:
+    /// within half a lattice spacing of the location). A recruit searching for a lost root's
+    /// view crosses a location off once it has stood there without becoming a root. Models
+    /// that cannot tell say `true`.
+    fn stands_at(&self, _observation: &Self::Observation, _state: usize) -> bool {
+        true
+    }
+
     /// How good a root a robot allocated to `state` makes: of two roots that hear each other,
     /// the one with the lower rank stays root (for chain-of-sight: the geodesic distance
     /// from the location to the start). Ties go to the lower robot id.

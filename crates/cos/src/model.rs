@@ -293,6 +293,14 @@ impl AllocationModel for ChainOfSight {
         observation.local_evidence(&self.lattice, &self.params, shared_beliefs, false, out);
     }
 
+    fn stands_at(&self, observation: &CosObservation, state: usize) -> bool {
+        state < self.lattice.len()
+            && observation
+                .position()
+                .distance(self.lattice.point(LocationId(state as u32)))
+                <= self.lattice.spacing_m() / 2.0
+    }
+
     fn root_rank(&self, state: usize) -> f32 {
         self.start_distance
             .get(state)

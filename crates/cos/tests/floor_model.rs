@@ -135,3 +135,16 @@ fn the_margin_costs_a_robot_only_where_a_link_grazes_the_edge() {
     assert_eq!(len((21.0, 15.0), 0.2), Some(3));
     assert_eq!(len((21.0, 15.0), 0.1), Some(2));
 }
+
+/// A robot stands at a location when it is within half a spacing of it.
+#[test]
+fn a_robot_stands_at_the_location_within_half_a_spacing() {
+    let m = model();
+    let id = m.lattice().nearest(Point::new(10.0, 10.0)).unwrap();
+    let at = m.lattice().point(id);
+    let near = m.observe(Point::new(at.x + 0.2, at.y), false, vec![]);
+    let off = m.observe(Point::new(at.x + 0.3, at.y), false, vec![]);
+    assert!(m.stands_at(&near, id.index()));
+    assert!(!m.stands_at(&off, id.index()));
+    assert!(!m.stands_at(&near, m.states()));
+}

@@ -3,7 +3,9 @@
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 
-use mrbp_bp::{advice, belief, cavity, AllocationModel, Distribution, Normalisation};
+use mrbp_bp::{
+    advice, belief, cavity, normalise_in_place, AllocationModel, Distribution, Normalisation,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -24,6 +26,53 @@ enum Pending {
         to: RobotId,
         advise: bool,
     },
+}
+
+/// How long a recruit searching for a lost root's view stands at a location before it
+/// crosses it off.
+const SEARCH_DWELL: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// A lost root's last shared belief, as its successor searches it.
+#[derive(Debug, Clone)]
+struct Inherited {
+    /// What is left of the belief: the places not yet tried.
+    belief: Distribution,
+    /// When the search ends.
+    until: Instant,
+    /// The location the node stands at, and since when.
+    standing: Option<(usize, Instant)>,
+}
+
+impl Inherited {
+    /// One step of the search, the node standing at the location `standing_at` (if at
+    /// one): a location stood at for [`SEARCH_DWELL`] without the node becoming a root is
+    /// crossed off, so that the belief moves on to the next place the root's view may be had
+    /// from. Returns false when nothing is left to search.
+    fn search(
+        &mut self,
+        standing_at: Option<usize>,
+        now: Instant,
+        allowed: Option<&[bool]>,
+    ) -> bool {
+        let Some(state) = standing_at else {
+            self.standing = None;
+            return true;
+        };
+        match self.standing {
+            Some((s, since)) if s == state && now >= since + SEARCH_DWELL => {
+                let mut weights = self.belief.as_slice().to_vec();
+                weights[state] = 0.0;
+                if normalise_in_place(&mut weights, allowed) == Normalisation::Degenerate {
+                    return false;
+                }
+                self.belief = Distribution::from_normalised(weights);
+                self.standing = None;
+            }
+            Some((s, _)) if s == state => {}
+            _ => self.standing = Some((state, now)),
+        }
+        true
+    }
 }
 
 /// A successor is replaced only by a neighbour whose score is this many times its own.
@@ -76,8 +125,8 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     /// After losing stage `k` (until the instant given), predecessors of stage `k` or beyond
     /// are refused.
     hold_down: Option<(u32, Instant)>,
-    /// A lost root's last shared belief, followed until the instant given (root succession).
-    inherited: Option<(Distribution, Instant)>,
+    /// A lost root's last shared belief, searched until the instant given (root succession).
+    inherited: Option<Inherited>,
     successor: Option<RobotId>,
     message_rounds: u64,
     next_beacon: Instant,
@@ -385,9 +434,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             let was_root =
                 matches!(self.role, Role::Recruit { predecessor, stage: 1 } if predecessor == *id);
             if was_root && self.config.rules.root_succession {
-                self.inherited = lost
-                    .and_then(|n| n.belief)
-                    .map(|b| (b, now + crate::ROOT_SUCCESSION));
+                self.inherited = lost.and_then(|n| n.belief).map(|belief| Inherited {
+                    belief,
+                    until: now + crate::ROOT_SUCCESSION,
+                    standing: None,
+                });
             }
             self.events.push_back(Event::NeighbourDown(*id));
             if self.successor == Some(*id) {
@@ -594,13 +645,17 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             }
         }
         self.role = role;
-        if role != Role::Free
-            || self
-                .inherited
-                .as_ref()
-                .is_some_and(|(_, until)| now >= *until)
-        {
+        if role != Role::Free || self.inherited.as_ref().is_some_and(|h| now >= h.until) {
             self.inherited = None;
+        }
+        // Root succession searches the lost root's belief, place by place.
+        let standing_at = self
+            .allocation
+            .filter(|&s| self.model.stands_at(observation, s));
+        if let Some(h) = &mut self.inherited {
+            if !h.search(standing_at, now, self.model.allowed()) {
+                self.inherited = None;
+            }
         }
         let shared: Vec<&Distribution> = self
             .neighbours
@@ -614,7 +669,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             self.model
                 .local_evidence(observation, &shared, &mut self.evidence);
         }
-        let inherited = self.inherited.as_ref().map(|(b, _)| b);
+        let inherited = self.inherited.as_ref().map(|h| &h.belief);
         let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
         let (b, how) = belief(&self.evidence, messages, self.model.allowed());
         let degenerate = how == Normalisation::Degenerate;
@@ -625,9 +680,18 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let best = self.belief.argmax();
         // A degenerate belief is uniform: its argmax (the lowest state) says nothing, so
         // the robot keeps the allocation it has.
+        // A node searching a lost root's belief tries one place at a time: it keeps a place
+        // the search has not crossed off (and that is not taken) until it has stood there.
+        let searching = |current: usize| {
+            self.inherited
+                .as_ref()
+                .is_some_and(|h| h.belief.get(current) > 0.0 && self.belief.get(current) > 0.0)
+        };
         let keep = self.allocation.filter(|&current| {
             let h = self.config.allocation_hysteresis;
-            degenerate || self.belief.get(best) <= (1.0 + h) * self.belief.get(current)
+            degenerate
+                || searching(current)
+                || self.belief.get(best) <= (1.0 + h) * self.belief.get(current)
         });
         let to = keep.unwrap_or(best);
         if self.allocation != Some(to) {
@@ -684,6 +748,37 @@ fn next_due(due: Instant, gap: std::time::Duration, now: Instant) -> Instant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The search crosses off a place once the node has stood there for the dwell, moves
+    /// on to the next, and ends when every place is crossed off.
+    #[test]
+    fn searching_a_lost_roots_belief_crosses_off_each_place_stood_at() {
+        let t0 = Instant::from_micros(0);
+        let belief = Distribution::from_weights(vec![0.5, 0.3, 0.2], None)
+            .unwrap()
+            .0;
+        let mut h = Inherited {
+            belief,
+            until: t0 + crate::ROOT_SUCCESSION,
+            standing: None,
+        };
+        assert!(h.search(Some(0), t0, None));
+        // Not long enough, and walking off resets the clock.
+        assert!(h.search(Some(0), t0 + SEARCH_DWELL / 2, None));
+        assert!(h.search(None, t0 + SEARCH_DWELL / 2, None));
+        assert!(h.search(Some(0), t0 + SEARCH_DWELL, None));
+        assert_eq!(h.belief.get(0), 0.5);
+        assert!(h.search(Some(0), t0 + 2 * SEARCH_DWELL, None));
+        assert_eq!(h.belief.get(0), 0.0);
+        assert!((h.belief.get(1) - 0.6).abs() < 1e-6);
+        assert_eq!(h.belief.argmax(), 1);
+        let t1 = t0 + 3 * SEARCH_DWELL;
+        for state in [1, 2] {
+            h.search(Some(state), t1, None);
+            let done = !h.search(Some(state), t1 + SEARCH_DWELL, None);
+            assert_eq!(done, state == 2, "state {state}");
+        }
+    }
 
     #[test]
     fn damped_advice_keeps_lambda_of_the_old_message_and_stays_normalised() {

@@ -39,7 +39,9 @@ pub struct ChainRules {
     /// With `stages`: a root's recruit that loses its root takes the root's place: it keeps
     /// the root's last shared belief as advice (for chain-of-sight, the place from which the
     /// goal was seen) until it becomes a root or is recruited again, for at most
-    /// [`ROOT_SUCCESSION`]. Without it, nobody else knows where the goal is.
+    /// [`ROOT_SUCCESSION`], and searches it: one place at a time, each place it stood at
+    /// without becoming a root crossed off (the root's body may stand on the best one).
+    /// Without it, nobody else knows where the goal is.
     pub root_succession: bool,
 }
 
