@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use mrbp_net::progress::WorldLine;
 use mrbp_net::Children;
-use mrbp_node::wire::{encode, Outgoing, Stamp, TeamKey};
+use mrbp_node::wire::{encode, BeaconMessage, Outgoing, Stamp, TeamKey};
 use mrbp_node::RobotId;
 use serde_json::Value;
 
@@ -25,9 +25,14 @@ fn datagram(sender: u32, epoch: u32, sequence: u64, key: Option<[u8; 32]>) -> Ve
         epoch,
         sequence,
     };
-    encode(stamp, &Outgoing::Beacon, key.as_ref(), 1200)
-        .expect("a beacon fits")
-        .bytes
+    encode(
+        stamp,
+        &Outgoing::Beacon(BeaconMessage::default()),
+        key.as_ref(),
+        1200,
+    )
+    .expect("a beacon fits")
+    .bytes
 }
 
 fn free_addr() -> SocketAddr {

@@ -52,9 +52,9 @@ impl DropReason {
                 HeaderError::UnknownKind { .. } => DropReason::UnknownKind,
                 HeaderError::LengthMismatch { .. } => DropReason::LengthMismatch,
             },
-            DecodeError::Payload { .. } | DecodeError::TrailingBytes { .. } => {
-                DropReason::BadPayload
-            }
+            DecodeError::Payload { .. }
+            | DecodeError::TrailingBytes { .. }
+            | DecodeError::AllocationOutOfRange { .. } => DropReason::BadPayload,
             DecodeError::Distribution { source, .. } => match source {
                 SparseError::StatesMismatch { .. } => DropReason::WrongStates,
                 _ => DropReason::BadDistribution,

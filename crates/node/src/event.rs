@@ -1,6 +1,6 @@
 //! What the node tells its driver happened.
 
-use crate::RobotId;
+use crate::{RobotId, Role};
 
 /// Something a driver or a user may act on, from [`Node::poll_event`](crate::Node::poll_event).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,4 +19,12 @@ pub enum Event {
     NeighbourDown(RobotId),
     /// A belief or an advice message came out zero everywhere and fell back to uniform.
     DegenerateUpdate,
+    /// Under the stage rules, the node's place in the chain changed (it became a root, was
+    /// recruited by another predecessor or at another stage, or fell free).
+    RoleChanged {
+        /// The role before.
+        from: Role,
+        /// The role now.
+        to: Role,
+    },
 }

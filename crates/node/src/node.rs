@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::neighbour::Neighbour;
 use crate::rules::MAX_STAGE;
-use crate::wire::{self, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
+use crate::wire::{self, BeaconMessage, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
 use crate::{
     ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Role,
     Transmit,
@@ -287,7 +287,16 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         neighbour.address = from;
         neighbour.last_heard = now;
         match datagram.message {
-            Message::Beacon => self.counters.beacons_received += 1,
+            Message::Beacon(beacon) => {
+                self.counters.beacons_received += 1;
+                let allocation = beacon.allocation.map(|s| s as usize);
+                let news = (beacon.stage, allocation) != (neighbour.stage, neighbour.allocation);
+                if self.config.rules.stages && news {
+                    neighbour.stage = beacon.stage;
+                    neighbour.allocation = allocation;
+                    self.refresh(now);
+                }
+            }
             Message::Advice(m) => {
                 match m.advice {
                     Some(mut advice) if m.recipient == self.id => {
@@ -362,7 +371,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 },
             };
             let body = match &outgoing {
-                None => Outgoing::Beacon,
+                None => Outgoing::Beacon(self.declaration()),
                 Some((j, m)) => Outgoing::Advice {
                     recipient: *j,
                     stage: self.role.stage(),
@@ -410,6 +419,19 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .min();
         let next = self.next_beacon.min(self.next_message);
         Some(expiry.map_or(next, |e| e.min(next)))
+    }
+
+    /// What the beacon declares: under the stage rules the stage and the allocation, so that
+    /// every robot in range learns within a beacon period who is a root and where it stands;
+    /// under the paper's rules nothing but the id.
+    fn declaration(&self) -> BeaconMessage {
+        if !self.config.rules.stages {
+            return BeaconMessage::default();
+        }
+        BeaconMessage {
+            stage: self.role.stage(),
+            allocation: self.allocation.and_then(|s| u32::try_from(s).ok()),
+        }
     }
 
     /// The next event, oldest first.
@@ -643,6 +665,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             if lost > 0 {
                 self.hold_down = Some((lost, now + self.hold_down_time()));
             }
+        }
+        if role != self.role {
+            self.events.push_back(Event::RoleChanged {
+                from: self.role,
+                to: role,
+            });
         }
         self.role = role;
         if role != Role::Free || self.inherited.as_ref().is_some_and(|h| now >= h.until) {

@@ -140,6 +140,20 @@ fn of_two_robots_that_see_the_goal_the_one_nearer_the_start_is_the_only_root() {
 }
 
 #[test]
+fn a_second_root_yields_within_a_beacon_period_because_beacons_declare_the_stage() {
+    // Advice and shares reach one robot a second; beacons reach everyone twice a second.
+    // Without the stage in the beacon, robot 0 learnt of the better root only when robot 1
+    // happened to message it, seconds later (21 s in one trial on the shipped floor).
+    for seed in 0..10 {
+        let positions = [14, 12, 3, 8, 9, 5];
+        let (_, mut s) = swarm(seed, ChainRules::TUNED, &positions, lossless(seed));
+        s.drive(Instant::from_micros(1_500_000));
+        assert_ne!(s.node(0).role(), Role::Root, "seed {seed}");
+        assert_eq!(s.node(1).role(), Role::Root, "seed {seed}");
+    }
+}
+
+#[test]
 fn advice_expires_when_its_sender_stops_refreshing_it() {
     let rules = ChainRules {
         alternate: false,

@@ -2,7 +2,7 @@
 //! exceeds the budget, and reports the mass it dropped.
 
 use mrbp_bp::Distribution;
-use mrbp_node::wire::{decode, encode, Message, Outgoing, Stamp, TeamKey};
+use mrbp_node::wire::{decode, encode, BeaconMessage, Message, Outgoing, Stamp, TeamKey};
 use mrbp_node::RobotId;
 use proptest::prelude::*;
 
@@ -54,11 +54,18 @@ proptest! {
     }
 
     #[test]
-    fn beacons_round_trip(sender in any::<u32>(), epoch in any::<u32>(), sequence in any::<u64>()) {
+    fn beacons_round_trip(
+        sender in any::<u32>(),
+        epoch in any::<u32>(),
+        sequence in any::<u64>(),
+        stage in prop::option::of(any::<u32>()),
+        allocation in prop::option::of(0u32..7),
+    ) {
         let stamp = Stamp { sender: RobotId(sender), epoch, sequence };
-        let e = encode(stamp, &Outgoing::Beacon, None, 1200).expect("fits");
+        let beacon = BeaconMessage { stage, allocation };
+        let e = encode(stamp, &Outgoing::Beacon(beacon), None, 1200).expect("fits");
         let d = decode(&e.bytes, None, 7).expect("decodes");
-        prop_assert_eq!(d.message, Message::Beacon);
+        prop_assert_eq!(d.message, Message::Beacon(beacon));
         prop_assert_eq!((d.header.epoch, d.header.sequence), (epoch, sequence));
     }
 

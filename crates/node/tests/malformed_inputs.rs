@@ -6,7 +6,8 @@ use std::sync::Arc;
 use mrbp_bp::Distribution;
 use mrbp_node::testing::Corridor;
 use mrbp_node::wire::{
-    decode, encode, DecodeError, HeaderError, Outgoing, SparseError, Stamp, TeamKey, HEADER_LEN,
+    decode, encode, BeaconMessage, DecodeError, HeaderError, Outgoing, SparseError, Stamp, TeamKey,
+    HEADER_LEN, VERSION,
 };
 use mrbp_node::{DropReason, Instant, Node, NodeConfig, RobotId};
 
@@ -299,13 +300,51 @@ fn trailing_garbage() {
 }
 
 #[test]
-fn beacon_with_a_payload() {
+fn version_2_datagrams_are_not_read_as_version_3() {
+    let mut bytes = plain(0);
+    bytes[2] = 2;
+    assert_eq!(VERSION, 3);
+    assert_eq!(
+        decode(&bytes, None, STATES),
+        Err(DecodeError::Header(HeaderError::WrongVersion { found: 2 }))
+    );
+}
+
+#[test]
+fn beacon_carrying_an_advice_payload() {
     let mut bytes = plain(0);
     bytes[3] = 0;
     assert!(matches!(
         decode(&bytes, None, STATES),
-        Err(DecodeError::TrailingBytes { .. })
+        Err(DecodeError::TrailingBytes { .. } | DecodeError::Payload { .. })
     ));
+}
+
+#[test]
+fn beacon_declaring_an_allocation_beyond_l() {
+    let stamp = Stamp {
+        sender: RobotId(1),
+        epoch: 0,
+        sequence: 0,
+    };
+    let beacon = BeaconMessage {
+        stage: Some(0),
+        allocation: Some(STATES as u32),
+    };
+    let bytes = encode(stamp, &Outgoing::Beacon(beacon), None, 1200)
+        .expect("fits")
+        .bytes;
+    assert_eq!(
+        decode(&bytes, None, STATES),
+        Err(DecodeError::AllocationOutOfRange {
+            allocation: STATES as u32,
+            states: STATES
+        })
+    );
+    let mut n = node(None);
+    n.handle_datagram(Instant::ZERO, 1, &bytes);
+    assert_eq!(n.counters().dropped(DropReason::BadPayload), 1);
+    assert!(n.neighbours().is_empty());
 }
 
 #[test]

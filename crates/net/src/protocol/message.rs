@@ -207,6 +207,13 @@ pub enum NetEvent {
     Stuck,
     /// Parked, the robot stood aside for one stuck behind it.
     GaveWay,
+    /// The robot's place in the chain changed: its stage (none when free) and predecessor.
+    Role {
+        /// 0 for a root, the predecessor's plus one for a recruit, none when free.
+        stage: Option<u32>,
+        /// The robot it takes advice from, for a recruit.
+        predecessor: Option<u32>,
+    },
 }
 
 /// A robot's running totals, as it reports them to the world.

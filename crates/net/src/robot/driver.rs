@@ -358,6 +358,13 @@ impl Robot {
                 Event::NeighbourUp(j) => self.note(time_us, NetEvent::NeighbourUp(j.0)),
                 Event::NeighbourDown(j) => self.note(time_us, NetEvent::NeighbourDown(j.0)),
                 Event::DegenerateUpdate => {}
+                Event::RoleChanged { to, .. } => self.note(
+                    time_us,
+                    NetEvent::Role {
+                        stage: to.stage(),
+                        predecessor: to.predecessor().map(|p| p.0),
+                    },
+                ),
             }
         }
     }

@@ -310,6 +310,7 @@ impl<'a> WorldServer<'a> {
                 What::Stuck
             }
             NetEvent::GaveWay => What::GaveWay,
+            NetEvent::Role { stage, predecessor } => What::Role { stage, predecessor },
         };
         self.metrics.log(t, Some(i), what);
     }

@@ -31,8 +31,8 @@ pub struct Stamp {
 /// A message to send, borrowing its distributions.
 #[derive(Debug, Clone, Copy)]
 pub enum Outgoing<'a> {
-    /// A beacon.
-    Beacon,
+    /// A beacon, broadcast: what the sender declares to every robot in range.
+    Beacon(BeaconMessage),
     /// Advice `m_{sender, recipient}` (or none: the sender only shares its belief), the
     /// sender's belief and its stage in the chain.
     Advice {
@@ -48,11 +48,21 @@ pub enum Outgoing<'a> {
     },
 }
 
+/// What a beacon declares besides the sender's id. Both are `None` under the paper's rules,
+/// whose beacon says only "I am here".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct BeaconMessage {
+    /// The sender's stage in the chain, as in [`AdviceMessage::stage`].
+    pub stage: Option<u32>,
+    /// The sender's allocation, a state of the model (below the model's state count).
+    pub allocation: Option<u32>,
+}
+
 /// A decoded message.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Message {
     /// A beacon.
-    Beacon,
+    Beacon(BeaconMessage),
     /// An advice message.
     Advice(AdviceMessage),
 }
@@ -141,6 +151,14 @@ pub enum DecodeError {
         /// Bytes left over.
         extra: usize,
     },
+    /// A beacon's allocation is not a state of the model.
+    #[error("field `allocation`: state {allocation} of a model with {states}")]
+    AllocationOutOfRange {
+        /// The state the beacon declared.
+        allocation: u32,
+        /// The model's state count.
+        states: usize,
+    },
     /// A distribution of the payload is malformed.
     #[error("field `{field}`: {source}")]
     Distribution {
@@ -187,7 +205,13 @@ pub fn encode(
         .checked_sub(HEADER_LEN + tag_len)
         .ok_or(EncodeError::BudgetTooSmall { budget })?;
     let (kind, payload, advice_dropped, belief_dropped) = match *body {
-        Outgoing::Beacon => (Kind::Beacon, Vec::new(), 0.0, 0.0),
+        Outgoing::Beacon(beacon) => {
+            let payload = postcard::to_allocvec(&beacon).expect("postcard writes into a Vec");
+            if payload.len() > room {
+                return Err(EncodeError::BudgetTooSmall { budget });
+            }
+            (Kind::Beacon, payload, 0.0, 0.0)
+        }
         Outgoing::Advice {
             recipient,
             stage,
@@ -262,16 +286,28 @@ pub fn decode(bytes: &[u8], key: Option<&TeamKey>, states: usize) -> Result<Data
     };
     let (header, payload) = Header::parse(signed)?;
     let message = match header.kind {
-        Kind::Beacon if payload.is_empty() => Message::Beacon,
-        Kind::Beacon => {
-            return Err(DecodeError::TrailingBytes {
-                kind: Kind::Beacon,
-                extra: payload.len(),
-            })
-        }
+        Kind::Beacon => Message::Beacon(decode_beacon(payload, states)?),
         Kind::Advice => Message::Advice(decode_advice(payload, states)?),
     };
     Ok(Datagram { header, message })
+}
+
+fn decode_beacon(payload: &[u8], states: usize) -> Result<BeaconMessage, DecodeError> {
+    let kind = Kind::Beacon;
+    let (beacon, rest) = postcard::take_from_bytes::<BeaconMessage>(payload)
+        .map_err(|source| DecodeError::Payload { kind, source })?;
+    if !rest.is_empty() {
+        return Err(DecodeError::TrailingBytes {
+            kind,
+            extra: rest.len(),
+        });
+    }
+    match beacon.allocation {
+        Some(allocation) if allocation as usize >= states => {
+            Err(DecodeError::AllocationOutOfRange { allocation, states })
+        }
+        _ => Ok(beacon),
+    }
 }
 
 fn decode_advice(payload: &[u8], states: usize) -> Result<AdviceMessage, DecodeError> {
@@ -417,12 +453,23 @@ mod tests {
     }
 
     #[test]
-    fn a_beacon_is_a_bare_header_plus_tag() {
+    fn a_beacon_is_a_header_two_options_and_a_tag() {
         let key = TeamKey::new([2; 32]);
-        let e = encode(stamp(), &Outgoing::Beacon, Some(&key), 1200).unwrap();
-        assert_eq!(e.bytes.len(), HEADER_LEN + TAG_LEN);
+        let bare = encode(
+            stamp(),
+            &Outgoing::Beacon(BeaconMessage::default()),
+            Some(&key),
+            1200,
+        );
+        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 2 + TAG_LEN);
+        let declared = BeaconMessage {
+            stage: Some(2),
+            allocation: Some(9),
+        };
+        let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
+        assert_eq!(e.bytes.len(), HEADER_LEN + 4 + TAG_LEN);
         let d = decode(&e.bytes, Some(&key), 10).unwrap();
-        assert_eq!(d.message, Message::Beacon);
+        assert_eq!(d.message, Message::Beacon(declared));
         assert_eq!(d.header.sequence, 9);
     }
 }

@@ -13,15 +13,16 @@ use crate::RobotId;
 pub const MAGIC: [u8; 2] = *b"MR";
 /// The wire version this crate writes and accepts. Version 2 added the sender's stage to
 /// the advice message and made its advice optional (a message that only shares the belief);
-/// a version 1 datagram is dropped as [`HeaderError::WrongVersion`], never read as version 2.
-pub const VERSION: u8 = 2;
+/// version 3 gave the beacon a payload, the sender's stage and allocation. A datagram of
+/// another version is dropped as [`HeaderError::WrongVersion`], never read as this one.
+pub const VERSION: u8 = 3;
 /// Bytes of the header.
 pub const HEADER_LEN: usize = 22;
 
 /// What a datagram carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Kind {
-    /// "I am here": the sender's id only.
+    /// "I am here": the sender's id, and the stage and allocation it declares.
     Beacon,
     /// An advice message to one recipient, with the sender's own belief.
     Advice,

@@ -14,8 +14,8 @@ mod varint;
 
 pub use auth::{TeamKey, TAG_LEN};
 pub use codec::{
-    decode, encode, AdviceMessage, Datagram, DecodeError, EncodeError, Encoded, Message, Outgoing,
-    Stamp, MAX_BUDGET,
+    decode, encode, AdviceMessage, BeaconMessage, Datagram, DecodeError, EncodeError, Encoded,
+    Message, Outgoing, Stamp, MAX_BUDGET,
 };
 pub use header::{Header, HeaderError, Kind, HEADER_LEN, MAGIC, VERSION};
 pub use replay::{ReplayError, ReplayWindow, WINDOW};

@@ -70,6 +70,14 @@ pub enum What {
         /// The neighbour.
         neighbour: u32,
     },
+    /// Under the stage rules, the robot's place in the chain changed.
+    Role {
+        /// 0 for a root (it sees the goal), the predecessor's plus one for a recruit, none
+        /// when free.
+        stage: Option<u32>,
+        /// The robot whose advice it follows, for a recruit.
+        predecessor: Option<u32>,
+    },
     /// The robot reached its allocation.
     Arrived,
     /// The robot's allocation cannot be reached from where it is; it keeps trying.

@@ -325,6 +325,14 @@ impl<'a> Trial<'a> {
                         self.log(t, Some(i), What::NeighbourDown { neighbour: j.0 })
                     }
                     Event::DegenerateUpdate => self.counts.degenerate_updates += 1,
+                    Event::RoleChanged { to, .. } => self.log(
+                        t,
+                        Some(i),
+                        What::Role {
+                            stage: to.stage(),
+                            predecessor: to.predecessor().map(|p| p.0),
+                        },
+                    ),
                 }
             }
         }
