@@ -13,11 +13,13 @@ mod experiment;
 mod fig4;
 mod infer;
 mod launch;
+mod map;
 mod plan;
 mod render;
 mod report;
 mod robot;
 mod run_dir;
+mod scenario;
 mod sim;
 mod world;
 
@@ -51,6 +53,10 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Rebuilds an experiment's summary.json, report.md and plots from its results.csv.
     Report(report::ReportArgs),
+    /// Maps: `mrbp map generate` writes a realistic floor drawn from a seed.
+    Map(map::MapArgs),
+    /// Scenarios: `mrbp scenario draw` places start, goal and team on a map.
+    Scenario(scenario::ScenarioArgs),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +71,8 @@ fn main() -> ExitCode {
         Command::Launch(args) => launch::run(args),
         Command::Experiment(args) => experiment::run(args),
         Command::Report(args) => report::run(args),
+        Command::Map(args) => map::run(args),
+        Command::Scenario(args) => scenario::run(args),
     };
     match result {
         Ok(code) => code,

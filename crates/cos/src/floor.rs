@@ -7,7 +7,8 @@
 //! reached around a corner. Walls are 0.2 m thick. Doors and corners keep sight lines short,
 //! so chains of two to five robots are needed depending on the goal.
 
-use crate::{GridMap, Point};
+use crate::painter::Painter;
+use crate::GridMap;
 
 /// Columns of the floor.
 pub const FLOOR_WIDTH: usize = 800;
@@ -18,7 +19,7 @@ pub const FLOOR_RESOLUTION: f64 = 0.05;
 
 /// The shipped floor, generated (deterministic: the same cells every call).
 pub fn floor() -> GridMap {
-    let mut f = Painter::new();
+    let mut f = Painter::new(FLOOR_WIDTH, FLOOR_HEIGHT, FLOOR_RESOLUTION, false);
     // Outer walls.
     f.wall(0.0, 0.0, 40.0, 0.2);
     f.wall(0.0, 19.8, 40.0, 20.0);
@@ -49,42 +50,5 @@ pub fn floor() -> GridMap {
     f.wall(33.7, 4.7, 34.3, 5.3);
     f.wall(33.7, 14.7, 34.3, 15.3);
     f.wall(36.7, 9.7, 37.3, 10.3);
-    // The cell count and resolution are constants, so this cannot fail.
-    GridMap::new(
-        FLOOR_WIDTH,
-        FLOOR_HEIGHT,
-        FLOOR_RESOLUTION,
-        Point::new(0.0, 0.0),
-        f.cells,
-    )
-    .expect("the floor's dimensions are valid constants")
-}
-
-struct Painter {
-    cells: Vec<bool>,
-}
-
-impl Painter {
-    fn new() -> Self {
-        Self {
-            cells: vec![false; FLOOR_WIDTH * FLOOR_HEIGHT],
-        }
-    }
-
-    fn set(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, value: bool) {
-        let c = |v: f64, n: usize| ((v / FLOOR_RESOLUTION).round().max(0.0) as usize).min(n);
-        for y in c(y0, FLOOR_HEIGHT)..c(y1, FLOOR_HEIGHT) {
-            for x in c(x0, FLOOR_WIDTH)..c(x1, FLOOR_WIDTH) {
-                self.cells[y * FLOOR_WIDTH + x] = value;
-            }
-        }
-    }
-
-    fn wall(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) {
-        self.set(x0, y0, x1, y1, true);
-    }
-
-    fn clear(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) {
-        self.set(x0, y0, x1, y1, false);
-    }
+    f.into_map()
 }

@@ -21,6 +21,7 @@ mod chain;
 mod clearance;
 mod distance_field;
 mod floor;
+mod floorplan;
 mod format;
 mod free_space;
 mod grid;
@@ -29,6 +30,7 @@ mod lattice_geodesic;
 mod minimal_chain;
 mod model;
 mod observation;
+mod painter;
 mod params;
 mod psi;
 mod psi_cache;
@@ -39,8 +41,10 @@ pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
 pub use distance_field::DistanceField;
 pub use floor::{floor, FLOOR_HEIGHT, FLOOR_RESOLUTION, FLOOR_WIDTH};
+pub use floorplan::{generate_floor, FloorKind, FloorSpec, FloorSpecError};
 pub use format::{
-    load_bitmap, load_map, load_movingai, load_ros, parse_movingai, save_ros, MapError,
+    load_bitmap, load_map, load_movingai, load_ros, parse_movingai, save_ros, save_ros_as,
+    MapError, RosImage,
 };
 pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point, EIGHT_NEIGHBOURS};

@@ -21,6 +21,7 @@ mod params;
 mod plan;
 pub mod radio;
 mod scenario;
+mod scenario_draw;
 mod seed;
 pub mod sensing;
 pub mod trial;
@@ -31,4 +32,5 @@ pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, 
 pub use scenario::{
     CutVertex, Fault, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
 };
+pub use scenario_draw::{draw_scenario, DrawError, DrawnScenario, ScenarioDraw};
 pub use seed::derive_seed;

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mrbp_cos::minimal_chain;
+use mrbp_cos::{minimal_chain, Point};
 use mrbp_sim::{Scenario, ScenarioError};
 
 fn shipped(k: u32) -> PathBuf {
@@ -228,4 +228,57 @@ fn the_resolved_scenario_reads_back_as_the_same_scenario_from_anywhere() {
     assert_eq!(again.file.seed, 6);
     assert_eq!(again.file.mrbp, s.file.mrbp);
     assert_eq!((again.start, again.goal), (s.start, s.goal));
+}
+
+#[test]
+fn a_scenario_drawn_on_a_generated_floor_loads_and_needs_the_chain_it_was_drawn_for() {
+    use mrbp_cos::{generate_floor, save_ros_as, FloorSpec, RosImage};
+    use mrbp_sim::{draw_scenario, MrbpParams, ScenarioDraw};
+
+    let dir = tempfile::tempdir().unwrap();
+    let map = generate_floor(&FloorSpec::office(30.0, 20.0, 3)).unwrap();
+    save_ros_as(&map, &dir.path().join("office.yaml"), RosImage::Png).unwrap();
+    for seed in [0, 1] {
+        let draw = ScenarioDraw {
+            map_file: PathBuf::from("office.yaml"),
+            chain_robots: 3..=5,
+            team: 5..=8,
+            seed,
+            params: MrbpParams::default(),
+        };
+        let drawn = draw_scenario(&map, &draw).unwrap();
+        assert_eq!(
+            draw_scenario(&map, &draw).unwrap().to_toml(""),
+            drawn.to_toml(""),
+            "the same draw twice"
+        );
+        let path = dir.path().join(format!("s{seed}.toml"));
+        std::fs::write(&path, drawn.to_toml("drawn")).unwrap();
+        let scenario = Scenario::load(&path, None).unwrap();
+        assert!((5..=8).contains(&scenario.poses.len()));
+        assert!(scenario.poses.len() >= drawn.chain_robots);
+        let model = scenario.model(None).unwrap();
+        let chain = minimal_chain(&model, scenario.goal).unwrap();
+        assert_eq!(chain.len(), drawn.chain_robots);
+        assert!((3..=5).contains(&chain.len()));
+        let seer = scenario.poses[0];
+        assert!(model.sees(Point::new(seer.x, seer.y), scenario.goal));
+    }
+}
+
+#[test]
+fn a_draw_that_cannot_be_met_says_why() {
+    use mrbp_cos::floor;
+    use mrbp_sim::{draw_scenario, DrawError, MrbpParams, ScenarioDraw};
+
+    let draw = ScenarioDraw {
+        map_file: PathBuf::from("floor.yaml"),
+        chain_robots: 4..=5,
+        team: 2..=3,
+        seed: 0,
+        params: MrbpParams::default(),
+    };
+    let err = draw_scenario(&floor(), &draw).unwrap_err();
+    assert!(matches!(err, DrawError::Ranges { .. }), "{err}");
+    assert!(err.to_string().contains("smaller than the smallest chain"));
 }

@@ -13,7 +13,7 @@ pub use bitmap::load_bitmap;
 pub use error::MapError;
 pub use movingai::{load_movingai, parse_movingai};
 pub use ros::load_ros;
-pub use write::save_ros;
+pub use write::{save_ros, save_ros_as, RosImage};
 
 use crate::GridMap;
 

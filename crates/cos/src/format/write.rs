@@ -1,15 +1,36 @@
-//! Writing a map as ROS map_server YAML + binary PGM (P5), as map_saver does: free cells 254,
-//! occupied 0, thresholds 0.65 and 0.196, trinary.
+//! Writing a map as ROS map_server YAML + binary PGM (P5), as map_saver does, or + an 8-bit
+//! grey PNG (map_server reads both; PNG is a hundred times smaller for generated floors): free
+//! cells 254, occupied 0, thresholds 0.65 and 0.196, trinary.
 
 use std::path::Path;
+
+use image::ImageEncoder as _;
 
 use crate::format::MapError;
 use crate::GridMap;
 
+/// The image a ROS map YAML names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RosImage {
+    /// Binary PGM (P5), what map_saver writes.
+    Pgm,
+    /// 8-bit grey PNG.
+    Png,
+}
+
 /// Writes `yaml_path` and a PGM beside it with the same stem; the YAML names the PGM by its
 /// file name, so the pair can be moved together.
 pub fn save_ros(map: &GridMap, yaml_path: &Path) -> Result<(), MapError> {
-    let pgm_path = yaml_path.with_extension("pgm");
+    save_ros_as(map, yaml_path, RosImage::Pgm)
+}
+
+/// [`save_ros`] with the image in the format `image`.
+pub fn save_ros_as(map: &GridMap, yaml_path: &Path, image: RosImage) -> Result<(), MapError> {
+    let extension = match image {
+        RosImage::Pgm => "pgm",
+        RosImage::Png => "png",
+    };
+    let pgm_path = yaml_path.with_extension(extension);
     let pgm_name = pgm_path
         .file_name()
         .and_then(|n| n.to_str())
@@ -20,12 +41,30 @@ pub fn save_ros(map: &GridMap, yaml_path: &Path) -> Result<(), MapError> {
         })?
         .to_string();
     let (w, h) = (map.width(), map.height());
-    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    let mut grey = Vec::with_capacity(w * h);
     for y in (0..h).rev() {
         for x in 0..w {
-            pgm.push(if map.cells()[y * w + x] { 0 } else { 254 });
+            grey.push(if map.cells()[y * w + x] { 0 } else { 254 });
         }
     }
+    let pgm = match image {
+        RosImage::Pgm => {
+            let mut bytes = format!("P5\n{w} {h}\n255\n").into_bytes();
+            bytes.extend_from_slice(&grey);
+            bytes
+        }
+        RosImage::Png => {
+            let mut bytes = Vec::new();
+            image::codecs::png::PngEncoder::new(&mut bytes)
+                .write_image(&grey, w as u32, h as u32, image::ExtendedColorType::L8)
+                .map_err(|e| MapError::Field {
+                    path: pgm_path.clone(),
+                    field: "image",
+                    message: format!("cannot encode the PNG: {e}"),
+                })?;
+            bytes
+        }
+    };
     let o = map.origin();
     let yaml = format!(
         "image: {pgm_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",

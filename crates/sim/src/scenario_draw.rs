@@ -1,0 +1,191 @@
+//! Scenarios drawn on a map from a seed, as the paper set up its own: a start and a goal
+//! whose minimal chain needs a given number of robots, robot 0 standing where the chain meets
+//! the goal (the robot the paper placed by hand), the rest of the team at random poses.
+
+use std::ops::RangeInclusive;
+use std::path::PathBuf;
+
+use mrbp_cos::{minimal_chain, ChainOfSight, DistanceField, FreeSpace, GridMap, Point};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use thiserror::Error;
+
+use crate::MrbpParams;
+
+/// Starts tried before giving up.
+const STARTS: usize = 12;
+/// Goals tried per start.
+const GOALS_PER_START: usize = 300;
+/// The start stands at least this far from any wall, metres: a base point in the open.
+const START_CLEARANCE_M: f64 = 0.5;
+/// The start's region holds at least this share of the map's free space (not a pocket).
+const START_REGION_SHARE: f64 = 0.5;
+
+/// What to draw.
+#[derive(Debug, Clone)]
+pub struct ScenarioDraw {
+    /// The map as the scenario file names it (relative to where the scenario is written).
+    pub map_file: PathBuf,
+    /// Robots the minimal chain may need.
+    pub chain_robots: RangeInclusive<usize>,
+    /// Robots in the team (at least the chain's).
+    pub team: RangeInclusive<usize>,
+    /// The seed of every choice, and the scenario's own seed.
+    pub seed: u64,
+    /// The model's parameters the minimal chain is planned with.
+    pub params: MrbpParams,
+}
+
+/// A drawn scenario and the minimal chain it needs.
+#[derive(Debug, Clone)]
+pub struct DrawnScenario {
+    /// The map as the scenario names it.
+    pub map_file: PathBuf,
+    /// The start, metres.
+    pub start: Point,
+    /// The goal, metres.
+    pub goal: Point,
+    /// Robots in the team.
+    pub robots: usize,
+    /// Robot 0's pose `[x, y, theta]`: the minimal chain's location that sees the goal,
+    /// facing it.
+    pub seer: [f64; 3],
+    /// The scenario's seed (the random poses of the other robots).
+    pub seed: u64,
+    /// Robots in its minimal chain.
+    pub chain_robots: usize,
+}
+
+impl DrawnScenario {
+    /// The scenario file's text: the default MRBP parameters, no faults, 300 s.
+    pub fn to_toml(&self, comment: &str) -> String {
+        let [x, y, theta] = self.seer;
+        let mut text = String::new();
+        for line in comment.lines() {
+            text.push_str(&format!("# {line}\n"));
+        }
+        text.push_str(&format!(
+            "map = {:?}\nstart = [{:.3}, {:.3}]\ngoal = [{:.3}, {:.3}]\nseed = {}\nduration_s = 300\n\n[team]\nrobots = {}\nposes = [[{x:.3}, {y:.3}, {theta:.3}]]\n",
+            self.map_file.to_string_lossy(),
+            self.start.x,
+            self.start.y,
+            self.goal.x,
+            self.goal.y,
+            self.seed,
+            self.robots,
+        ));
+        text
+    }
+}
+
+/// Why no scenario was drawn.
+#[derive(Debug, Error)]
+pub enum DrawError {
+    /// The ranges make no scenario: empty, or a team smaller than the chain.
+    #[error("chain of {chain:?} robots with a team of {team:?}: {reason}")]
+    Ranges {
+        /// The chain range asked for.
+        chain: RangeInclusive<usize>,
+        /// The team range asked for.
+        team: RangeInclusive<usize>,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// The map has no open place for a start.
+    #[error("no free cell {START_CLEARANCE_M} m from every wall in a region holding half the free space")]
+    NoStart,
+    /// Every start and goal tried needed a chain outside the range.
+    #[error("no start and goal among {tried} tried need a chain of {chain:?} robots")]
+    NoGoal {
+        /// Start and goal pairs tried.
+        tried: usize,
+        /// The chain range asked for.
+        chain: RangeInclusive<usize>,
+    },
+    /// The model could not be built.
+    #[error("the model: {0}")]
+    Model(String),
+}
+
+/// Draws a scenario on `map` (the same draw, map and seed give the same scenario).
+pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario, DrawError> {
+    let ranges = |reason| DrawError::Ranges {
+        chain: draw.chain_robots.clone(),
+        team: draw.team.clone(),
+        reason,
+    };
+    if draw.chain_robots.is_empty() || draw.team.is_empty() || *draw.chain_robots.start() == 0 {
+        return Err(ranges("a range is empty or allows a chain of none"));
+    }
+    if draw.team.end() < draw.chain_robots.start() {
+        return Err(ranges(
+            "the largest team is smaller than the smallest chain",
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(draw.seed);
+    let radius = draw.params.robot_radius_m;
+    let body = FreeSpace::inflate(map, radius);
+    let open = FreeSpace::inflate(map, START_CLEARANCE_M.max(radius));
+    let open_cells: Vec<usize> = (0..map.len())
+        .filter(|&i| open.is_free(map.cell_at(i)))
+        .collect();
+    let map_free: Vec<usize> = (0..map.len()).filter(|&i| !map.cells()[i]).collect();
+    if open_cells.is_empty() || map_free.is_empty() {
+        return Err(DrawError::NoStart);
+    }
+    // The chain length is drawn first, so that long chains are not left to chance (random
+    // goals mostly need short ones); any length in range is taken once half the starts
+    // failed to give the drawn one.
+    let wanted = rng.random_range(draw.chain_robots.clone());
+    let mut tried = 0;
+    for attempt in 0..STARTS {
+        let accept = |n: usize| {
+            if attempt < STARTS / 2 {
+                n == wanted
+            } else {
+                draw.chain_robots.contains(&n)
+            }
+        };
+        let Some(start) = (0..100).find_map(|_| {
+            let cell = map.cell_at(open_cells[rng.random_range(0..open_cells.len())]);
+            let region = body.reachable(&DistanceField::from_cell(&body, cell));
+            (region.free_count() as f64 >= START_REGION_SHARE * body.free_count() as f64)
+                .then(|| map.center_of(cell))
+        }) else {
+            return Err(DrawError::NoStart);
+        };
+        let model = ChainOfSight::build(map.clone(), start, draw.params.cos_params(), None)
+            .map_err(|e| DrawError::Model(e.to_string()))?;
+        for _ in 0..GOALS_PER_START {
+            tried += 1;
+            let goal = map.center_of(map.cell_at(map_free[rng.random_range(0..map_free.len())]));
+            let Some(chain) = minimal_chain(&model, goal) else {
+                continue;
+            };
+            if !accept(chain.len()) {
+                continue;
+            }
+            let seer = *chain.last().expect("a chain in range has a robot");
+            let at = model.lattice().point(seer);
+            let lo = (*draw.team.start()).max(chain.len());
+            let robots = rng.random_range(lo..=*draw.team.end());
+            return Ok(DrawnScenario {
+                map_file: draw.map_file.clone(),
+                start,
+                goal,
+                robots,
+                seer: [at.x, at.y, heading(at, goal)],
+                seed: draw.seed,
+                chain_robots: chain.len(),
+            });
+        }
+    }
+    Err(DrawError::NoGoal {
+        tried,
+        chain: draw.chain_robots.clone(),
+    })
+}
+
+fn heading(from: Point, to: Point) -> f64 {
+    (to.y - from.y).atan2(to.x - from.x)
+}
