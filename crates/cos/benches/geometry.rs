@@ -6,7 +6,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use mrbp_cos::{
     build_psi, floor, sees, Cell, ChainOfSight, Clearance, CosParams, DistanceField, FreeSpace,
-    GridMap, Lattice, LatticeGraph, Point,
+    GridMap, Lattice, LatticeGraph, Point, PsiTarget,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -93,8 +93,16 @@ fn psi(c: &mut Criterion) {
     let mut group = c.benchmark_group("psi");
     group.sample_size(10);
     let clearance = Clearance::of(&map);
+    // The tuned variant's target rule adds a breadth-first search over planning links.
+    let fewest = CosParams {
+        psi_target: PsiTarget::FewestLinks,
+        ..params
+    };
     group.bench_function("floor", |b| {
         b.iter(|| build_psi(&map, &clearance, &lattice, start, &d, &params))
+    });
+    group.bench_function("floor, fewest links", |b| {
+        b.iter(|| build_psi(&map, &clearance, &lattice, start, &d, &fewest))
     });
     let big = blocks(2000, 0.35, 3);
     let start = Point::new(50.5, 50.5);
@@ -103,6 +111,9 @@ fn psi(c: &mut Criterion) {
     let clearance = Clearance::of(&big);
     group.bench_function("2000x2000", |b| {
         b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &params))
+    });
+    group.bench_function("2000x2000, fewest links", |b| {
+        b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &fewest))
     });
     group.finish();
 }

@@ -12,6 +12,21 @@ pub enum PsiRule {
     Paper,
 }
 
+/// Which location a `psi` row points to (its target `t(l)`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum PsiTarget {
+    /// The paper's: among the locations `l` links to, the one nearest the start by geodesic
+    /// distance. Greedy: a chain grown by following it from the goal may need more robots
+    /// than the minimal chain (it heads for the start's door even where the start is seen
+    /// better from elsewhere).
+    #[default]
+    Geodesic,
+    /// Among the locations `l` links to, those fewest planning links from the start, and of
+    /// them the nearest by geodesic distance: following targets from any location reaches
+    /// the start in as few links as any chain from there can.
+    FewestLinks,
+}
+
 /// How a neighbour's shared belief `b_k` rules out locations in the occupancy factor `O`
 /// (paper Eq. 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -49,6 +64,8 @@ pub struct CosParams {
     pub distance_floor: f64,
     /// The rule for rows of locations that see the start.
     pub psi_rule: PsiRule,
+    /// Which location a row points to.
+    pub psi_target: PsiTarget,
     /// How neighbours' shared beliefs enter the occupancy factor.
     pub occupancy: OccupancyRule,
     /// Weight of the backward half of `psi` (0: the paper's kernel). The paper's `psi`
@@ -72,6 +89,7 @@ impl Default for CosParams {
             sigma_psi_m: 0.5,
             distance_floor: 0.01,
             psi_rule: PsiRule::SeesStartUniform,
+            psi_target: PsiTarget::Geodesic,
             occupancy: OccupancyRule::Belief,
             psi_backward: 0.0,
         }

@@ -1,7 +1,8 @@
 //! The compatibility `psi` of SPEC sec. 4, built row by row in parallel.
 //!
-//! Row `l`: its target `t(l)` is the location `l` sees with the smallest geodesic distance to
-//! the start (ties: the one farther from `l`); the row is `[sees(l, x)] * exp(-|x - t|^2 /
+//! Row `l`: its target `t(l)` is the location `l` links to with the smallest geodesic distance
+//! to the start (ties: the one farther from `l`), or, under [`PsiTarget::FewestLinks`], the
+//! one fewest links from the start and among those the nearest by geodesic distance; the row is `[sees(l, x)] * exp(-|x - t|^2 /
 //! (2 sigma^2))` over the locations within `3 sigma` of `t`, normalised. Finding `t(l)` does
 //! not test sight to every location in range: the candidates in range are sorted by distance
 //! to the start and tested in that order, and the first one seen is the target.
@@ -9,16 +10,17 @@
 use mrbp_bp::{KernelError, SparseKernel};
 use rayon::prelude::*;
 
+use crate::link_hops::{link_hops, UNREACHED};
 use crate::{
     sees_fixed_with_margin, sees_with_margin, Clearance, CosParams, GridMap, Lattice, LocationId,
-    Point, PsiRule,
+    Point, PsiRule, PsiTarget,
 };
 
 /// The version of what [`build_psi`] computes, part of the psi cache key: bump it with every
 /// change to the rows `build_psi` returns (or to the lattice they are over), or a cache
 /// written before the change is served after it. 7: planning links with a margin, one margin
-/// to the start, locations reachable from the start only.
-pub const PSI_VERSION: u32 = 7;
+/// to the start, locations reachable from the start only. 8: the fewest-links target.
+pub const PSI_VERSION: u32 = 8;
 
 /// Builds `psi` for a lattice. `start_distance` holds each location's geodesic distance to
 /// the start (`f32::INFINITY` when unreachable).
@@ -31,17 +33,28 @@ pub fn build_psi(
     params: &CosParams,
 ) -> Result<SparseKernel, KernelError> {
     let ids: Vec<LocationId> = lattice.ids().collect();
+    let sight = Sight {
+        map,
+        clearance,
+        range: params.sight_range_m,
+        margin: params.link_margin_m,
+    };
+    let hops = match params.psi_target {
+        PsiTarget::Geodesic => None,
+        PsiTarget::FewestLinks => Some(link_hops(
+            lattice,
+            params.sight_range_m,
+            |p| sight.links_to_fixed(p, start),
+            |p, q| sight.links(p, q),
+        )),
+    };
+    let order = TargetOrder {
+        start_distance,
+        hops: hops.as_deref(),
+    };
     let rows: Vec<Row> = ids
         .par_iter()
-        .map(|&l| {
-            let sight = Sight {
-                map,
-                clearance,
-                range: params.sight_range_m,
-                margin: params.link_margin_m,
-            };
-            row(&sight, lattice, start, start_distance, params, l)
-        })
+        .map(|&l| row(&sight, lattice, start, &order, params, l))
         .collect();
     let rows = if params.psi_backward > 0.0 {
         both_ways(rows, params.psi_backward as f32)
@@ -130,7 +143,7 @@ fn row(
     sight: &Sight<'_>,
     lattice: &Lattice,
     start: Point,
-    start_distance: &[f32],
+    order: &TargetOrder<'_>,
     params: &CosParams,
     l: LocationId,
 ) -> Row {
@@ -155,7 +168,7 @@ fn row(
         }
     }
     if entries.is_empty() {
-        let target = target_of(sight, lattice, start_distance, p, &in_range);
+        let target = target_of(sight, lattice, order, l, &in_range);
         entries = around_target(sight, lattice, params, p, lattice.point(target), &in_range);
     }
     if entries.is_empty() {
@@ -172,29 +185,48 @@ fn row(
     }
 }
 
-/// `t(l)`: among the locations in range that `p` sees, the one nearest to the start by
-/// geodesic distance, ties to the one farther from `p`, then to the lower id. `p`'s own
-/// location is in range and seen, so there is always one.
+/// How candidate targets are ranked: by link hops from the start first when they are known,
+/// then by geodesic distance to the start.
+struct TargetOrder<'a> {
+    start_distance: &'a [f32],
+    hops: Option<&'a [u32]>,
+}
+
+/// `t(l)`: among the locations in range that `l` links to, the first by [`TargetOrder`],
+/// ties to the one farther from `l`, then to the lower id. `l` itself is in range and
+/// linked, so there is always one. With hops known, candidates more than one hop nearer the
+/// start than `l` are skipped: they cannot link to it, or `l` would be nearer itself.
 fn target_of(
     sight: &Sight<'_>,
     lattice: &Lattice,
-    start_distance: &[f32],
-    p: Point,
+    order: &TargetOrder<'_>,
+    l: LocationId,
     in_range: &[LocationId],
 ) -> LocationId {
-    let mut order: Vec<(f32, f64, LocationId)> = in_range
+    let p = lattice.point(l);
+    let hops = |x: LocationId| order.hops.map_or(0, |h| h[x.index()]);
+    let nearest_possible = match hops(l) {
+        UNREACHED | 0 => 0,
+        h => h - 1,
+    };
+    let mut ranked: Vec<(u32, f32, f64, LocationId)> = in_range
         .iter()
-        .map(|&x| (start_distance[x.index()], lattice.point(x).distance(p), x))
+        .filter(|&&x| hops(x) >= nearest_possible)
+        .map(|&x| {
+            let d = order.start_distance[x.index()];
+            (hops(x), d, lattice.point(x).distance(p), x)
+        })
         .collect();
-    order.sort_by(|a, b| {
-        a.0.total_cmp(&b.0)
-            .then(b.1.total_cmp(&a.1))
-            .then(a.2.cmp(&b.2))
+    ranked.sort_by(|a, b| {
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(b.2.total_cmp(&a.2))
+            .then(a.3.cmp(&b.3))
     });
-    order
+    ranked
         .iter()
-        .find(|&&(_, _, x)| sight.links(p, lattice.point(x)))
-        .map(|&(_, _, x)| x)
+        .find(|&&(_, _, _, x)| sight.links(p, lattice.point(x)))
+        .map(|&(_, _, _, x)| x)
         .unwrap_or_else(|| lattice.nearest(p).unwrap_or(LocationId(0)))
 }
 

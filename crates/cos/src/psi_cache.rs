@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use mrbp_bp::SparseKernel;
 use sha2::{Digest, Sha256};
 
-use crate::{CosParams, GridMap, Point, PsiRule, PSI_VERSION};
+use crate::{CosParams, GridMap, Point, PsiRule, PsiTarget, PSI_VERSION};
 
 const MAGIC: &[u8; 8] = b"MRBPPSI3";
 
@@ -50,6 +50,10 @@ pub fn cache_key(map: &GridMap, start: Point, params: &CosParams) -> [u8; 32] {
     h.update([match params.psi_rule {
         PsiRule::SeesStartUniform => 0u8,
         PsiRule::Paper => 1u8,
+    }]);
+    h.update([match params.psi_target {
+        PsiTarget::Geodesic => 0u8,
+        PsiTarget::FewestLinks => 1u8,
     }]);
     h.update(params.psi_backward.to_le_bytes());
     h.finalize().into()

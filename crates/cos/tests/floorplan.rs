@@ -94,3 +94,72 @@ fn a_png_backed_ros_map_reads_back_cell_for_cell() {
     assert!(dir.path().join("office.png").exists());
     assert_eq!(load_map(&yaml).unwrap(), map);
 }
+
+/// Steps from `l` along the rows' targets (a row's heaviest entry) until a row that advises
+/// nothing (its location links to the start).
+fn steps_to_start(model: &mrbp_cos::ChainOfSight, l: mrbp_cos::LocationId) -> usize {
+    let psi = model.psi();
+    let mut at = l.index();
+    for steps in 0..model.lattice().len() {
+        if psi.is_uniform_row(at) {
+            return steps;
+        }
+        let (columns, weights) = psi.row(at);
+        let best = weights
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+            .map(|(k, _)| columns[k] as usize)
+            .expect("a row that advises has entries");
+        at = best;
+    }
+    panic!("the targets from {l:?} loop");
+}
+
+#[test]
+fn following_fewest_links_targets_from_the_goal_builds_a_minimal_chain() {
+    use mrbp_cos::{minimal_chain, ChainOfSight, CosParams, PsiTarget};
+
+    let params = CosParams {
+        psi_target: PsiTarget::FewestLinks,
+        ..CosParams::default()
+    };
+    let mut longer_with_geodesic = 0;
+    let mut goals = 0;
+    for seed in [2, 3] {
+        let kind = if seed == 3 {
+            FloorKind::Hall
+        } else {
+            FloorKind::Office
+        };
+        let map = generate_floor(&spec(kind, seed)).unwrap();
+        let start = Point::new(16.0, 11.5);
+        let (Ok(fewest), Ok(geodesic)) = (
+            ChainOfSight::build(map.clone(), start, params, None),
+            ChainOfSight::build(map, start, CosParams::default(), None),
+        ) else {
+            panic!("seed {seed}: the start is free on every generated floor");
+        };
+        for gx in (3..31).step_by(4) {
+            for gy in (3..21).step_by(3) {
+                let goal = Point::new(gx as f64 + 0.25, gy as f64 + 0.25);
+                let Some(chain) = minimal_chain(&fewest, goal) else {
+                    continue;
+                };
+                let Some(&end) = chain.last() else {
+                    continue;
+                };
+                goals += 1;
+                assert_eq!(
+                    steps_to_start(&fewest, end) + 1,
+                    chain.len(),
+                    "seed {seed}, goal {goal:?}"
+                );
+                longer_with_geodesic +=
+                    usize::from(steps_to_start(&geodesic, end) + 1 > chain.len());
+            }
+        }
+    }
+    assert!(goals >= 20, "only {goals} goals reached");
+    println!("{longer_with_geodesic} of {goals} chains are longer with geodesic targets");
+}

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use mrbp_bp::{
     advice, belief, cavity, normalise_in_place, AllocationModel, Distribution, Normalisation,
+    SparseKernel,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -734,9 +735,18 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// The advice `m_{self, j}` (Eq. 2): the cavity product of the local evidence and every
     /// other neighbour's advice, through the compatibility kernel.
     fn advice_to(&mut self, j: RobotId) -> Distribution {
-        let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
-        let h = cavity(&self.evidence, others, usize::MAX);
-        let (m, how) = advice(&h, self.model.compatibility(), self.model.allowed());
+        let psi = self.model.compatibility();
+        let allowed = self.model.allowed();
+        let (m, how) = match self.allocation {
+            Some(a) if self.config.rules.advise_from_allocation => {
+                allocation_advice(psi, a, allowed)
+            }
+            _ => {
+                let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
+                let h = cavity(&self.evidence, others, usize::MAX);
+                advice(&h, psi, allowed)
+            }
+        };
         if how == Normalisation::Degenerate {
             self.degenerate();
         }
@@ -747,6 +757,23 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         self.counters.degenerate_updates += 1;
         self.events.push_back(Event::DegenerateUpdate);
     }
+}
+
+/// The advice of a node that stands at `state`: its `psi` row, as a distribution (the row's
+/// uniform part spread over every state).
+fn allocation_advice(
+    psi: &SparseKernel,
+    state: usize,
+    allowed: Option<&[bool]>,
+) -> (Distribution, Normalisation) {
+    let n = psi.columns();
+    let mut out = vec![psi.uniform_weight(state) / n as f32; n];
+    let (columns, weights) = psi.row(state);
+    for (&c, &w) in columns.iter().zip(weights) {
+        out[c as usize] += w;
+    }
+    let how = normalise_in_place(&mut out, allowed);
+    (Distribution::from_normalised(out), how)
 }
 
 /// `(1 - lambda) new + lambda old`: both are distributions over the same states (the
@@ -806,6 +833,20 @@ mod tests {
             let done = !h.search(Some(state), t1 + SEARCH_DWELL, None);
             assert_eq!(done, state == 2, "state {state}");
         }
+    }
+
+    #[test]
+    fn advice_from_an_allocation_is_its_row_and_a_uniform_row_is_uniform() {
+        let rows = vec![vec![(1, 0.75), (2, 0.25)], vec![], vec![(0, 1.0)]];
+        let psi = SparseKernel::from_rows(3, rows)
+            .unwrap()
+            .with_uniform_parts(vec![(1, 1.0)])
+            .unwrap();
+        let (m, how) = allocation_advice(&psi, 0, None);
+        assert_eq!(how, Normalisation::Normal);
+        assert_eq!(m.as_slice(), &[0.0, 0.75, 0.25]);
+        let (u, _) = allocation_advice(&psi, 1, None);
+        assert!(u.as_slice().iter().all(|&p| (p - 1.0 / 3.0).abs() < 1e-6));
     }
 
     #[test]

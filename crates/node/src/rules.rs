@@ -43,6 +43,12 @@ pub struct ChainRules {
     /// without becoming a root crossed off (the root's body may stand on the best one).
     /// Without it, nobody else knows where the goal is.
     pub root_succession: bool,
+    /// A node advises from where it stands, not from what it believes: its advice is the
+    /// compatibility row of its allocation, so every location it recommends links to the
+    /// location it holds. The paper's advice sums the rows of every location weighted by
+    /// the sender's cavity belief, and a recipient may take a location that links only to
+    /// one the sender does not hold.
+    pub advise_from_allocation: bool,
 }
 
 /// How long a successor follows a lost root's last belief.
@@ -58,6 +64,7 @@ impl ChainRules {
         recruits_keep_stage: false,
         single_root: false,
         root_succession: false,
+        advise_from_allocation: false,
     };
 
     /// Every rule on, advice expiring after 3 s.
@@ -69,6 +76,7 @@ impl ChainRules {
         recruits_keep_stage: true,
         single_root: true,
         root_succession: true,
+        advise_from_allocation: true,
     };
 }
 

@@ -58,12 +58,33 @@ fn held(c: &Corridor, s: &mut Swarm<Corridor>, seconds: u64) -> f64 {
     standing as f64 / seconds as f64
 }
 
+/// Drives until the allocations have formed a chain at five checks in a row, a second apart
+/// (the simulator's criterion: a chain standing 5 s); false if not within `limit`.
+fn stands(c: &Corridor, s: &mut Swarm<Corridor>, limit: Instant) -> bool {
+    let mut run = 0;
+    while s.now() < limit {
+        let next = s.now() + Duration::from_secs(1);
+        s.drive(next);
+        run = if c.is_chain(GOAL, &s.allocations()) {
+            run + 1
+        } else {
+            0
+        };
+        if run == 5 {
+            return true;
+        }
+    }
+    false
+}
+
 #[test]
 fn under_the_tuned_rules_a_chain_forms_and_holds_on_every_seed() {
     for seed in 0..10 {
         let (c, mut s) = swarm(seed, ChainRules::TUNED, &POSITIONS, lossless(seed));
-        let formed = s.drive_until(secs(60), |s| c.is_chain(GOAL, &s.allocations()));
-        assert!(formed.is_some(), "seed {seed}: no chain in 60 s");
+        assert!(
+            stands(&c, &mut s, secs(60)),
+            "seed {seed}: no chain stood in 60 s"
+        );
         let fraction = held(&c, &mut s, 60);
         assert!(fraction >= 0.95, "seed {seed}: held {fraction}");
     }

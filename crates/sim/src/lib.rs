@@ -27,7 +27,7 @@ pub mod sensing;
 pub mod trial;
 pub mod world;
 
-pub use params::{MrbpParams, OccupancyName, PsiRuleName, Variant, NAV_MARGIN_M};
+pub use params::{MrbpParams, OccupancyName, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M};
 pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot};
 pub use scenario::{
     CutVertex, Fault, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,

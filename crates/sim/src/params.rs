@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule};
+use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule, PsiTarget};
 use mrbp_node::{ChainRules, NodeConfig};
 
 use crate::nav::NavConfig;
@@ -21,6 +21,17 @@ pub enum PsiRuleName {
     SeesStartUniform,
     /// The paper's literal rule: such a location's target is the start itself.
     Paper,
+}
+
+/// Which location a `psi` row points to (see [`mrbp_cos::PsiTarget`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PsiTargetName {
+    /// The paper's: the linked location nearest the start by geodesic distance.
+    #[default]
+    Geodesic,
+    /// The linked location fewest planning links from the start (then nearest by geodesic).
+    FewestLinks,
 }
 
 /// How neighbours' shared beliefs rule out locations (see [`mrbp_cos::OccupancyRule`]).
@@ -80,6 +91,8 @@ pub struct MrbpParams {
     pub distance_floor: f64,
     /// The psi rule.
     pub psi_rule: PsiRuleName,
+    /// Which location a `psi` row points to.
+    pub psi_target: PsiTargetName,
     /// How neighbours' shared beliefs enter the occupancy factor `O`.
     pub occupancy: OccupancyName,
     /// Weight of `psi`'s backward half, toward the goal (0: the paper's kernel; see
@@ -119,6 +132,9 @@ pub struct MrbpParams {
     /// Chain rule: a root's recruit takes the place of a lost root
     /// ([`ChainRules::root_succession`]).
     pub root_succession: bool,
+    /// Advice is the compatibility row of the sender's allocation
+    /// ([`ChainRules::advise_from_allocation`]).
+    pub advise_from_allocation: bool,
 }
 
 impl Default for MrbpParams {
@@ -139,6 +155,7 @@ impl MrbpParams {
             sigma_psi_m: 0.5,
             distance_floor: 0.01,
             psi_rule: PsiRuleName::SeesStartUniform,
+            psi_target: PsiTargetName::Geodesic,
             occupancy: OccupancyName::Belief,
             psi_backward: 0.0,
             beacon_period_s: 0.5,
@@ -155,6 +172,7 @@ impl MrbpParams {
             recruits_keep_stage: false,
             single_root: false,
             root_succession: false,
+            advise_from_allocation: false,
         }
     }
 
@@ -169,13 +187,15 @@ impl MrbpParams {
     ///
     /// And the chain rules ([`ChainRules::TUNED`]), which answer the paper's own open issues:
     /// advice to one successor (alternating with shares), expiring after 3 s, stages from
-    /// the root, recruits that keep their stage, one root. Their measurements are in the
-    /// README and `docs/model.md`.
+    /// the root, recruits that keep their stage, one root, root succession, advice from the
+    /// allocation; and `psi` rows that point to the linked location fewest links from the
+    /// start. Their measurements are in the README and `docs/model.md`.
     pub fn tuned() -> Self {
         let rules = ChainRules::TUNED;
         Self {
             variant: Variant::Tuned,
             sigma_goal_m: 0.25,
+            psi_target: PsiTargetName::FewestLinks,
             successor_advice: rules.successor,
             alternate_successor: rules.alternate,
             advice_expiry_s: rules.advice_expiry.map_or(0.0, |e| e.as_secs_f64()),
@@ -183,6 +203,7 @@ impl MrbpParams {
             recruits_keep_stage: rules.recruits_keep_stage,
             single_root: rules.single_root,
             root_succession: rules.root_succession,
+            advise_from_allocation: rules.advise_from_allocation,
             ..Self::paper()
         }
     }
@@ -219,6 +240,7 @@ struct MrbpTable {
     sigma_psi_m: Option<f64>,
     distance_floor: Option<f64>,
     psi_rule: Option<PsiRuleName>,
+    psi_target: Option<PsiTargetName>,
     occupancy: Option<OccupancyName>,
     psi_backward: Option<f64>,
     beacon_period_s: Option<f64>,
@@ -235,6 +257,7 @@ struct MrbpTable {
     recruits_keep_stage: Option<bool>,
     single_root: Option<bool>,
     root_succession: Option<bool>,
+    advise_from_allocation: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -249,6 +272,7 @@ impl From<MrbpTable> for MrbpParams {
             sigma_psi_m: t.sigma_psi_m.unwrap_or(d.sigma_psi_m),
             distance_floor: t.distance_floor.unwrap_or(d.distance_floor),
             psi_rule: t.psi_rule.unwrap_or(d.psi_rule),
+            psi_target: t.psi_target.unwrap_or(d.psi_target),
             occupancy: t.occupancy.unwrap_or(d.occupancy),
             psi_backward: t.psi_backward.unwrap_or(d.psi_backward),
             beacon_period_s: t.beacon_period_s.unwrap_or(d.beacon_period_s),
@@ -265,6 +289,7 @@ impl From<MrbpTable> for MrbpParams {
             recruits_keep_stage: t.recruits_keep_stage.unwrap_or(d.recruits_keep_stage),
             single_root: t.single_root.unwrap_or(d.single_root),
             root_succession: t.root_succession.unwrap_or(d.root_succession),
+            advise_from_allocation: t.advise_from_allocation.unwrap_or(d.advise_from_allocation),
         }
     }
 }
@@ -351,6 +376,10 @@ impl MrbpParams {
                 PsiRuleName::SeesStartUniform => PsiRule::SeesStartUniform,
                 PsiRuleName::Paper => PsiRule::Paper,
             },
+            psi_target: match self.psi_target {
+                PsiTargetName::Geodesic => PsiTarget::Geodesic,
+                PsiTargetName::FewestLinks => PsiTarget::FewestLinks,
+            },
             occupancy: match self.occupancy {
                 OccupancyName::Belief => OccupancyRule::Belief,
                 OccupancyName::Claim => OccupancyRule::Claim,
@@ -419,6 +448,7 @@ impl MrbpParams {
             recruits_keep_stage: self.recruits_keep_stage,
             single_root: self.single_root,
             root_succession: self.root_succession,
+            advise_from_allocation: self.advise_from_allocation,
         }
     }
 }

@@ -28,8 +28,9 @@ pub fn observation(
 }
 
 /// The locations `M(x)` rules out: those with a laser hit on something that is not on the
-/// map (another robot, an obstacle) within a body's radius plus 0.2 m,
-/// except the ones the robot itself stands on (as near to its own position).
+/// map (another robot, an obstacle) within a body's radius plus 0.2 m, except the ones the
+/// robot itself stands on (as near to its own position) when the hit is farther than a
+/// body's radius from them.
 ///
 /// A hit is on the map when the beam, continued a little, enters an occupied cell: such hits
 /// are walls, which the lattice already keeps its distance from, and must not rule out the
@@ -47,16 +48,19 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
         if !map.is_free_point(past) {
             continue;
         }
-        // The robot stands on the locations around itself: what it sees beside it never
-        // rules those out (another robot brushing past would otherwise chase it away).
+        // The robot stands on the locations around itself: what it sees beside it does not
+        // rule those out (another robot brushing past would otherwise chase it away), unless
+        // the hit is within a body's radius of the location: a body stands on it.
         let own = pose.position();
+        let body = model.params().robot_radius_m;
         blocked.extend(
             lattice
                 .around(lattice.coarse_near(hit), rings)
                 .into_iter()
                 .filter(|&id| {
                     let p = lattice.point(id);
-                    p.distance(hit) < reach && p.distance(own) >= reach
+                    let d = p.distance(hit);
+                    d < body || (d < reach && p.distance(own) >= reach)
                 }),
         );
     }
@@ -112,6 +116,16 @@ mod tests {
         let pose = Pose::new(4.0, 2.0, 0.0);
         let own = model.lattice().nearest(pose.position()).unwrap();
         assert!(!blocked_locations(&model, pose, &scan(0.25)).contains(&own));
+    }
+
+    #[test]
+    fn a_location_beside_the_robot_with_a_body_on_it_is_ruled_out() {
+        // A dead robot's body 0.35 m ahead; the location at (4.25, 1.75) is 0.36 m from the
+        // robot (it would be the robot's own) but 0.1 m from the hit: a body stands on it.
+        let model = room();
+        let pose = Pose::new(3.9, 1.85, 0.0);
+        let under = model.lattice().nearest(Point::new(4.25, 1.75)).unwrap();
+        assert!(blocked_locations(&model, pose, &scan(0.35)).contains(&under));
     }
 
     #[test]
