@@ -611,12 +611,16 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
     }
 
-    /// Stages a predecessor may have: fewer than the robots this node ever heard (a chain
-    /// before it has that many distinct robots), and never [`MAX_STAGE`]. Stale advice
-    /// around a loop of robots counts stages up, as distance-vector routing counts to
-    /// infinity; the bound breaks the loop within a few messages.
+    /// Stages a predecessor may have: at most twice the robots this node ever heard, and
+    /// never [`MAX_STAGE`]. Stale advice around a loop of robots counts stages up, as
+    /// distance-vector routing counts to infinity; the bound breaks the loop within a few
+    /// messages. It cannot be the robots heard alone: with a short radio range the end of a
+    /// chain hears its predecessor and little else (a bound of one refused every recruit
+    /// at stage 2 and beyond, and robots at the far end of the floor never joined).
     fn stage_bound(&self) -> u32 {
-        u32::try_from(self.replay.len()).map_or(MAX_STAGE, |heard| heard.min(MAX_STAGE))
+        u32::try_from(self.replay.len()).map_or(MAX_STAGE, |heard| {
+            heard.saturating_mul(2).saturating_add(1).min(MAX_STAGE)
+        })
     }
 
     /// How long a recruit that lost its place refuses predecessors of its old stage or
@@ -737,15 +741,21 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     fn advice_to(&mut self, j: RobotId) -> Distribution {
         let psi = self.model.compatibility();
         let allowed = self.model.allowed();
+        let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
+        let h = cavity(&self.evidence, others, usize::MAX);
+        let (m, how) = advice(&h, psi, allowed);
         let (m, how) = match self.allocation {
             Some(a) if self.config.rules.advise_from_allocation => {
-                allocation_advice(psi, a, allowed)
+                let (row, _) = allocation_advice(psi, a, allowed);
+                let mixed = row
+                    .as_slice()
+                    .iter()
+                    .zip(m.as_slice())
+                    .map(|(&r, &c)| 0.5 * r + 0.5 * c)
+                    .collect();
+                (Distribution::from_normalised(mixed), how)
             }
-            _ => {
-                let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
-                let h = cavity(&self.evidence, others, usize::MAX);
-                advice(&h, psi, allowed)
-            }
+            _ => (m, how),
         };
         if how == Normalisation::Degenerate {
             self.degenerate();

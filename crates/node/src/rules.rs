@@ -43,11 +43,11 @@ pub struct ChainRules {
     /// without becoming a root crossed off (the root's body may stand on the best one).
     /// Without it, nobody else knows where the goal is.
     pub root_succession: bool,
-    /// A node advises from where it stands, not from what it believes: its advice is the
-    /// compatibility row of its allocation, so every location it recommends links to the
-    /// location it holds. The paper's advice sums the rows of every location weighted by
-    /// the sender's cavity belief, and a recipient may take a location that links only to
-    /// one the sender does not hold.
+    /// A node advises from where it stands as much as from what it believes: half its advice
+    /// is the compatibility row of its allocation, so that the locations it recommends most
+    /// link to the location it holds, and half the paper's advice (the rows of every location
+    /// weighted by its cavity belief), so that a recipient that cannot stand on the row's
+    /// places (a body stands there) still has others.
     pub advise_from_allocation: bool,
 }
 

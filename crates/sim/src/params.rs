@@ -132,7 +132,7 @@ pub struct MrbpParams {
     /// Chain rule: a root's recruit takes the place of a lost root
     /// ([`ChainRules::root_succession`]).
     pub root_succession: bool,
-    /// Advice is the compatibility row of the sender's allocation
+    /// Half of each advice is the compatibility row of the sender's allocation
     /// ([`ChainRules::advise_from_allocation`]).
     pub advise_from_allocation: bool,
 }
