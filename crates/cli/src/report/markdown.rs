@@ -87,10 +87,10 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
 fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
     let _ = writeln!(
         md,
-        "| group | grid point | method | trials | successes | messages (median, min-max) | time to chain, s | robots beyond minimal | distance, m | held | longest stuck, s (median, min-max) | {} |",
+        "| group | grid point | method | trials | successes | messages (median, min-max) | time to chain, s | robots beyond minimal | distance, m | held | longest stuck, s (median, min-max) | contacts (median; with robots) | {} |",
         if fault { "recovery, s" } else { "not completed" }
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for g in groups {
         let f: &Figures = &g.figures;
         let last = if fault {
@@ -100,7 +100,7 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {} | {last} |",
+            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {} | {}; {} | {last} |",
             g.group,
             if g.overrides.is_empty() {
                 "-"
@@ -118,6 +118,8 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
             median(&f.distance_m, 1),
             median(&f.chain_held_fraction, 2),
             range(&f.longest_stuck_s),
+            median(&f.contacts, 0),
+            median(&f.robot_contacts, 0),
         );
     }
     let _ = writeln!(md);

@@ -9,7 +9,7 @@ use super::row::{ResultRow, Status};
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 29] = [
+pub const COLUMNS: [&str; 30] = [
     "id",
     "group",
     "method",
@@ -37,6 +37,7 @@ pub const COLUMNS: [&str; 29] = [
     "killed_at_s",
     "recovered_at_s",
     "collisions",
+    "robot_contacts",
     "longest_stuck_s",
     "wall_s",
 ];
@@ -79,6 +80,7 @@ pub fn line(r: &ResultRow) -> String {
         opt(&r.killed_at_s),
         opt(&r.recovered_at_s),
         opt(&r.collisions),
+        opt(&r.robot_contacts),
         opt(&r.longest_stuck_s),
         format!("{:.3}", r.wall_s),
     ];
@@ -160,6 +162,7 @@ fn row(f: &[String]) -> Result<ResultRow, String> {
         killed_at_s: opt(col("killed_at_s"))?,
         recovered_at_s: opt(col("recovered_at_s"))?,
         collisions: opt(col("collisions"))?,
+        robot_contacts: opt(col("robot_contacts"))?,
         longest_stuck_s: opt(col("longest_stuck_s"))?,
         wall_s: req(col("wall_s"))?,
     })

@@ -93,6 +93,8 @@ pub struct ResultRow {
     pub recovered_at_s: Option<f64>,
     /// Motions cut short at contact.
     pub collisions: Option<u64>,
+    /// Of `collisions`, contacts with another robot.
+    pub robot_contacts: Option<u64>,
     /// The longest time one robot went without progress, seconds.
     pub longest_stuck_s: Option<f64>,
     /// Wall-clock seconds the trial took.
@@ -130,6 +132,7 @@ impl ResultRow {
             killed_at_s: None,
             recovered_at_s: None,
             collisions: None,
+            robot_contacts: None,
             longest_stuck_s: None,
             wall_s,
         }
@@ -163,6 +166,7 @@ impl ResultRow {
             killed_at_s: r.killed_at_s,
             recovered_at_s: r.recovered_at_s,
             collisions: Some(r.counts.collisions),
+            robot_contacts: Some(r.counts.robot_contacts),
             longest_stuck_s: Some(r.counts.longest_stuck_s),
             ..Self::failed(spec, Status::Ok, "", wall_s)
         }

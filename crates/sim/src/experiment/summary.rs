@@ -94,6 +94,10 @@ pub struct Figures {
     pub recovery_s: Option<Stats>,
     /// Per trial, the longest time one robot went without progress, seconds.
     pub longest_stuck_s: Option<Stats>,
+    /// Per trial, contact steps with walls and robots.
+    pub contacts: Option<Stats>,
+    /// Per trial, contact steps with other robots.
+    pub robot_contacts: Option<Stats>,
 }
 
 impl Figures {
@@ -125,6 +129,8 @@ impl Figures {
             chain_held_fraction: stat(&|r| r.chain_formed_at_s.and(r.chain_held_fraction)),
             recovery_s: stat(&ResultRow::recovery_s),
             longest_stuck_s: stat(&|r| r.longest_stuck_s),
+            contacts: stat(&|r| r.collisions.map(|c| c as f64)),
+            robot_contacts: stat(&|r| r.robot_contacts.map(|c| c as f64)),
         }
     }
 }

@@ -82,8 +82,11 @@ pub struct Counts {
     pub degenerate_updates: u64,
     /// Allocation changes over the team.
     pub allocation_changes: u64,
-    /// Motions cut short at contact.
+    /// Motions cut short at contact (steps), with walls and with robots.
     pub collisions: u64,
+    /// Of `collisions`, those against another robot (the rest are walls and unmapped
+    /// obstacles).
+    pub robot_contacts: u64,
     /// The longest time one robot went without progress toward its target, seconds
     /// ([`StuckSpells`](crate::trial::StuckSpells)); 0 when none was ever stuck.
     pub longest_stuck_s: f64,
