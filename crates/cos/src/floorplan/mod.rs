@@ -131,8 +131,11 @@ pub(crate) struct Door {
 /// What a layout leaves for the clutter pass: the rooms' interiors and the doors.
 #[derive(Debug, Default)]
 pub(crate) struct Layout {
+    /// Room interiors, furnished with desks, shelves, tables and cabinets.
     pub rooms: Vec<Rect>,
+    /// Passages: corridors (a cabinet now and then) and halls (tables with chairs).
     pub corridors: Vec<Rect>,
+    /// Every door, kept clear of furniture.
     pub doors: Vec<Door>,
 }
 
