@@ -1,7 +1,8 @@
 //! # mrbp-cos: the chain-of-sight task
 //!
-//! The paper's example problem as an [`mrbp_bp::AllocationModel`]: occupancy-grid maps and
-//! their file formats, the location lattice, geodesic distance, line of sight, the local
+//! The paper's example problem as an [`mrbp_bp::AllocationModel`]: occupancy-grid maps,
+//! their file formats and realistic floors generated from a seed ([`generate_floor`]), the
+//! location lattice, geodesic distance, line of sight, the local
 //! evidence `phi = D * G * O` and the compatibility `psi`, chain checks, the minimal chain and
 //! the centralised baselines.
 //!

@@ -737,7 +737,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     }
 
     /// The advice `m_{self, j}` (Eq. 2): the cavity product of the local evidence and every
-    /// other neighbour's advice, through the compatibility kernel.
+    /// other neighbour's advice, through the compatibility kernel; under
+    /// [`ChainRules::advise_from_allocation`](crate::ChainRules::advise_from_allocation)
+    /// mixed with the kernel's row of the allocation, [`ALLOCATION_SHARE`] of it.
     fn advice_to(&mut self, j: RobotId) -> Distribution {
         let psi = self.model.compatibility();
         let allowed = self.model.allowed();
@@ -751,7 +753,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                     .as_slice()
                     .iter()
                     .zip(m.as_slice())
-                    .map(|(&r, &c)| 0.5 * r + 0.5 * c)
+                    .map(|(&r, &c)| ALLOCATION_SHARE * r + (1.0 - ALLOCATION_SHARE) * c)
                     .collect();
                 (Distribution::from_normalised(mixed), how)
             }
@@ -768,6 +770,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         self.events.push_back(Event::DegenerateUpdate);
     }
 }
+
+/// The share of a node's advice drawn from the row of its allocation under
+/// `advise_from_allocation`: the row alone left a recipient nowhere to go when a body stood
+/// on the row's places (paper-5 kills re-formed 21 of 25 against 24 with half).
+const ALLOCATION_SHARE: f32 = 0.5;
 
 /// The advice of a node that stands at `state`: its `psi` row, as a distribution (the row's
 /// uniform part spread over every state).
