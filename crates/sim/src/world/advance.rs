@@ -114,7 +114,11 @@ fn free_distance(
     want: f64,
     others: &[(usize, Point)],
 ) -> (f64, Blocker) {
-    let mut free = clearance(map, p, radius + want) - radius;
+    let reach = radius + want;
+    let c = clearance(map, p, reach);
+    // Nothing within reach is room for the whole move: `reach - radius` can round below
+    // `want`, and a disc in open space would count as blocked by a wall.
+    let mut free = if c >= reach { want } else { c - radius };
     let mut by = Blocker::Wall;
     for &(j, q) in others {
         let f = p.distance(q) - 2.0 * radius;
@@ -151,6 +155,25 @@ mod tests {
         let back = advance(&map, 0.2, pose, (-0.5, 0.0), 0.05, &other);
         assert_eq!(back.blocked, None);
         assert!((back.driven_m - 0.025).abs() < 1e-12);
+    }
+
+    /// Open space is never a contact. `radius + want - radius` rounds below `want` for many
+    /// radii and steps, and every such step once counted as a wall contact: all 40 contacts
+    /// of one paper-5 trial were in the open.
+    #[test]
+    fn a_disc_in_open_space_is_never_blocked() {
+        let map = open_map();
+        for radius in [0.15, 0.2, 0.25] {
+            for k in 0..200 {
+                let v = 0.01 + 0.003_71 * k as f64;
+                for w in [0.0, 0.4, -1.1] {
+                    let start = Pose::new(2.5, 2.5, 0.7);
+                    let a = advance(&map, radius, start, (v, w), 0.1, &[]);
+                    assert_eq!(a.blocked, None, "radius {radius}, v {v}, w {w}");
+                    assert!((a.driven_m - v * 0.1).abs() < 1e-12);
+                }
+            }
+        }
     }
 
     /// A command with a vanishing forward speed still turns the robot: it once froze a robot
