@@ -67,11 +67,11 @@ impl ChainRules {
         advise_from_allocation: false,
     };
 
-    /// Every rule on, advice expiring after 3 s.
+    /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
     pub const TUNED: ChainRules = ChainRules {
         successor: true,
         alternate: true,
-        advice_expiry: Some(Duration::from_secs(3)),
+        advice_expiry: Some(Duration::from_secs(5)),
         stages: true,
         recruits_keep_stage: true,
         single_root: true,

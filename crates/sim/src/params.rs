@@ -186,7 +186,7 @@ impl MrbpParams {
     /// notes of the simulator.
     ///
     /// And the chain rules ([`ChainRules::TUNED`]), which answer the paper's own open issues:
-    /// advice to one successor (alternating with shares), expiring after 3 s, stages from
+    /// advice to one successor (alternating with shares), expiring after 5 s, stages from
     /// the root, recruits that keep their stage, one root, root succession, advice from the
     /// allocation; and `psi` rows that point to the linked location fewest links from the
     /// start. Their measurements are in the README and `docs/model.md`.
