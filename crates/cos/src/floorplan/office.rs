@@ -74,82 +74,120 @@ pub(super) fn lay_out(
         (corridor.y1 + WALL_M, inside.y1, corridor.y1),
     ] {
         for &(x0, x1) in &spans {
-            let mut rooms = Vec::new();
-            let mut x = x0;
-            while x1 - x > 0.0 {
-                let w = rng.random_range(ROOM_WIDTH_M);
-                let end = if x1 - (x + w + WALL_M) < MIN_ROOM_M {
-                    x1
-                } else {
-                    x + w
-                };
-                rooms.push((x, end));
-                if end < x1 {
-                    p.wall(end, band_y0, end + WALL_M, band_y1);
-                }
-                x = end + WALL_M;
-            }
-            for (k, &(rx0, rx1)) in rooms.iter().enumerate() {
-                let seal = !sealed && rooms.len() > 2 && rng.random_bool(0.12);
-                sealed |= seal;
-                if !seal {
-                    let door = door_in_wall(rx0, rx1, door_y, clutter, rng);
-                    p.clear(
-                        door.x - door.width / 2.0,
-                        door_y,
-                        door.x + door.width / 2.0,
-                        door_y + WALL_M,
-                    );
-                    layout.doors.push(door);
-                }
-                let room = Rect {
-                    x0: rx0,
-                    y0: band_y0,
-                    x1: rx1,
-                    y1: band_y1,
-                };
-                if room.height() > SPLIT_DEPTH_M && rng.random_bool(0.5) {
-                    // The partition runs parallel to the corridor; the inner room is entered
-                    // from the outer one.
-                    let outer_depth = room.height() * rng.random_range(0.4..0.6);
-                    let y = if door_y < band_y0 + 0.5 * room.height() {
-                        band_y1 - outer_depth
-                    } else {
-                        band_y0 + outer_depth
-                    };
-                    p.wall(rx0, y, rx1, y + WALL_M);
-                    let inner = door_in_wall(rx0, rx1, y, clutter, rng);
-                    p.clear(
-                        inner.x - inner.width / 2.0,
-                        y,
-                        inner.x + inner.width / 2.0,
-                        y + WALL_M,
-                    );
-                    layout.doors.push(inner);
-                    layout.rooms.push(Rect { y1: y, ..room });
-                    layout.rooms.push(Rect {
-                        y0: y + WALL_M,
-                        ..room
-                    });
-                } else {
-                    layout.rooms.push(room);
-                }
-                // A second door into the next room along the row, now and then.
-                if k + 1 < rooms.len() && rng.random_bool(0.25) {
-                    let w = door_width(clutter, rng);
-                    let y = rng.random_range(band_y0 + 0.5 + w / 2.0..band_y1 - 0.5 - w / 2.0);
-                    p.clear(rx1, y - w / 2.0, rx1 + WALL_M, y + w / 2.0);
-                    layout.doors.push(Door {
-                        x: rx1 + WALL_M / 2.0,
-                        y,
-                        horizontal_wall: false,
-                        width: w,
-                    });
-                }
-            }
+            let band = Rect {
+                x0,
+                y0: band_y0,
+                x1,
+                y1: band_y1,
+            };
+            row_of_rooms(p, band, door_y, clutter, &mut sealed, rng, &mut layout);
         }
     }
     layout
+}
+
+/// One row of rooms filling `band` (its x span, between its lower and upper walls), each with
+/// a door in the corridor wall whose lower face is at `door_y`; at most one room of the
+/// floor is sealed (`sealed` says whether one already is).
+fn row_of_rooms(
+    p: &mut Painter,
+    band: Rect,
+    door_y: f64,
+    clutter: bool,
+    sealed: &mut bool,
+    rng: &mut ChaCha8Rng,
+    layout: &mut Layout,
+) {
+    let Rect {
+        x0,
+        y0: band_y0,
+        x1,
+        y1: band_y1,
+    } = band;
+    let mut rooms = Vec::new();
+    let mut x = x0;
+    while x1 - x > 0.0 {
+        let w = rng.random_range(ROOM_WIDTH_M);
+        let end = if x1 - (x + w + WALL_M) < MIN_ROOM_M {
+            x1
+        } else {
+            x + w
+        };
+        rooms.push((x, end));
+        if end < x1 {
+            p.wall(end, band_y0, end + WALL_M, band_y1);
+        }
+        x = end + WALL_M;
+    }
+    for (k, &(rx0, rx1)) in rooms.iter().enumerate() {
+        let seal = !*sealed && rooms.len() > 2 && rng.random_bool(0.12);
+        *sealed |= seal;
+        if !seal {
+            let door = door_in_wall(rx0, rx1, door_y, clutter, rng);
+            cut_door(p, &door);
+            layout.doors.push(door);
+        }
+        let room = Rect {
+            x0: rx0,
+            y0: band_y0,
+            x1: rx1,
+            y1: band_y1,
+        };
+        if room.height() > SPLIT_DEPTH_M && rng.random_bool(0.5) {
+            // The partition runs parallel to the corridor; the inner room is entered
+            // from the outer one.
+            let outer_depth = room.height() * rng.random_range(0.4..0.6);
+            let y = if door_y < band_y0 + 0.5 * room.height() {
+                band_y1 - outer_depth
+            } else {
+                band_y0 + outer_depth
+            };
+            p.wall(rx0, y, rx1, y + WALL_M);
+            let inner = door_in_wall(rx0, rx1, y, clutter, rng);
+            cut_door(p, &inner);
+            layout.doors.push(inner);
+            layout.rooms.push(Rect { y1: y, ..room });
+            layout.rooms.push(Rect {
+                y0: y + WALL_M,
+                ..room
+            });
+        } else {
+            layout.rooms.push(room);
+        }
+        // A second door into the next room along the row, now and then.
+        if k + 1 < rooms.len() && rng.random_bool(0.25) {
+            let w = door_width(clutter, rng);
+            let y = rng.random_range(band_y0 + 0.5 + w / 2.0..band_y1 - 0.5 - w / 2.0);
+            let side = Door {
+                x: rx1 + WALL_M / 2.0,
+                y,
+                horizontal_wall: false,
+                width: w,
+            };
+            cut_door(p, &side);
+            layout.doors.push(side);
+        }
+    }
+}
+
+/// Clears a door's opening through its wall.
+fn cut_door(p: &mut Painter, door: &Door) {
+    let (half_w, half_t) = (door.width / 2.0, WALL_M / 2.0);
+    if door.horizontal_wall {
+        p.clear(
+            door.x - half_w,
+            door.y - half_t,
+            door.x + half_w,
+            door.y + half_t,
+        );
+    } else {
+        p.clear(
+            door.x - half_t,
+            door.y - half_w,
+            door.x + half_t,
+            door.y + half_w,
+        );
+    }
 }
 
 fn door_width(clutter: bool, rng: &mut ChaCha8Rng) -> f64 {

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, Measured, RunReport, StuckSpells, What};
-use mrbp_sim::world::{Blocker, VelocityCommand, World};
+use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::clients::{Clients, Refused};
@@ -356,11 +356,7 @@ impl<'a> WorldServer<'a> {
         }
         let report = self.world.step(&commands);
         self.counts.collisions += report.collisions.len() as u64;
-        self.counts.robot_contacts += report
-            .collisions
-            .iter()
-            .filter(|c| matches!(c.with, Blocker::Robot(_)))
-            .count() as u64;
+        self.counts.robot_contacts += report.robot_contacts() as u64;
         let step = self.world.steps();
         for i in 0..n {
             if !self.world.alive(i) || self.clients.get(i).addr.is_none() {

@@ -17,7 +17,7 @@ use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::sensing::observation;
-use crate::world::{Blocker, World, WorldError};
+use crate::world::{World, WorldError};
 use crate::{Fault, Scenario};
 
 /// A trial could not be set up.
@@ -272,12 +272,7 @@ impl<'a> Trial<'a> {
 
         let fleet_step = self.fleet.step(&mut self.world);
         self.counts.collisions += fleet_step.world.collisions.len() as u64;
-        self.counts.robot_contacts += fleet_step
-            .world
-            .collisions
-            .iter()
-            .filter(|c| matches!(c.with, Blocker::Robot(_)))
-            .count() as u64;
+        self.counts.robot_contacts += fleet_step.world.robot_contacts() as u64;
         for (i, e) in fleet_step.events {
             let what = match e {
                 NavEvent::Arrived => What::Arrived,

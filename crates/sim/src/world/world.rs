@@ -28,6 +28,16 @@ pub struct StepReport {
     pub collisions: Vec<Collision>,
 }
 
+impl StepReport {
+    /// Of [`collisions`](Self::collisions), those against another robot.
+    pub fn robot_contacts(&self) -> usize {
+        self.collisions
+            .iter()
+            .filter(|c| matches!(c.with, Blocker::Robot(_)))
+            .count()
+    }
+}
+
 /// A robot's motion was cut short at contact; its speed is now zero.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Collision {
