@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::Point;
-use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
+use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome};
 use mrbp_sim::Scenario;
 
 use crate::fig4::save_beliefs;
@@ -30,6 +30,10 @@ pub struct SimArgs {
     /// Skip the pictures (run.png, run.gif, beliefs.png).
     #[arg(long)]
     pub no_render: bool,
+    /// Who allocates the robots: `mrbp`, or a centralised baseline (`optimal`, `greedy`),
+    /// to watch a trial of an experiment played out by the method it ran.
+    #[arg(long, default_value = "mrbp")]
+    pub method: Method,
 }
 
 /// Arguments of `mrbp demo`.
@@ -59,6 +63,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         seed: None,
         out: args.out.clone(),
         no_render: false,
+        method: Method::Mrbp,
     })?;
     eprintln!(
         "pictures: {} (the run), {} (animated), {} (robot 0's belief, as the paper's Fig. 4)",
@@ -76,6 +81,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
     let options = TrialOptions {
         frame_period_s: (!args.no_render).then_some(1.0),
+        method: args.method,
         ..TrialOptions::default()
     };
     let bar = progress_bar(scenario.file.duration_s);

@@ -4,8 +4,12 @@
 //! diagonal one `sqrt 2` resolutions, and a diagonal step needs both side cells free (no
 //! cutting of corners). The queue is a ring of buckets one straight step wide (Dial's
 //! algorithm): pushing and popping cost O(1), against O(log n) for a binary heap.
+//!
+//! [`DistanceField::weighted`] multiplies every step by the [`WallCost`] of the cell it
+//! enters: the same search, its distances in cost-weighted metres, for plans that keep off
+//! the walls.
 
-use crate::{Cell, FreeSpace, Point};
+use crate::{Cell, FreeSpace, Point, WallCost};
 
 /// Geodesic distances in metres from a source to every cell; `f32::INFINITY` where the
 /// source cannot reach.
@@ -25,7 +29,30 @@ impl DistanceField {
         let (w, h) = (free.width(), free.height());
         let mut dist = vec![f32::INFINITY; w * h];
         if (source.x as usize) < w && (source.y as usize) < h {
-            dijkstra(free, source, &mut dist);
+            dijkstra(free, None, source, &mut dist);
+        }
+        DistanceField {
+            width: w,
+            height: h,
+            source,
+            dist,
+        }
+    }
+
+    /// Cost-weighted distances from a source cell: each step costs its length times the
+    /// [`WallCost`] of the cell it enters, so the field descends along the middle of passages
+    /// where it can. Panics if `cost` was built for a grid of another size.
+    pub fn weighted(free: &FreeSpace, cost: &WallCost, source: Cell) -> DistanceField {
+        let (w, h) = (free.width(), free.height());
+        assert!(
+            cost.width() == w && cost.height() == h,
+            "a wall cost of {}x{} cells for a free space of {w}x{h}",
+            cost.width(),
+            cost.height()
+        );
+        let mut dist = vec![f32::INFINITY; w * h];
+        if (source.x as usize) < w && (source.y as usize) < h {
+            dijkstra(free, Some(cost), source, &mut dist);
         }
         DistanceField {
             width: w,
@@ -72,9 +99,10 @@ impl DistanceField {
 
 /// Dijkstra with a bucket queue (Dial's algorithm): bucket `k` holds the cells whose
 /// tentative distance lies in `[k, k + 1)` straight steps. A relaxation adds at least one
-/// straight step, so no cell can improve another of its own bucket, and a bucket can be
-/// drained in any order; steps are at most `sqrt 2`, so four buckets in a ring hold every
-/// live entry. Entries carry the distance they were pushed with and are skipped when the
+/// straight step (a wall cost multiplies steps by at least 1), so no cell can improve another
+/// of its own bucket, and a bucket can be drained in any order; steps are at most `sqrt 2`
+/// times the largest multiplier, so a ring of that many buckets plus three holds every live
+/// entry. Entries carry the distance they were pushed with and are skipped when the
 /// cell has improved since (lazy deletion), and every improvement is pushed again: the
 /// search is label-correcting, so the result is the least fixed point of the relaxation
 /// (the minimum over paths of the summed steps) whatever the order within a bucket, and
@@ -82,7 +110,7 @@ impl DistanceField {
 ///
 /// The grid is padded with one blocked cell on every side, so neighbours need no bounds
 /// checks and no division by the width.
-fn dijkstra(free: &FreeSpace, source: Cell, dist: &mut [f32]) {
+fn dijkstra(free: &FreeSpace, cost: Option<&WallCost>, source: Cell, dist: &mut [f32]) {
     let (w, h) = (free.width(), free.height());
     let pw = w + 2;
     let mut ok = vec![false; pw * (h + 2)];
@@ -90,19 +118,54 @@ fn dijkstra(free: &FreeSpace, source: Cell, dist: &mut [f32]) {
         let at = (y + 1) * pw + 1;
         ok[at..at + w].copy_from_slice(row);
     }
+    match cost {
+        None => search(&ok, pw, free.resolution() as f32, |_| 1.0, 4, source, dist),
+        Some(cost) => {
+            let mut per_metre = vec![1.0f32; ok.len()];
+            for (y, row) in cost.as_slice().chunks_exact(w).enumerate() {
+                let at = (y + 1) * pw + 1;
+                per_metre[at..at + w].copy_from_slice(row);
+            }
+            let ring = (cost.max_multiplier() * std::f32::consts::SQRT_2).ceil() as usize + 3;
+            let entering = |j: usize| per_metre[j];
+            search(
+                &ok,
+                pw,
+                free.resolution() as f32,
+                entering,
+                ring,
+                source,
+                dist,
+            )
+        }
+    }
+}
+
+/// The search itself over the padded grid `ok` (rows of `pw` cells), each step's length
+/// multiplied by `entering(j)` for the padded cell `j` it enters; `ring` buckets.
+fn search(
+    ok: &[bool],
+    pw: usize,
+    resolution: f32,
+    entering: impl Fn(usize) -> f32,
+    ring_len: usize,
+    source: Cell,
+    dist: &mut [f32],
+) {
+    let w = pw - 2;
     let mut pd = vec![f32::INFINITY; ok.len()];
-    let straight = free.resolution() as f32;
+    let straight = resolution;
     let diagonal = straight * std::f32::consts::SQRT_2;
     let per_bucket = 1.0 / straight;
     let bucket = |d: f32| (d * per_bucket) as usize;
-    let mut ring: [Vec<u64>; RING] = Default::default();
+    let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
     let s = (source.y as usize + 1) * pw + source.x as usize + 1;
     pd[s] = 0.0;
     ring[0].push(pack(0.0, s));
     let mut live = 1usize;
     let mut current = 0usize;
     while live > 0 {
-        let slot = current % RING;
+        let slot = current % ring_len;
         while let Some(key) = ring[slot].pop() {
             live -= 1;
             let d = f32::from_bits((key >> 32) as u32);
@@ -111,10 +174,10 @@ fn dijkstra(free: &FreeSpace, source: Cell, dist: &mut [f32]) {
                 continue;
             }
             let mut relax = |j: usize, step: f32| {
-                let nd = d + step;
+                let nd = d + step * entering(j);
                 if nd < pd[j] {
                     pd[j] = nd;
-                    ring[bucket(nd) % RING].push(pack(nd, j));
+                    ring[bucket(nd) % ring_len].push(pack(nd, j));
                     live += 1;
                 }
             };
@@ -151,10 +214,6 @@ fn dijkstra(free: &FreeSpace, source: Cell, dist: &mut [f32]) {
         row.copy_from_slice(&pd[at..at + w]);
     }
 }
-
-/// Buckets in the ring: a step of at most `sqrt 2` bucket widths, plus rounding, lands at
-/// most three buckets ahead of the one being drained.
-const RING: usize = 4;
 
 /// A queue entry: the distance's `f32` bits above the padded cell index.
 fn pack(d: f32, index: usize) -> u64 {

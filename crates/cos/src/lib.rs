@@ -37,6 +37,7 @@ mod params;
 mod psi;
 mod psi_cache;
 mod visibility;
+mod wall_cost;
 
 pub use baseline::{greedy_assignment, optimal_assignment, Assignment, AssignmentError};
 pub use chain::{chain, cut_vertices};
@@ -59,3 +60,4 @@ pub use params::{CosParams, OccupancyRule, PsiRule, PsiTarget};
 pub use psi::{build_psi, PSI_VERSION};
 pub use psi_cache::cache_key;
 pub use visibility::{sees, sees_fixed_with_margin, sees_with_margin, segment_is_free, walk};
+pub use wall_cost::{WallCost, WallCostParams};

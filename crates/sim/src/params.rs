@@ -5,7 +5,7 @@ use std::time::Duration;
 use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule, PsiTarget};
 use mrbp_node::{ChainRules, NodeConfig};
 
-use crate::nav::NavConfig;
+use crate::nav::{LocalController, NavConfig};
 use crate::world::WorldConfig;
 use serde::{Deserialize, Serialize};
 
@@ -406,7 +406,7 @@ impl MrbpParams {
 
     /// Navigation's parameters: the defaults, with an arrived robot held within the link
     /// margin (and never less than the arrival tolerance); the `paper` variant drives with
-    /// the Player-style wavefront and VFH alone, without detours.
+    /// the Player-style wavefront and VFH alone: no wall cost, no DWB, no detours.
     pub fn nav_config(&self) -> NavConfig {
         let d = NavConfig::default();
         // The paper's robots ran Player's wavefront and VFH alone: no detours, no giving way.
@@ -418,6 +418,11 @@ impl MrbpParams {
             hold_tolerance_m: self.link_margin_m.max(d.arrive_tolerance_m),
             detour_s: recoveries * d.detour_s,
             give_way_s: recoveries * d.give_way_s,
+            wall_cost: d.wall_cost.filter(|_| self.variant != Variant::Paper),
+            local: match self.variant {
+                Variant::Paper => LocalController::Vfh,
+                Variant::Tuned | Variant::Broadcast => d.local,
+            },
             ..d
         }
     }

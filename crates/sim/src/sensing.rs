@@ -3,6 +3,8 @@
 //! The simulator's trial runner and a robot process over UDP both build observations here,
 //! so the two drivers hand their nodes the same thing.
 
+use std::collections::BTreeMap;
+
 use mrbp_cos::{ChainOfSight, CosObservation, LocationId, Point};
 
 use crate::world::{LaserScan, Pose};
@@ -12,25 +14,78 @@ use crate::world::{LaserScan, Pose};
 /// tolerance (0.15 m) of its location, and the laser sees its near side, one radius closer.
 const OCCUPIED_MARGIN_M: f64 = 0.2;
 
+/// How near the centre of a body the laser sees a location may lie before a robot can no
+/// longer arrive on it, metres: robots keep 0.1 m between their bodies (0.5 m centre to
+/// centre for 0.2 m radii) and arrive within 0.15 m of their location. The body's centre is
+/// taken one radius behind the hit, along the beam.
+const BODY_KEEP_OUT_M: f64 = 0.35;
+
+/// Seconds a location the laser ruled out stays ruled out ([`BlockedMemory`]).
+pub const BLOCKED_HOLD_S: f64 = 3.0;
+
 /// The node's observation: where the robot is, whether it sees the goal, and the locations
-/// its laser finds occupied now.
+/// its laser finds occupied now or found occupied in the last [`BLOCKED_HOLD_S`] (`memory`,
+/// one per robot, at time `t_s`).
 pub fn observation(
     model: &ChainOfSight,
     pose: Pose,
     sees_goal: bool,
     scan: &LaserScan,
+    memory: &mut BlockedMemory,
+    t_s: f64,
 ) -> CosObservation {
-    model.observe(
-        pose.position(),
-        sees_goal,
-        blocked_locations(model, pose, scan),
-    )
+    let blocked = memory.remember(t_s, blocked_locations(model, pose, scan));
+    model.observe(pose.position(), sees_goal, blocked)
+}
+
+/// The locations one robot's laser ruled out recently. A robot beside a body sees a
+/// different side of it as it turns, so each scan alone rules out a different few of the
+/// locations under it; remembered for a few seconds, they stay ruled out together and the
+/// robot's allocation settles instead of hopping between them.
+///
+/// ```
+/// use mrbp_cos::LocationId;
+/// use mrbp_sim::sensing::BlockedMemory;
+///
+/// let mut memory = BlockedMemory::new(3.0);
+/// assert_eq!(memory.remember(0.0, vec![LocationId(4)]), vec![LocationId(4)]);
+/// assert_eq!(memory.remember(2.0, vec![LocationId(7)]), vec![LocationId(4), LocationId(7)]);
+/// assert_eq!(memory.remember(3.5, vec![]), vec![LocationId(7)]);
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BlockedMemory {
+    hold_s: f64,
+    /// When each remembered location was last seen occupied.
+    seen_at: BTreeMap<LocationId, f64>,
+}
+
+impl BlockedMemory {
+    /// A memory that keeps what it saw for `hold_s` seconds (0: only the current scan).
+    pub fn new(hold_s: f64) -> Self {
+        Self {
+            hold_s,
+            seen_at: BTreeMap::new(),
+        }
+    }
+
+    /// Notes the locations ruled out at `t_s` and returns every location seen occupied
+    /// within the hold time, ascending.
+    pub fn remember(&mut self, t_s: f64, blocked: Vec<LocationId>) -> Vec<LocationId> {
+        for id in blocked {
+            self.seen_at.insert(id, t_s);
+        }
+        let hold = self.hold_s;
+        self.seen_at
+            .retain(|_, &mut seen| t_s - seen < hold || seen >= t_s);
+        self.seen_at.keys().copied().collect()
+    }
 }
 
 /// The locations `M(x)` rules out: those with a laser hit on something that is not on the
-/// map (another robot, an obstacle) within a body's radius plus 0.2 m, except the ones the
-/// robot itself stands on (as near to its own position) when the hit is farther than a
-/// body's radius from them.
+/// map (another robot, an obstacle) within a body's radius plus 0.2 m, or within
+/// [`BODY_KEEP_OUT_M`] of the body behind the hit (the far side of a robot, which the laser
+/// does not see), except the ones the robot itself stands on (as near to its own position)
+/// when the hit is farther than a body's radius from them.
 ///
 /// A hit is on the map when the beam, continued a little, enters an occupied cell: such hits
 /// are walls, which the lattice already keeps its distance from, and must not rule out the
@@ -53,6 +108,7 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
         // the hit is within a body's radius of the location: a body stands on it.
         let own = pose.position();
         let body = model.params().robot_radius_m;
+        let centre = Point::new(hit.x + body * dx, hit.y + body * dy);
         blocked.extend(
             lattice
                 .around(lattice.coarse_near(hit), rings)
@@ -60,7 +116,8 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
                 .filter(|&id| {
                     let p = lattice.point(id);
                     let d = p.distance(hit);
-                    d < body || (d < reach && p.distance(own) >= reach)
+                    let behind = p.distance(centre) < BODY_KEEP_OUT_M;
+                    d < body || ((d < reach || behind) && p.distance(own) >= reach)
                 }),
         );
     }
@@ -126,6 +183,28 @@ mod tests {
         let pose = Pose::new(3.9, 1.85, 0.0);
         let under = model.lattice().nearest(Point::new(4.25, 1.75)).unwrap();
         assert!(blocked_locations(&model, pose, &scan(0.35)).contains(&under));
+    }
+
+    #[test]
+    fn a_location_on_the_far_side_of_a_body_is_ruled_out() {
+        // A body whose near side is 1 m ahead. A location half a metre past the hit is out of
+        // reach of the hit itself, but 0.3 m from the body's centre: no robot can arrive on
+        // it. One a metre past is free.
+        let model = room();
+        let lattice = model.lattice();
+        let far = lattice.nearest(Point::new(3.8, 2.3)).unwrap();
+        let p = lattice.point(far);
+        let pose = Pose::new(p.x - 1.5, p.y, 0.0);
+        let hit = Point::new(p.x - 0.5, p.y);
+        assert!(
+            p.distance(hit) > 0.4,
+            "the old rule alone would not rule it out"
+        );
+        let blocked = blocked_locations(&model, pose, &scan(1.0));
+        assert!(blocked.contains(&far), "{blocked:?}");
+        let clear = lattice.nearest(Point::new(p.x + 0.5, p.y)).unwrap();
+        assert!(lattice.point(clear).distance(hit) > 0.9);
+        assert!(!blocked.contains(&clear), "{blocked:?}");
     }
 
     #[test]

@@ -4,13 +4,16 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
-use mrbp_cos::{ChainOfSight, FreeSpace, LocationId};
+use mrbp_cos::{ChainOfSight, LocationId};
 use mrbp_node::{Destination, Event, Node, RobotId};
-use mrbp_sim::nav::{NavEvent, Navigator, Route};
+use mrbp_sim::nav::{NavEvent, NavSpace, Navigator, RouteCache};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
-use super::{observation, RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
+use super::{
+    observation, BlockedMemory, RadioMode, RobotConfig, RobotError, BLOCKED_HOLD_S, JOIN_TIMEOUT,
+    WORLD_SILENCE,
+};
 use crate::clock::{time_scale_ok, SimClock};
 use crate::cpu::own_cpu_seconds;
 use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
@@ -54,14 +57,18 @@ struct Robot {
     socket: UdpSocket,
     own: Option<SocketAddr>,
     model: Arc<ChainOfSight>,
-    free: Arc<FreeSpace>,
     navigator: Navigator,
+    /// Routes by target, kept for when the allocation comes back to one (as the simulator's
+    /// fleet keeps them).
+    routes: RouteCache,
     node_config: mrbp_node::NodeConfig,
     node: Option<Node<ChainOfSight, Peer>>,
     clock: Option<SimClock>,
     scan: Option<LaserScan>,
     sees_goal: bool,
     next_observe_us: u64,
+    /// The locations its laser ruled out recently.
+    blocked: BlockedMemory,
     next_status_us: u64,
     /// Sim time of the last sensing accepted; `None` before the first.
     last_sense_us: Option<u64>,
@@ -82,7 +89,11 @@ impl Robot {
     ) -> Result<Self, RobotError> {
         let params = &scenario.file.mrbp;
         let world = params.world_config();
-        let free = Arc::new(params.nav_free_space(&scenario.map));
+        let nav = params.nav_config();
+        let space = NavSpace::new(
+            Arc::new(params.nav_free_space(&scenario.map)),
+            nav.wall_cost,
+        );
         let seed = derive_seed(scenario.file.seed, "node", u64::from(config.id));
         let node_config = mrbp_node::NodeConfig {
             team_key: config.team_key,
@@ -92,8 +103,8 @@ impl Robot {
         node_config.validate()?;
         Ok(Self {
             own: socket.local_addr().ok(),
-            navigator: Navigator::new(free.clone(), &world, params.nav_config()),
-            free,
+            routes: RouteCache::new(nav.route_cache_bytes),
+            navigator: Navigator::new(space, &world, nav),
             socket,
             model,
             node_config,
@@ -102,6 +113,7 @@ impl Robot {
             scan: None,
             sees_goal: false,
             next_observe_us: 0,
+            blocked: BlockedMemory::new(BLOCKED_HOLD_S),
             next_status_us: 0,
             last_sense_us: None,
             last_hello: WallInstant::now(),
@@ -274,7 +286,15 @@ impl Robot {
         };
         if time_us >= self.next_observe_us {
             self.next_observe_us = time_us.saturating_add(OBSERVE_PERIOD_US);
-            let o = observation(&self.model, pose, self.sees_goal, &scan);
+            let t = time_us as f64 * 1e-6;
+            let o = observation(
+                &self.model,
+                pose,
+                self.sees_goal,
+                &scan,
+                &mut self.blocked,
+                t,
+            );
             if let Some(node) = &mut self.node {
                 node.observe(now, o);
             }
@@ -350,7 +370,7 @@ impl Robot {
             match e {
                 Event::AllocationChanged { to, .. } => {
                     let target = self.model.lattice().point(LocationId(to as u32));
-                    let route = Route::plan(&self.free, target);
+                    let route = self.routes.route(self.navigator.space(), target);
                     self.navigator.set_route(route, time_us as f64 * 1e-6);
                     self.status.allocation_changes += 1;
                     self.note(time_us, NetEvent::Allocation([target.x, target.y]));

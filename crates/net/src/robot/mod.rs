@@ -17,7 +17,7 @@ use mrbp_node::ConfigError;
 use thiserror::Error;
 
 pub use driver::run_robot;
-pub use mrbp_sim::sensing::{blocked_locations, observation};
+pub use mrbp_sim::sensing::{blocked_locations, observation, BlockedMemory, BLOCKED_HOLD_S};
 
 /// How long a robot waits for the world's welcome before it gives up.
 pub const JOIN_TIMEOUT: Duration = Duration::from_secs(60);

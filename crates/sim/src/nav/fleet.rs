@@ -2,7 +2,7 @@
 //! robots), one command per robot per step, and routes shared between robots with the same
 //! target and kept for the next robot sent there ([`RouteCache`]).
 
-use super::{NavConfig, NavEvent, Navigator, RouteCache};
+use super::{NavConfig, NavEvent, NavSpace, Navigator, RouteCache};
 use crate::world::{LaserScan, Pose, StepReport, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
 use std::sync::Arc;
@@ -19,7 +19,7 @@ pub struct FleetStep {
 /// Every robot's navigator, its latest scan and the shared routes.
 #[derive(Debug, Clone)]
 pub struct Fleet {
-    free: Arc<FreeSpace>,
+    space: NavSpace,
     navigators: Vec<Navigator>,
     scans: Vec<Option<LaserScan>>,
     /// What each scan was taken from: the robot's pose and every robot's position, as bits.
@@ -33,18 +33,19 @@ pub struct Fleet {
 
 impl Fleet {
     /// Navigators for every robot of `world`, over `free` (inflated for the robots' radius
-    /// plus a margin), none with a target yet.
+    /// plus a margin) with the wall cost `cfg` asks for, none with a target yet.
     pub fn new(world: &World, free: Arc<FreeSpace>, cfg: NavConfig) -> Self {
         let wc = world.config();
+        let space = NavSpace::new(free, cfg.wall_cost);
         let scan_period = (1.0 / (wc.laser.rate_hz * wc.dt_s)).round().max(1.0) as u64;
         Self {
             routes: RouteCache::new(cfg.route_cache_bytes),
             navigators: (0..world.len())
-                .map(|_| Navigator::new(free.clone(), wc, cfg.clone()))
+                .map(|_| Navigator::new(space.clone(), wc, cfg.clone()))
                 .collect(),
             scans: vec![None; world.len()],
             scanned_from: vec![Vec::new(); world.len()],
-            free,
+            space,
             scan_period,
         }
     }
@@ -68,7 +69,7 @@ impl Fleet {
     /// Send robot `i` to `target` (or stop it). Plans only for a target not in the route
     /// cache; a target off the map stops the robot. Panics if `i` is not a robot.
     pub fn set_target(&mut self, i: usize, target: Option<Point>, now_s: f64) {
-        let route = target.and_then(|t| self.routes.route(&self.free, t));
+        let route = target.and_then(|t| self.routes.route(&self.space, t));
         self.navigators[i].set_route(route, now_s);
     }
 

@@ -26,14 +26,18 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod dwb;
 mod fleet;
+mod nav_space;
 mod navigator;
 mod route;
 mod route_cache;
 mod vfh;
 
+pub use dwb::{Dwb, DwbConfig, DwbInputs};
 pub use fleet::{Fleet, FleetStep};
-pub use navigator::{NavConfig, NavEvent, Navigator};
+pub use nav_space::NavSpace;
+pub use navigator::{LocalController, NavConfig, NavEvent, Navigator};
 pub use route::Route;
 pub use route_cache::RouteCache;
 pub use vfh::{Vfh, VfhConfig};

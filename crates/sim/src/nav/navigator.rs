@@ -2,9 +2,9 @@
 //! stops on arrival, says when it cannot get on, and, parked, stands aside for a robot stuck
 //! behind it.
 
-use super::{Route, Vfh, VfhConfig};
+use super::{Dwb, DwbConfig, DwbInputs, NavSpace, Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
-use mrbp_cos::{DistanceField, FreeSpace, Point};
+use mrbp_cos::{DistanceField, FreeSpace, Point, WallCostParams};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
@@ -45,11 +45,28 @@ pub struct NavConfig {
     /// Another robot nearer than this on the way to the lookahead point, metres, makes the
     /// robot keep right and slow down.
     pub keep_right_m: f64,
+    /// The cost of planning near walls ([`mrbp_cos::WallCost`]); `None`: every free cell
+    /// costs its length, as in Player's wavefront.
+    pub wall_cost: Option<WallCostParams>,
     /// Bytes of distance fields the fleet keeps for targets planned before (64 MiB holds
     /// fifty routes on a 40 m x 20 m floor of 5 cm cells).
     pub route_cache_bytes: usize,
-    /// The local avoidance.
+    /// Which local controller steers between the route and the laser.
+    pub local: LocalController,
+    /// VFH+'s parameters (its safety distance also sets how far robots pass each other).
     pub vfh: VfhConfig,
+    /// The DWB-style controller's parameters.
+    pub dwb: DwbConfig,
+}
+
+/// The local controller: what turns the route's lookahead and the laser scan into a command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LocalController {
+    /// VFH+ on the scan's polar histogram (what the paper's robots ran).
+    Vfh,
+    /// Rollouts of sampled commands scored by progress down the route and clearance
+    /// ([`Dwb`]).
+    Dwb,
 }
 
 impl Default for NavConfig {
@@ -68,8 +85,11 @@ impl Default for NavConfig {
             heading_gain: 2.0,
             slow_down_m: 0.6,
             keep_right_m: 2.5,
+            wall_cost: Some(WallCostParams::default()),
             route_cache_bytes: 64 << 20,
+            local: LocalController::Dwb,
             vfh: VfhConfig::default(),
+            dwb: DwbConfig::default(),
         }
     }
 }
@@ -95,6 +115,19 @@ enum Mode {
     BackingOff { until: f64 },
 }
 
+/// A route around bodies the map does not have (robots, furniture the laser found in the
+/// way), followed for a while after `Stuck`. A new target while it lasts gets a detour
+/// around the same bodies: a robot re-allocated every few seconds would otherwise drop it
+/// each time and drive back into what stopped it.
+#[derive(Debug, Clone)]
+struct Detour {
+    route: Route,
+    /// Free space with the bodies taken out.
+    free: Arc<FreeSpace>,
+    bodies: Vec<Point>,
+    until: f64,
+}
+
 /// A parked robot standing aside for one stuck behind it.
 #[derive(Debug, Clone)]
 struct Aside {
@@ -108,29 +141,41 @@ struct Aside {
 /// Drives one robot to its target. Pure: time, pose and scan go in, a command comes out.
 #[derive(Debug, Clone)]
 pub struct Navigator {
+    space: NavSpace,
     free: Arc<FreeSpace>,
     cfg: NavConfig,
     radius: f64,
     max_speed: f64,
     max_turn_rate: f64,
     route: Option<Route>,
-    /// A route around obstacles not on the map, its free space, and until when it is followed.
-    detour: Option<(Route, Arc<FreeSpace>, f64)>,
+    /// A route around obstacles not on the map, while it is followed.
+    detour: Option<Detour>,
     /// Where the robot stands aside for another, while it does.
     aside: Option<Aside>,
     vfh: Vfh,
+    dwb: Dwb,
     mode: Mode,
     best: f64,
     best_at: f64,
+    /// The route changed while under way: progress is measured afresh down the new field
+    /// from the next step, but the time of the last progress is kept.
+    rebase: bool,
     last_v: f64,
 }
 
 impl Navigator {
-    /// A navigator over shared free space, for a body with the world's limits.
-    pub fn new(free: Arc<FreeSpace>, world: &WorldConfig, cfg: NavConfig) -> Self {
+    /// A navigator over a shared space, for a body with the world's limits.
+    pub fn new(space: NavSpace, world: &WorldConfig, cfg: NavConfig) -> Self {
         Self {
-            free,
+            free: space.free().clone(),
+            space,
             vfh: Vfh::new(cfg.vfh.clone()),
+            dwb: Dwb::new(
+                cfg.dwb.clone(),
+                world.radius_m,
+                world.max_speed,
+                world.max_turn_rate,
+            ),
             cfg,
             radius: world.radius_m,
             max_speed: world.max_speed,
@@ -141,8 +186,14 @@ impl Navigator {
             mode: Mode::Driving,
             best: f64::INFINITY,
             best_at: 0.0,
+            rebase: false,
             last_v: 0.0,
         }
+    }
+
+    /// What it plans over.
+    pub fn space(&self) -> &NavSpace {
+        &self.space
     }
 
     /// The current route, if any.
@@ -151,20 +202,25 @@ impl Navigator {
     }
 
     /// Follow `route` (or stop, for `None`). Replacing the route with one to the same target
-    /// keeps the navigator's progress state.
+    /// keeps the navigator's progress state. A robot that was on its way to another target
+    /// keeps the time it last made progress: one sent to a new target every few seconds
+    /// that never gets going is stuck all the same.
     pub fn set_route(&mut self, route: Option<Route>, now_s: f64) {
         let same = match (&self.route, &route) {
             (Some(a), Some(b)) => a.target() == b.target(),
             (None, None) => true,
             _ => false,
         };
+        let under_way = self.route.is_some() && self.mode != Mode::Arrived;
         self.route = route;
         if !same {
-            self.detour = None;
             self.aside = None;
             self.mode = Mode::Driving;
             self.best = f64::INFINITY;
-            self.best_at = now_s;
+            self.rebase = under_way;
+            if !under_way {
+                self.best_at = now_s;
+            }
         }
     }
 
@@ -242,7 +298,7 @@ impl Navigator {
             .aside_candidates(p, &path, pass)
             .into_iter()
             .find(|&c| lets_pass(c))
-            .and_then(|c| Route::plan(&self.free, c))
+            .and_then(|c| self.space.plan(c))
         else {
             return false;
         };
@@ -325,8 +381,9 @@ impl Navigator {
         if to_aside <= self.cfg.arrive_tolerance_m {
             return Some(VelocityCommand::STOP);
         }
-        let cmd = match route.lookahead(&self.free, p, self.cfg.lookahead_cells) {
-            Some(look) => self.steer(pose, look, to_aside, scan, robots),
+        let free = self.free.clone();
+        let cmd = match route.lookahead(&free, p, self.cfg.lookahead_cells) {
+            Some(look) => self.steer(pose, (&route, &free), look, to_aside, scan, robots),
             None => VelocityCommand::STOP,
         };
         Some(cmd)
@@ -364,13 +421,20 @@ impl Navigator {
             _ => {}
         }
         self.mode = Mode::Driving;
-        if self.detour.as_ref().is_some_and(|d| now >= d.2) {
+        if self.detour.as_ref().is_some_and(|d| now >= d.until) {
             self.detour = None;
             self.best = f64::INFINITY;
             self.best_at = now;
         }
+        if let Some(d) = self.detour.take() {
+            self.detour = if d.route.target() == route.target() {
+                Some(d)
+            } else {
+                self.detour_around(d.bodies, route.target(), pose, d.until)
+            };
+        }
         let (route, free) = match &self.detour {
-            Some((detour, free, _)) => (detour.clone(), free.clone()),
+            Some(d) => (d.route.clone(), d.free.clone()),
             None => (route, self.free.clone()),
         };
         let Some(look) = route.lookahead(&free, p, self.cfg.lookahead_cells) else {
@@ -382,6 +446,9 @@ impl Navigator {
         // Progress along the field (straight-line distance while off it).
         let field = route.distance_at(&free, p) as f64;
         let progress = if field.is_finite() { field } else { to_target };
+        if std::mem::take(&mut self.rebase) {
+            self.best = progress;
+        }
         if progress < self.best - self.cfg.stuck_progress_m {
             self.best = progress;
             self.best_at = now;
@@ -399,7 +466,8 @@ impl Navigator {
         } else {
             robots
         };
-        (self.steer(pose, look, to_target, scan, robots), None)
+        let cmd = self.steer(pose, (&route, &free), look, to_target, scan, robots);
+        (cmd, None)
     }
 
     /// After `Stuck`: a route to `target` around the bodies in the way, followed for
@@ -431,19 +499,38 @@ impl Navigator {
                 }
             }
         }
-        // A body on the target itself would leave no route at all: the detour goes around
-        // the others, and the laser tells the robot's node that the target is taken.
-        let keep_out = 2.0 * r + 0.05;
-        bodies.retain(|b| b.distance(target) > keep_out);
-        if bodies.is_empty() {
-            return;
-        }
-        let free = Arc::new(self.free.without_discs(&bodies, keep_out));
-        self.detour = Route::plan(&free, target)
-            .filter(|d| d.lookahead(&free, pose.position(), 1).is_some())
-            .map(|d| (d, free, now + self.cfg.detour_s));
+        self.detour = self.detour_around(bodies, target, pose, now + self.cfg.detour_s);
         self.best = f64::INFINITY;
         self.best_at = now;
+    }
+
+    /// A detour to `target` around `bodies`, followed until `until`; `None` when none
+    /// reaches from `pose`. A body on the target itself would leave no route at all: the
+    /// detour goes around the others, and the laser tells the robot's node that the target
+    /// is taken.
+    fn detour_around(
+        &self,
+        mut bodies: Vec<Point>,
+        target: Point,
+        pose: Pose,
+        until: f64,
+    ) -> Option<Detour> {
+        let keep_out = 2.0 * self.radius + 0.05;
+        bodies.retain(|b| b.distance(target) > keep_out);
+        if bodies.is_empty() {
+            return None;
+        }
+        let free = Arc::new(self.free.without_discs(&bodies, keep_out));
+        let route = self
+            .space
+            .plan_over(&free, target)
+            .filter(|d| d.lookahead(&free, pose.position(), 1).is_some())?;
+        Some(Detour {
+            route,
+            free,
+            bodies,
+            until,
+        })
     }
 
     /// VFH+ toward `look`, or a turn on the spot when it lies outside the laser's view or
@@ -452,6 +539,7 @@ impl Navigator {
     fn steer(
         &mut self,
         pose: Pose,
+        (route, free): (&Route, &FreeSpace),
         look: Point,
         to_target: f64,
         scan: &LaserScan,
@@ -495,6 +583,42 @@ impl Navigator {
             ),
             None => (bearing, false, 1.0),
         };
+        if self.cfg.local == LocalController::Dwb {
+            let reach = self.dwb.reach();
+            let here = pose.position();
+            let obstacles: Vec<Point> = scan
+                .hits(pose)
+                .filter(|&(_, range, _)| range <= reach)
+                .map(|(hit, _, _)| hit)
+                .collect();
+            let near: Vec<Point> = robots
+                .iter()
+                .copied()
+                .filter(|q| q.distance(here) <= reach + self.radius)
+                .collect();
+            let field = |q: Point| route.distance_at(free, q) as f64;
+            // With a robot ahead, aim beside it, as VFH+ does.
+            let (s, c) = (pose.theta + target).sin_cos();
+            let aim = here.distance(look);
+            let input = DwbInputs {
+                pose,
+                obstacles: &obstacles,
+                robots: &near,
+                field: &field,
+                look: Point::new(here.x + aim * c, here.y + aim * s),
+                keep_right,
+            };
+            return match self.dwb.choose(&input) {
+                Some(cmd) => {
+                    let near_target = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
+                    VelocityCommand::new(cmd.v * near_target.min(yield_speed), cmd.w)
+                }
+                // A robot in the way moves on or gives way: wait for it rather than turn
+                // about in front of it.
+                None if ahead.is_some() => VelocityCommand::STOP,
+                None => turn_on_spot(bearing),
+            };
+        }
         let turn_radius = self.last_v.abs() / self.max_turn_rate;
         let Some(dir) = self
             .vfh

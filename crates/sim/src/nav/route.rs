@@ -1,7 +1,7 @@
 //! The wavefront planner: a distance transform from the target over inflated free space, and
 //! the lookahead point found by descending it.
 
-use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, EIGHT_NEIGHBOURS};
+use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, WallCost, EIGHT_NEIGHBOURS};
 use std::sync::Arc;
 
 /// How far around a robot outside free space (in the inflation margin, say after a push) the
@@ -25,6 +25,16 @@ impl Route {
         })
     }
 
+    /// Plan to `target` over `free`, each step weighed by the wall cost of the cell it
+    /// enters ([`DistanceField::weighted`]): the route keeps to the middle of passages.
+    /// `None` when the target is off the map.
+    pub fn plan_weighted(free: &FreeSpace, cost: &WallCost, target: Point) -> Option<Route> {
+        free.cell_of(target).map(|c| Route {
+            target,
+            field: Arc::new(DistanceField::weighted(free, cost, c)),
+        })
+    }
+
     /// A route from a field already computed for `target`.
     pub fn from_field(target: Point, field: Arc<DistanceField>) -> Route {
         Route { target, field }
@@ -40,7 +50,8 @@ impl Route {
         &self.field
     }
 
-    /// Geodesic metres from `p`'s cell to the target (infinite when unreachable).
+    /// Geodesic metres (cost-weighted for a weighted route) from `p`'s cell to the target
+    /// (infinite when unreachable).
     pub fn distance_at(&self, free: &FreeSpace, p: Point) -> f32 {
         free.cell_of(p)
             .map_or(f32::INFINITY, |c| self.field.distance(c))

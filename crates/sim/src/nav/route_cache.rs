@@ -8,8 +8,8 @@
 //! Recency is a logical clock ticked on every lookup, so eviction order depends only on the
 //! sequence of lookups and routes followed: a seed reproduces it.
 
-use super::Route;
-use mrbp_cos::{FreeSpace, Point};
+use super::{NavSpace, Route};
+use mrbp_cos::Point;
 use std::collections::BTreeMap;
 
 /// The routes robots follow, and recently used idle ones up to `budget_bytes` of distance
@@ -36,16 +36,17 @@ impl RouteCache {
         }
     }
 
-    /// The route to `target`, planned over `free` unless cached; `None` when the target is
+    /// The route to `target`, planned over `space` unless cached; `None` when the target is
     /// off the map. A new route evicts the least recently used ones until the budget holds.
-    pub fn route(&mut self, free: &FreeSpace, target: Point) -> Option<Route> {
+    /// A cache serves one space: its routes are keyed by target alone.
+    pub fn route(&mut self, space: &NavSpace, target: Point) -> Option<Route> {
         self.clock += 1;
         let key = (target.x.to_bits(), target.y.to_bits());
         if let Some((route, used)) = self.entries.get_mut(&key) {
             *used = self.clock;
             return Some(route.clone());
         }
-        let route = Route::plan(free, target)?;
+        let route = space.plan(target)?;
         self.plans += 1;
         let bytes = field_bytes(&route);
         while self.idle_bytes() + bytes > self.budget_bytes && self.evict_oldest_idle() {}
@@ -115,11 +116,12 @@ fn field_bytes(route: &Route) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mrbp_cos::GridMap;
+    use mrbp_cos::{FreeSpace, GridMap};
+    use std::sync::Arc;
 
-    fn open_free() -> FreeSpace {
+    fn open_free() -> NavSpace {
         let map = GridMap::new(20, 10, 0.1, Point::new(0.0, 0.0), vec![false; 200]).unwrap();
-        FreeSpace::inflate(&map, 0.0)
+        NavSpace::new(Arc::new(FreeSpace::inflate(&map, 0.0)), None)
     }
 
     #[test]

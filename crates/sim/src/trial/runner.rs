@@ -16,7 +16,7 @@ use crate::nav::{Fleet, NavEvent};
 use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
-use crate::sensing::observation;
+use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
 use crate::world::{World, WorldError};
 use crate::{Fault, Scenario};
 
@@ -122,6 +122,8 @@ struct Trial<'a> {
     radio: Radio,
     nodes: Vec<Node<ChainOfSight, u32>>,
     next_observation_s: Vec<f64>,
+    /// Each robot's memory of the locations its laser ruled out.
+    blocked: Vec<BlockedMemory>,
     messages: u64,
     allocation_chain_at: Option<u64>,
     watch: ChainWatch,
@@ -203,6 +205,7 @@ impl<'a> Trial<'a> {
             radio,
             nodes,
             next_observation_s: vec![0.0; n],
+            blocked: vec![BlockedMemory::new(BLOCKED_HOLD_S); n],
             messages: 0,
             allocation_chain_at: None,
             watch: ChainWatch::default(),
@@ -220,10 +223,18 @@ impl<'a> Trial<'a> {
             stuck: StuckSpells::new(&params.nav_config()),
             world,
         };
-        // A baseline that had to plan with a smaller margin says so.
-        if let Some(plan) = baseline.filter(|b| b.margin_m < params.link_margin_m) {
-            let margin_m = plan.margin_m;
-            trial.log(0.0, None, What::ReducedMargin { margin_m });
+        if let Some(plan) = baseline {
+            // A baseline that had to plan with a smaller margin says so.
+            if plan.margin_m < params.link_margin_m {
+                let margin_m = plan.margin_m;
+                trial.log(0.0, None, What::ReducedMargin { margin_m });
+            }
+            // Where it sent each robot, as MRBP's robots log their allocations.
+            for (i, target) in plan.targets.iter().enumerate() {
+                if let Some(p) = target {
+                    trial.log(0.0, Some(i), What::Allocation { to: [p.x, p.y] });
+                }
+            }
         }
         Ok(trial)
     }
@@ -290,14 +301,16 @@ impl<'a> Trial<'a> {
 
     /// Robot `i`'s observation: where it is, whether it sees the goal, and the locations its
     /// laser finds something standing on now (another robot, an obstacle not on the map).
-    fn observation(&self, i: usize) -> mrbp_cos::CosObservation {
+    fn observation(&mut self, i: usize) -> mrbp_cos::CosObservation {
         let pose = self.world.pose(i);
+        let t = self.world.time();
         let sees_goal = self.world.sees(i, self.scenario.goal);
+        let memory = &mut self.blocked[i];
         // The navigator's latest scan (at most one laser period old); before the first one,
         // a fresh scan.
         match self.fleet.scan(i) {
-            Some(scan) => observation(self.model, pose, sees_goal, scan),
-            None => observation(self.model, pose, sees_goal, &self.world.scan(i)),
+            Some(scan) => observation(self.model, pose, sees_goal, scan, memory, t),
+            None => observation(self.model, pose, sees_goal, &self.world.scan(i), memory, t),
         }
     }
 

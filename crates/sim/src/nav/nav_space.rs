@@ -1,0 +1,46 @@
+//! What navigation plans over: the free space of a robot's centre and, unless the
+//! Player-style wavefront is wanted, the cost of driving near its edge.
+
+use super::Route;
+use mrbp_cos::{FreeSpace, Point, WallCost, WallCostParams};
+use std::sync::Arc;
+
+/// Free space and its wall cost, shared by every navigator of a team (cheap to clone).
+#[derive(Debug, Clone)]
+pub struct NavSpace {
+    free: Arc<FreeSpace>,
+    cost: Option<Arc<WallCost>>,
+}
+
+impl NavSpace {
+    /// Plans over `free`, with the wall cost of `wall_cost` (`None`: every free cell costs
+    /// its length, the paper's wavefront).
+    pub fn new(free: Arc<FreeSpace>, wall_cost: Option<WallCostParams>) -> Self {
+        let cost = wall_cost.map(|p| Arc::new(WallCost::of(&free, p)));
+        Self { free, cost }
+    }
+
+    /// The free space.
+    pub fn free(&self) -> &Arc<FreeSpace> {
+        &self.free
+    }
+
+    /// The wall cost, if plans weigh one.
+    pub fn wall_cost(&self) -> Option<&WallCost> {
+        self.cost.as_deref()
+    }
+
+    /// A route to `target` over this space; `None` when the target is off the map.
+    pub fn plan(&self, target: Point) -> Option<Route> {
+        self.plan_over(&self.free, target)
+    }
+
+    /// A route to `target` over `free`, a copy of this space with cells taken out (bodies
+    /// in the way), weighing the same wall cost.
+    pub fn plan_over(&self, free: &FreeSpace, target: Point) -> Option<Route> {
+        match &self.cost {
+            Some(cost) => Route::plan_weighted(free, cost, target),
+            None => Route::plan(free, target),
+        }
+    }
+}
