@@ -5,7 +5,7 @@ use std::time::Duration;
 use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule, PsiTarget};
 use mrbp_node::{ChainRules, NodeConfig};
 
-use crate::nav::{LocalController, NavConfig};
+use crate::nav::{LocalController, NavConfig, Recovery};
 use crate::world::WorldConfig;
 use serde::{Deserialize, Serialize};
 
@@ -419,6 +419,10 @@ impl MrbpParams {
             detour_s: recoveries * d.detour_s,
             give_way_s: recoveries * d.give_way_s,
             wall_cost: d.wall_cost.filter(|_| self.variant != Variant::Paper),
+            recoveries: match self.variant {
+                Variant::Paper => vec![Recovery::BackUp],
+                Variant::Tuned | Variant::Broadcast => d.recoveries.clone(),
+            },
             local: match self.variant {
                 Variant::Paper => LocalController::Vfh,
                 Variant::Tuned | Variant::Broadcast => d.local,

@@ -5,8 +5,8 @@ use thiserror::Error;
 
 /// The first two bytes of every world-protocol datagram.
 pub const MAGIC: [u8; 2] = *b"MW";
-/// The protocol version this build speaks.
-pub const VERSION: u8 = 1;
+/// The protocol version this build speaks (2: a `stuck` event names its recovery).
+pub const VERSION: u8 = 2;
 /// The largest datagram either side sends or accepts, bytes: an MRBP datagram (at most
 /// 1200 bytes in the default budget, 1472 at most) with its envelope, or a 181-beam scan.
 pub const MAX_DATAGRAM: usize = 2048;

@@ -1,5 +1,6 @@
 //! The messages of the world protocol (see the table in [`super`]).
 
+use mrbp_sim::nav::Recovery;
 use serde::{Deserialize, Serialize};
 
 use super::DecodeError;
@@ -203,8 +204,8 @@ pub enum NetEvent {
     Arrived,
     /// Navigation found no path to the allocation.
     Unreachable,
-    /// Navigation made no progress for a while.
-    Stuck,
+    /// Navigation made no progress for a while, and tries this recovery.
+    Stuck(Recovery),
     /// Parked, the robot stood aside for one stuck behind it.
     GaveWay,
     /// The robot's place in the chain changed: its stage (none when free) and predecessor.

@@ -307,7 +307,7 @@ impl Robot {
             let event = match e {
                 NavEvent::Arrived => NetEvent::Arrived,
                 NavEvent::Unreachable => NetEvent::Unreachable,
-                NavEvent::Stuck => NetEvent::Stuck,
+                NavEvent::Stuck(recovery) => NetEvent::Stuck(recovery),
                 NavEvent::GaveWay => NetEvent::GaveWay,
             };
             self.note(time_us, event);

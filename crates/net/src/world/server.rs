@@ -305,9 +305,9 @@ impl<'a> WorldServer<'a> {
             NetEvent::NeighbourDown(j) => What::NeighbourDown { neighbour: j },
             NetEvent::Arrived => What::Arrived,
             NetEvent::Unreachable => What::Unreachable,
-            NetEvent::Stuck => {
+            NetEvent::Stuck(recovery) => {
                 self.stuck.stuck(i, t);
-                What::Stuck
+                What::Stuck { recovery }
             }
             NetEvent::GaveWay => What::GaveWay,
             NetEvent::Role { stage, predecessor } => What::Role { stage, predecessor },

@@ -40,11 +40,22 @@ pub fn rooms(rooms: usize, room_m: f64) -> GridMap {
 /// `n` robots at seeded random free poses of `map` and a fleet sending robot `i` to the
 /// `i % targets.len()`-th target: the world, the fleet, and how many routes were planned.
 pub fn team(map: GridMap, n: usize, targets: &[Point], seed: u64) -> (World, Fleet) {
+    team_with(map, n, targets, seed, NavConfig::default())
+}
+
+/// [`team`] with navigation parameters of its own.
+pub fn team_with(
+    map: GridMap,
+    n: usize,
+    targets: &[Point],
+    seed: u64,
+    nav: NavConfig,
+) -> (World, Fleet) {
     let cfg = WorldConfig::default();
     let poses = free_poses(&map, n, seed);
     let free = Arc::new(FreeSpace::inflate(&map, cfg.radius_m + 0.05));
     let mut world = World::new(map, cfg, &poses).expect("free, apart poses");
-    let mut fleet = Fleet::new(&world, free, NavConfig::default());
+    let mut fleet = Fleet::new(&world, free, nav);
     for i in 0..n {
         fleet.set_target(i, Some(targets[i % targets.len()]), 0.0);
     }

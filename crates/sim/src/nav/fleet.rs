@@ -111,7 +111,7 @@ impl Fleet {
         }
         let stuck: Vec<usize> = events
             .iter()
-            .filter(|(_, e)| *e == NavEvent::Stuck)
+            .filter(|(_, e)| matches!(e, NavEvent::Stuck(_)))
             .map(|&(i, _)| i)
             .collect();
         for i in stuck {
@@ -125,7 +125,8 @@ impl Fleet {
 
     /// Robot `i` is stuck: it tells the robots near it its route, as a real one would over
     /// its radio, and a parked robot standing on its way gives way
-    /// ([`Navigator::give_way`]). `i` keeps the detour it planned, if it found one.
+    /// ([`Navigator::give_way`]), as does a stalled one of higher index (the lower index has
+    /// the right of way). `i` keeps the detour it planned, if it found one.
     fn ask_to_give_way(&mut self, world: &World, i: usize, events: &mut Vec<(usize, NavEvent)>) {
         let from = world.pose(i).position();
         let Some(route) = self.navigators[i].route().cloned() else {
@@ -134,7 +135,7 @@ impl Fleet {
         for j in (0..world.len()).filter(|&j| j != i && world.alive(j)) {
             let pose = world.pose(j);
             if pose.position().distance(from) <= GIVE_WAY_ASK_M
-                && self.navigators[j].give_way(world.time(), pose, from, &route)
+                && self.navigators[j].give_way(world.time(), pose, from, &route, j > i)
             {
                 events.push((j, NavEvent::GaveWay));
             }

@@ -37,7 +37,7 @@ mod vfh;
 pub use dwb::{Dwb, DwbConfig, DwbInputs};
 pub use fleet::{Fleet, FleetStep};
 pub use nav_space::NavSpace;
-pub use navigator::{LocalController, NavConfig, NavEvent, Navigator};
+pub use navigator::{LocalController, NavConfig, NavEvent, Navigator, Recovery, WAIT_S};
 pub use route::Route;
 pub use route_cache::RouteCache;
 pub use vfh::{Vfh, VfhConfig};

@@ -5,6 +5,7 @@
 use super::{Dwb, DwbConfig, DwbInputs, NavSpace, Route, Vfh, VfhConfig};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
 use mrbp_cos::{DistanceField, FreeSpace, Point, WallCostParams};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
@@ -26,6 +27,9 @@ pub struct NavConfig {
     pub stuck_progress_m: f64,
     /// Seconds of backing off after `Stuck`.
     pub backoff_s: f64,
+    /// What a stuck robot tries, in this order, one per `Stuck` of one spell without
+    /// progress (and again from the first once the list is through).
+    pub recoveries: Vec<Recovery>,
     /// Seconds a detour is followed: after `Stuck`, a route planned around what the laser
     /// finds standing in the way (and the robots the navigator is told of), to the same
     /// target. 0: no detours (the Player-style wavefront and VFH alone).
@@ -78,6 +82,7 @@ impl Default for NavConfig {
             stuck_after_s: 8.0,
             stuck_progress_m: 0.2,
             backoff_s: 1.0,
+            recoveries: Recovery::ALL.to_vec(),
             detour_s: 15.0,
             give_way_s: 10.0,
             give_way_radius_m: 3.0,
@@ -101,18 +106,73 @@ pub enum NavEvent {
     Arrived,
     /// No path from here to the target; the robot waits and retries.
     Unreachable,
-    /// No progress for a while; the robot backs off and tries again.
-    Stuck,
+    /// No progress for a while; the robot tries a recovery and then its route again.
+    Stuck(Recovery),
     /// Parked, it stands aside for a robot stuck behind it, then returns.
     GaveWay,
 }
+
+/// What a robot that has made no progress for a while does before it tries its route again
+/// (Nav2's recovery behaviours, in a fixed order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Recovery {
+    /// Back up for [`NavConfig::backoff_s`], then follow a detour around the bodies in the
+    /// way (robots, what the laser finds that the map has not) for [`NavConfig::detour_s`].
+    BackUp,
+    /// Turn on the spot toward the most open direction of the laser scan.
+    Rotate,
+    /// Stand still for [`WAIT_S`]: what is in the way may be moving.
+    Wait,
+    /// A detour around the bodies in the way with a tighter margin, over plain geodesic
+    /// distance (no wall cost): a way through a gap the first plan kept clear of.
+    Replan,
+}
+
+impl Recovery {
+    /// Every recovery, in the order a stuck robot tries them.
+    pub const ALL: [Recovery; 4] = [
+        Recovery::BackUp,
+        Recovery::Rotate,
+        Recovery::Wait,
+        Recovery::Replan,
+    ];
+
+    /// The name used in events: `back-up`, `rotate`, `wait`, `replan`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Recovery::BackUp => "back-up",
+            Recovery::Rotate => "rotate",
+            Recovery::Wait => "wait",
+            Recovery::Replan => "replan",
+        }
+    }
+}
+
+/// Seconds a robot stands still in [`Recovery::Wait`].
+pub const WAIT_S: f64 = 3.0;
+/// At most this long a robot turns in [`Recovery::Rotate`], seconds.
+const ROTATE_S: f64 = 3.0;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Mode {
     Driving,
     Arrived,
-    Waiting { until: f64 },
-    BackingOff { until: f64 },
+    /// After `Unreachable`, until it retries.
+    Waiting {
+        until: f64,
+    },
+    /// Recovering from `Stuck`.
+    BackingOff {
+        until: f64,
+    },
+    Rotating {
+        until: f64,
+        heading: f64,
+    },
+    Pausing {
+        until: f64,
+    },
 }
 
 /// A route around bodies the map does not have (robots, furniture the laser found in the
@@ -126,6 +186,16 @@ struct Detour {
     free: Arc<FreeSpace>,
     bodies: Vec<Point>,
     until: f64,
+    margin: DetourMargin,
+}
+
+/// How wide a berth a detour gives the bodies it goes around.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DetourMargin {
+    /// Two radii and 5 cm, over the wall cost.
+    Wide,
+    /// Two radii, over plain geodesic distance.
+    Tight,
 }
 
 /// A parked robot standing aside for one stuck behind it.
@@ -157,9 +227,11 @@ pub struct Navigator {
     mode: Mode,
     best: f64,
     best_at: f64,
-    /// The route changed while under way: progress is measured afresh down the new field
-    /// from the next step, but the time of the last progress is kept.
+    /// The route changed while under way, or a recovery ended: progress is measured afresh
+    /// down the field from the next step.
     rebase: bool,
+    /// Recoveries tried since the robot last made progress.
+    recoveries_tried: usize,
     last_v: f64,
 }
 
@@ -187,6 +259,7 @@ impl Navigator {
             best: f64::INFINITY,
             best_at: 0.0,
             rebase: false,
+            recoveries_tried: 0,
             last_v: 0.0,
         }
     }
@@ -264,17 +337,24 @@ impl Navigator {
     /// [`NavConfig::give_way_radius_m`] that clears that way by a passing distance and, with
     /// this robot standing there, still leaves the other a way to its target; it stays there
     /// [`NavConfig::give_way_s`] and returns once its target is clear (at the latest three
-    /// times as long). Returns whether it gave way; a robot that is driving, already aside,
-    /// off the way or with nowhere to go does not.
+    /// times as long). A robot on its way gives way too when `outranked` (the other has
+    /// the right of way) and it has itself made no progress for half of
+    /// [`NavConfig::stuck_after_s`]: two robots meeting head-on in a door, each waiting for
+    /// the other, would otherwise back off and return in step for ever. Returns whether it
+    /// gave way; a robot that is making progress, already aside, off the way or with nowhere
+    /// to go does not.
     pub fn give_way(
         &mut self,
         now_s: f64,
         pose: Pose,
         blocked_at: Point,
         blocked_route: &Route,
+        outranked: bool,
     ) -> bool {
         let parked = self.mode == Mode::Arrived || self.route.is_none();
-        if self.cfg.give_way_s <= 0.0 || !parked || self.aside.is_some() {
+        let stalled = now_s - self.best_at > 0.5 * self.cfg.stuck_after_s;
+        let yields = parked || (outranked && stalled);
+        if self.cfg.give_way_s <= 0.0 || !yields || self.aside.is_some() {
             return false;
         }
         let p = pose.position();
@@ -414,9 +494,21 @@ impl Navigator {
             Mode::BackingOff { until } if now < until => {
                 return (VelocityCommand::new(-0.3 * self.max_speed, 0.5), None)
             }
-            Mode::BackingOff { .. } | Mode::Waiting { .. } => {
+            Mode::Pausing { until } if now < until => return (VelocityCommand::STOP, None),
+            Mode::Rotating { until, heading } if now < until => {
+                let left = wrap_angle(heading - pose.theta);
+                if left.abs() > 0.1 {
+                    let w = self.max_turn_rate * 0.6 * left.signum();
+                    return (VelocityCommand::new(0.0, w), None);
+                }
+                self.recovered(now);
+            }
+            Mode::Waiting { .. } => {
                 self.best = f64::INFINITY;
                 self.best_at = now;
+            }
+            Mode::BackingOff { .. } | Mode::Pausing { .. } | Mode::Rotating { .. } => {
+                self.recovered(now)
             }
             _ => {}
         }
@@ -430,7 +522,7 @@ impl Navigator {
             self.detour = if d.route.target() == route.target() {
                 Some(d)
             } else {
-                self.detour_around(d.bodies, route.target(), pose, d.until)
+                self.detour_around(d.bodies, route.target(), pose, d.until, d.margin)
             };
         }
         let (route, free) = match &self.detour {
@@ -450,14 +542,14 @@ impl Navigator {
             self.best = progress;
         }
         if progress < self.best - self.cfg.stuck_progress_m {
+            if self.best.is_finite() {
+                self.recoveries_tried = 0;
+            }
             self.best = progress;
             self.best_at = now;
         } else if now - self.best_at > self.cfg.stuck_after_s {
-            self.mode = Mode::BackingOff {
-                until: now + self.cfg.backoff_s,
-            };
-            self.plan_detour(now, pose, scan, robots, route.target());
-            return (VelocityCommand::STOP, Some(NavEvent::Stuck));
+            let recovery = self.recover(now, pose, scan, robots, route.target());
+            return (VelocityCommand::STOP, Some(NavEvent::Stuck(recovery)));
         }
         // A detour is planned around the robots already: the rule of the road would only
         // pull the robot back behind the one it is passing.
@@ -468,6 +560,58 @@ impl Navigator {
         };
         let cmd = self.steer(pose, (&route, &free), look, to_target, scan, robots);
         (cmd, None)
+    }
+
+    /// After `Stuck`: starts the next recovery of the list and says which.
+    fn recover(
+        &mut self,
+        now: f64,
+        pose: Pose,
+        scan: &LaserScan,
+        robots: &[Point],
+        target: Point,
+    ) -> Recovery {
+        let list = &self.cfg.recoveries;
+        let recovery = if list.is_empty() {
+            Recovery::BackUp
+        } else {
+            list[self.recoveries_tried % list.len()]
+        };
+        self.recoveries_tried += 1;
+        match recovery {
+            Recovery::BackUp => {
+                self.mode = Mode::BackingOff {
+                    until: now + self.cfg.backoff_s,
+                };
+                self.plan_detour(now, pose, scan, robots, target, DetourMargin::Wide);
+            }
+            Recovery::Rotate => {
+                self.mode = Mode::Rotating {
+                    until: now + ROTATE_S,
+                    heading: pose.theta + most_open(scan),
+                };
+            }
+            Recovery::Wait => {
+                self.mode = Mode::Pausing {
+                    until: now + WAIT_S,
+                }
+            }
+            Recovery::Replan => {
+                self.mode = Mode::BackingOff {
+                    until: now + self.cfg.backoff_s,
+                };
+                self.plan_detour(now, pose, scan, robots, target, DetourMargin::Tight);
+            }
+        }
+        recovery
+    }
+
+    /// A recovery is over: the robot drives its route again, with a fresh window to make
+    /// progress in (and the recoveries it tried still counted).
+    fn recovered(&mut self, now: f64) {
+        self.rebase = true;
+        self.best = f64::INFINITY;
+        self.best_at = now;
     }
 
     /// After `Stuck`: a route to `target` around the bodies in the way, followed for
@@ -482,6 +626,7 @@ impl Navigator {
         scan: &LaserScan,
         robots: &[Point],
         target: Point,
+        margin: DetourMargin,
     ) {
         if self.cfg.detour_s <= 0.0 {
             return;
@@ -499,9 +644,8 @@ impl Navigator {
                 }
             }
         }
-        self.detour = self.detour_around(bodies, target, pose, now + self.cfg.detour_s);
-        self.best = f64::INFINITY;
-        self.best_at = now;
+        let until = now + self.cfg.detour_s;
+        self.detour = self.detour_around(bodies, target, pose, until, margin);
     }
 
     /// A detour to `target` around `bodies`, followed until `until`; `None` when none
@@ -514,22 +658,28 @@ impl Navigator {
         target: Point,
         pose: Pose,
         until: f64,
+        margin: DetourMargin,
     ) -> Option<Detour> {
-        let keep_out = 2.0 * self.radius + 0.05;
+        let keep_out = match margin {
+            DetourMargin::Wide => 2.0 * self.radius + 0.05,
+            DetourMargin::Tight => 2.0 * self.radius,
+        };
         bodies.retain(|b| b.distance(target) > keep_out);
         if bodies.is_empty() {
             return None;
         }
         let free = Arc::new(self.free.without_discs(&bodies, keep_out));
-        let route = self
-            .space
-            .plan_over(&free, target)
-            .filter(|d| d.lookahead(&free, pose.position(), 1).is_some())?;
+        let route = match margin {
+            DetourMargin::Wide => self.space.plan_over(&free, target),
+            DetourMargin::Tight => Route::plan(&free, target),
+        }
+        .filter(|d| d.lookahead(&free, pose.position(), 1).is_some())?;
         Some(Detour {
             route,
             free,
             bodies,
             until,
+            margin,
         })
     }
 
@@ -694,6 +844,31 @@ fn robot_ahead(
         })
         .filter(|&(along, lateral)| along > 0.0 && along < range && lateral.abs() < pass)
         .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// The direction of the scan (relative to the heading) with the most room: the middle of
+/// the widest run of readings at least 1 m long, or the longest reading when none is.
+fn most_open(scan: &LaserScan) -> f64 {
+    let mut best = (0usize, 0usize); // (length, first index)
+    let mut run = 0usize;
+    for (k, &r) in scan.ranges.iter().enumerate() {
+        if f64::from(r) >= 1.0 {
+            run += 1;
+            if run > best.0 {
+                best = (run, k + 1 - run);
+            }
+        } else {
+            run = 0;
+        }
+    }
+    if best.0 > 0 {
+        return scan.angle(best.1 + best.0 / 2);
+    }
+    scan.ranges
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map_or(0.0, |(k, _)| scan.angle(k))
 }
 
 /// The shortest reading within `half_width` of direction `dir`.

@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use mrbp_cos::Point;
 use serde::Serialize;
 
+use crate::nav::Recovery;
 use crate::world::Pose;
 
 /// Every robot's pose at the sensor rate, as `poses.csv` has it.
@@ -82,8 +83,12 @@ pub enum What {
     Arrived,
     /// The robot's allocation cannot be reached from where it is; it keeps trying.
     Unreachable,
-    /// The robot made no progress toward its allocation for a while; it keeps trying.
-    Stuck,
+    /// The robot made no progress toward its allocation for a while; it tries a recovery
+    /// and then its route again.
+    Stuck {
+        /// What it tries.
+        recovery: Recovery,
+    },
     /// Parked at its allocation, the robot stood aside for one stuck behind it.
     GaveWay,
     /// The robot's positions formed a chain that stood for the hold time (from `t`).

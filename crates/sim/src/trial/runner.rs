@@ -288,9 +288,9 @@ impl<'a> Trial<'a> {
             let what = match e {
                 NavEvent::Arrived => What::Arrived,
                 NavEvent::Unreachable => What::Unreachable,
-                NavEvent::Stuck => {
+                NavEvent::Stuck(recovery) => {
                     self.stuck.stuck(i, t);
-                    What::Stuck
+                    What::Stuck { recovery }
                 }
                 NavEvent::GaveWay => What::GaveWay,
             };
