@@ -433,6 +433,7 @@ impl<'a> WorldServer<'a> {
             messages_until_allocation_chain: m.allocation_chain_at,
             messages_total: self.clients.messages(),
             chain_at_end,
+            stuck: &self.stuck,
         };
         let report = RunReport::new(s, &self.model, &self.world, measured, counts);
         let mut events = std::mem::take(&mut m.events);

@@ -99,6 +99,14 @@ impl Default for NavConfig {
     }
 }
 
+impl NavConfig {
+    /// The longest a recovery keeps a robot from its route, seconds: a robot stuck again
+    /// within this (and [`NavConfig::stuck_after_s`]) of its last `Stuck` never got going.
+    pub fn longest_recovery_s(&self) -> f64 {
+        self.backoff_s.max(WAIT_S).max(ROTATE_S)
+    }
+}
+
 /// Something the navigator wants its robot's node (or the trial log) to know.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NavEvent {

@@ -3,7 +3,7 @@
 use mrbp_cos::{minimal_chain, ChainOfSight};
 use serde::Serialize;
 
-use super::ChainWatch;
+use super::{ChainWatch, StuckSpells};
 use crate::world::World;
 use crate::Scenario;
 
@@ -65,6 +65,9 @@ pub struct RobotReport {
     pub alive: bool,
     /// Metres it drove.
     pub distance_m: f64,
+    /// Seconds it spent stuck, over all its spells without progress
+    /// ([`StuckSpells`](crate::trial::StuckSpells)).
+    pub stuck_s: f64,
 }
 
 /// Totals over the team.
@@ -110,6 +113,8 @@ pub struct Measured<'a> {
     pub messages_total: u64,
     /// Whether the live robots' positions form a chain at the end.
     pub chain_at_end: bool,
+    /// The robots' spells without progress.
+    pub stuck: &'a StuckSpells,
 }
 
 impl RunReport {
@@ -153,6 +158,7 @@ impl RunReport {
                         final_pose: [p.x, p.y, p.theta],
                         alive: world.alive(i),
                         distance_m: world.odometry(i),
+                        stuck_s: measured.stuck.total_s(i),
                     }
                 })
                 .collect(),

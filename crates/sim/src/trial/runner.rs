@@ -542,6 +542,7 @@ impl<'a> Trial<'a> {
             messages_until_allocation_chain: self.allocation_chain_at,
             messages_total: self.messages,
             chain_at_end,
+            stuck: &self.stuck,
         };
         let report = RunReport::new(
             self.scenario,

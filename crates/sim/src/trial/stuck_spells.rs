@@ -26,6 +26,8 @@ pub struct StuckSpells {
     same_spell_s: f64,
     /// Per robot, the current spell: its first and its last event.
     open: BTreeMap<usize, (f64, f64)>,
+    /// Per robot, the seconds of all its spells.
+    total: BTreeMap<usize, f64>,
     longest_s: f64,
 }
 
@@ -34,20 +36,34 @@ impl StuckSpells {
     pub fn new(nav: &NavConfig) -> Self {
         Self {
             stuck_after_s: nav.stuck_after_s,
-            same_spell_s: nav.stuck_after_s + nav.backoff_s + 1.0,
+            same_spell_s: nav.stuck_after_s + nav.longest_recovery_s() + 1.0,
             open: BTreeMap::new(),
+            total: BTreeMap::new(),
             longest_s: 0.0,
         }
     }
 
     /// Robot `robot` said `stuck` at `t` seconds.
     pub fn stuck(&mut self, robot: usize, t: f64) {
-        let spell = self.open.entry(robot).or_insert((t, t));
-        if t - spell.1 > self.same_spell_s {
-            *spell = (t, t);
-        }
+        let total = self.total.entry(robot).or_insert(0.0);
+        let spell = match self.open.get_mut(&robot) {
+            Some(spell) if t - spell.1 <= self.same_spell_s => {
+                *total += t - spell.1;
+                spell
+            }
+            _ => {
+                *total += self.stuck_after_s;
+                self.open.insert(robot, (t, t));
+                self.open.get_mut(&robot).expect("just inserted")
+            }
+        };
         spell.1 = t;
         self.longest_s = self.longest_s.max(spell.1 - spell.0 + self.stuck_after_s);
+    }
+
+    /// Seconds robot `robot` spent stuck over all its spells; 0 when it never was.
+    pub fn total_s(&self, robot: usize) -> f64 {
+        self.total.get(&robot).copied().unwrap_or(0.0)
     }
 
     /// The longest spell so far, seconds; 0 when no robot was ever stuck.
@@ -76,5 +92,19 @@ mod tests {
         // 30 s later it is a new spell, shorter than the longest.
         spells.stuck(0, 49.05);
         assert!((spells.longest_s() - 17.05).abs() < 1e-9);
+        // Robot 0 spent both spells stuck, robot 1 its one, robot 2 none.
+        assert!((spells.total_s(0) - (17.05 + 8.0)).abs() < 1e-9);
+        assert_eq!(spells.total_s(1), 8.0);
+        assert_eq!(spells.total_s(2), 0.0);
+    }
+
+    #[test]
+    fn a_spell_lasts_through_the_longest_recovery() {
+        // Stuck, then a 3 s wait, then 8 s more without progress: one spell.
+        let nav = NavConfig::default();
+        let mut spells = StuckSpells::new(&nav);
+        spells.stuck(0, 10.0);
+        spells.stuck(0, 10.0 + nav.longest_recovery_s() + nav.stuck_after_s);
+        assert!(spells.longest_s() > 2.0 * nav.stuck_after_s);
     }
 }
