@@ -14,11 +14,14 @@ use crate::world::{LaserScan, Pose};
 /// tolerance (0.15 m) of its location, and the laser sees its near side, one radius closer.
 const OCCUPIED_MARGIN_M: f64 = 0.2;
 
-/// How near the centre of a body the laser sees a location may lie before a robot can no
-/// longer arrive on it, metres: robots keep 0.1 m between their bodies (0.5 m centre to
-/// centre for 0.2 m radii) and arrive within 0.15 m of their location. The body's centre is
-/// taken one radius behind the hit, along the beam.
-const BODY_KEEP_OUT_M: f64 = 0.35;
+/// How near the centre of a body the laser sees a location may lie before it is ruled out,
+/// metres. Robots keep 5 cm between their bodies (0.45 m centre to centre for 0.2 m radii)
+/// and arrive within 0.15 m of their location: one within 0.3 m of a body cannot be reached
+/// at all, and one within 0.5 m only from the body's far side, by going round it. (At 0.35 m
+/// a robot beside a dead body kept choosing places on its far side and spent up to 60 s
+/// stuck in front of it.) The body's centre is taken one radius behind the hit, along the
+/// beam.
+const BODY_KEEP_OUT_M: f64 = 0.5;
 
 /// Seconds a location the laser ruled out stays ruled out ([`BlockedMemory`]).
 pub const BLOCKED_HOLD_S: f64 = 3.0;

@@ -15,6 +15,9 @@ use mrbp_cos::Point;
 /// The controller's parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DwbConfig {
+    /// Seconds between two choices (the laser's period): in between, the robot keeps the
+    /// last command.
+    pub period_s: f64,
     /// Seconds each rollout looks ahead.
     pub horizon_s: f64,
     /// Seconds between the points of a rollout checked against obstacles.
@@ -46,12 +49,13 @@ pub struct DwbConfig {
 impl Default for DwbConfig {
     fn default() -> Self {
         Self {
+            period_s: 0.1,
             horizon_s: 1.2,
-            step_s: 0.1,
+            step_s: 0.15,
             speeds: 5,
             turn_rates: 15,
             margin_m: 0.03,
-            robot_margin_m: 0.1,
+            robot_margin_m: 0.05,
             comfort_m: 0.2,
             w_clearance: 0.25,
             w_heading: 0.08,
@@ -111,8 +115,19 @@ impl Dwb {
         let mut best: Option<(f64, VelocityCommand)> = None;
         let speeds = self.cfg.speeds.max(1);
         let turns = self.cfg.turn_rates.max(1) | 1;
+        let here = input.pose.position();
+        let mut near = Vec::with_capacity(input.obstacles.len());
         for a in 1..=speeds {
             let v = self.max_speed * a as f64 / speeds as f64;
+            // What a rollout at this speed cannot reach does not matter to it.
+            let reach =
+                v * self.cfg.horizon_s + self.radius + self.cfg.margin_m + self.cfg.comfort_m;
+            near.clear();
+            near.extend(input.obstacles.iter().filter(|q| q.distance(here) <= reach));
+            let input = &DwbInputs {
+                obstacles: &near,
+                ..*input
+            };
             for b in 0..turns {
                 let w = if turns == 1 {
                     0.0
@@ -175,16 +190,14 @@ impl Dwb {
     /// From `p`: the distance to the nearest obstacle point, and to the nearest other
     /// robot's body (its centre less a radius).
     fn clearances(&self, input: &DwbInputs, p: Point) -> (f64, f64) {
-        let wall = input
-            .obstacles
-            .iter()
-            .map(|q| q.distance(p))
-            .fold(f64::INFINITY, f64::min);
-        let robot = input
-            .robots
-            .iter()
-            .map(|q| q.distance(p) - self.radius)
-            .fold(f64::INFINITY, f64::min);
+        let nearest_sq = |points: &[Point]| {
+            points
+                .iter()
+                .map(|q| (q.x - p.x).powi(2) + (q.y - p.y).powi(2))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let wall = nearest_sq(input.obstacles).sqrt();
+        let robot = nearest_sq(input.robots).sqrt() - self.radius;
         (wall, robot)
     }
 }

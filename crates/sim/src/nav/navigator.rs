@@ -232,13 +232,17 @@ pub struct Navigator {
     aside: Option<Aside>,
     vfh: Vfh,
     dwb: Dwb,
+    /// The DWB controller's last choice and when it was made.
+    dwb_last: Option<(f64, Option<VelocityCommand>)>,
     mode: Mode,
     best: f64,
     best_at: f64,
-    /// The route changed while under way, or a recovery ended: progress is measured afresh
-    /// down the field from the next step.
+    /// The route changed while under way: progress is measured afresh down the new field
+    /// from the next step.
     rebase: bool,
-    /// Recoveries tried since the robot last made progress.
+    /// Recoveries tried since the robot last arrived or set off from where it stood: a robot
+    /// that gets a little way along a detour and is stuck again is in the same trouble, and
+    /// takes the next recovery.
     recoveries_tried: usize,
     last_v: f64,
 }
@@ -256,6 +260,7 @@ impl Navigator {
                 world.max_speed,
                 world.max_turn_rate,
             ),
+            dwb_last: None,
             cfg,
             radius: world.radius_m,
             max_speed: world.max_speed,
@@ -301,6 +306,7 @@ impl Navigator {
             self.rebase = under_way;
             if !under_way {
                 self.best_at = now_s;
+                self.recoveries_tried = 0;
             }
         }
     }
@@ -471,7 +477,7 @@ impl Navigator {
         }
         let free = self.free.clone();
         let cmd = match route.lookahead(&free, p, self.cfg.lookahead_cells) {
-            Some(look) => self.steer(pose, (&route, &free), look, to_aside, scan, robots),
+            Some(look) => self.steer(now, pose, (&route, &free), look, to_aside, scan, robots),
             None => VelocityCommand::STOP,
         };
         Some(cmd)
@@ -492,6 +498,7 @@ impl Navigator {
         if to_target <= self.cfg.arrive_tolerance_m {
             let event = (self.mode != Mode::Arrived).then_some(NavEvent::Arrived);
             self.mode = Mode::Arrived;
+            self.recoveries_tried = 0;
             return (VelocityCommand::STOP, event);
         }
         match self.mode {
@@ -550,9 +557,6 @@ impl Navigator {
             self.best = progress;
         }
         if progress < self.best - self.cfg.stuck_progress_m {
-            if self.best.is_finite() {
-                self.recoveries_tried = 0;
-            }
             self.best = progress;
             self.best_at = now;
         } else if now - self.best_at > self.cfg.stuck_after_s {
@@ -566,7 +570,7 @@ impl Navigator {
         } else {
             robots
         };
-        let cmd = self.steer(pose, (&route, &free), look, to_target, scan, robots);
+        let cmd = self.steer(now, pose, (&route, &free), look, to_target, scan, robots);
         (cmd, None)
     }
 
@@ -615,10 +619,9 @@ impl Navigator {
     }
 
     /// A recovery is over: the robot drives its route again, with a fresh window to make
-    /// progress in (and the recoveries it tried still counted).
+    /// progress in. Progress is still measured from the best it made before it got stuck
+    /// (regaining what backing up lost is none), and the recoveries it tried stay counted.
     fn recovered(&mut self, now: f64) {
-        self.rebase = true;
-        self.best = f64::INFINITY;
         self.best_at = now;
     }
 
@@ -654,6 +657,8 @@ impl Navigator {
         }
         let until = now + self.cfg.detour_s;
         self.detour = self.detour_around(bodies, target, pose, until, margin);
+        // Progress down a detour is measured on its own field.
+        self.rebase |= self.detour.is_some();
     }
 
     /// A detour to `target` around `bodies`, followed until `until`; `None` when none
@@ -694,8 +699,10 @@ impl Navigator {
     /// VFH+ toward `look`, or a turn on the spot when it lies outside the laser's view or
     /// every direction is blocked. With another robot on the way, the rule of the road: aim
     /// to pass it on the right, prefer right-hand valleys, and slow down as it nears.
+    #[allow(clippy::too_many_arguments)]
     fn steer(
         &mut self,
+        now: f64,
         pose: Pose,
         (route, free): (&Route, &FreeSpace),
         look: Point,
@@ -705,8 +712,9 @@ impl Navigator {
     ) -> VelocityCommand {
         let bearing = wrap_angle((look.y - pose.y).atan2(look.x - pose.x) - pose.theta);
         let half_fov = scan.angle_increment * scan.ranges.len().saturating_sub(1) as f64 / 2.0;
+        let max_turn_rate = self.max_turn_rate;
         let turn_on_spot =
-            |toward: f64| VelocityCommand::new(0.0, self.max_turn_rate * 0.6 * toward.signum());
+            move |toward: f64| VelocityCommand::new(0.0, max_turn_rate * 0.6 * toward.signum());
         // Near the target, or with the target outside the laser's view, face it first.
         let face_first = if to_target < 1.0 {
             0.5
@@ -742,31 +750,18 @@ impl Navigator {
             None => (bearing, false, 1.0),
         };
         if self.cfg.local == LocalController::Dwb {
-            let reach = self.dwb.reach();
-            let here = pose.position();
-            let obstacles: Vec<Point> = scan
-                .hits(pose)
-                .filter(|&(_, range, _)| range <= reach)
-                .map(|(hit, _, _)| hit)
-                .collect();
-            let near: Vec<Point> = robots
-                .iter()
-                .copied()
-                .filter(|q| q.distance(here) <= reach + self.radius)
-                .collect();
-            let field = |q: Point| route.distance_at(free, q) as f64;
-            // With a robot ahead, aim beside it, as VFH+ does.
-            let (s, c) = (pose.theta + target).sin_cos();
-            let aim = here.distance(look);
-            let input = DwbInputs {
+            let aim = target;
+            let choice = self.dwb_choice(
+                now,
                 pose,
-                obstacles: &obstacles,
-                robots: &near,
-                field: &field,
-                look: Point::new(here.x + aim * c, here.y + aim * s),
+                (route, free),
+                look,
+                aim,
+                scan,
+                robots,
                 keep_right,
-            };
-            return match self.dwb.choose(&input) {
+            );
+            return match choice {
                 Some(cmd) => {
                     let near_target = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
                     VelocityCommand::new(cmd.v * near_target.min(yield_speed), cmd.w)
@@ -798,6 +793,65 @@ impl Navigator {
         VelocityCommand::new(self.max_speed * align * room * near * yield_speed, w)
     }
 }
+
+impl Navigator {
+    /// The DWB controller's command toward `look` (aiming `aim` radians off the heading,
+    /// beside a robot ahead), made afresh once per [`DwbConfig::period_s`] and kept in
+    /// between; `None` when nothing forward is safe.
+    #[allow(clippy::too_many_arguments)]
+    fn dwb_choice(
+        &mut self,
+        now: f64,
+        pose: Pose,
+        (route, free): (&Route, &FreeSpace),
+        look: Point,
+        aim: f64,
+        scan: &LaserScan,
+        robots: &[Point],
+        keep_right: bool,
+    ) -> Option<VelocityCommand> {
+        if let Some((at, choice)) = self.dwb_last {
+            if now - at < self.cfg.dwb.period_s - 1e-9 {
+                return choice;
+            }
+        }
+        let reach = self.dwb.reach();
+        let here = pose.position();
+        // Neighbouring beams hit a wall a centimetre or two apart: one point in every few
+        // centimetres is as good an obstacle and much cheaper to roll out against.
+        let mut obstacles: Vec<Point> = Vec::new();
+        for (hit, _, _) in scan.hits(pose).filter(|&(_, range, _)| range <= reach) {
+            if obstacles
+                .last()
+                .is_none_or(|last| last.distance(hit) >= OBSTACLE_SPACING_M)
+            {
+                obstacles.push(hit);
+            }
+        }
+        let near: Vec<Point> = robots
+            .iter()
+            .copied()
+            .filter(|q| q.distance(here) <= reach + self.radius)
+            .collect();
+        let field = |q: Point| route.distance_at(free, q) as f64;
+        let (s, c) = (pose.theta + aim).sin_cos();
+        let ahead = here.distance(look);
+        let input = DwbInputs {
+            pose,
+            obstacles: &obstacles,
+            robots: &near,
+            field: &field,
+            look: Point::new(here.x + ahead * c, here.y + ahead * s),
+            keep_right,
+        };
+        let choice = self.dwb.choose(&input);
+        self.dwb_last = Some((now, choice));
+        choice
+    }
+}
+
+/// The DWB controller takes laser hits this far apart at least, metres.
+const OBSTACLE_SPACING_M: f64 = 0.03;
 
 /// How far down a stuck robot's route the way a parked robot clears for it goes, metres.
 pub const GIVE_WAY_PATH_M: f64 = 4.0;
