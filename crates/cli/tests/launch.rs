@@ -47,7 +47,7 @@ fn mrbp(args: &[&str], limit: Duration) -> bool {
 
 /// The seed of paper-1 the networked runs use: one on which the simulator, driving the same
 /// node and navigation code, forms the chain within 10 s and re-forms it after the cut-vertex
-/// kill (seeds 5, 7 and 9 do; the faithful model does not on every seed, see SPEC section 7).
+/// kill (seeds 5, 7 and 9 do; the faithful model does not on every seed, see docs/model.md, section 9).
 /// These tests are about the processes and the sockets, so they take a seed the model
 /// handles and leave the model's statistics to the experiment suites.
 const SEED: &str = "9";

@@ -1,4 +1,4 @@
-//! The location lattice `L`: every `stride`-th free cell in x and y (SPEC sec. 1).
+//! The location lattice `L`: every `stride`-th free cell in x and y (docs/model.md, section 1).
 
 use crate::{Cell, FreeSpace, Point};
 

@@ -1,4 +1,4 @@
-//! A robot's observation and the local evidence `phi = D * G * O` it gives (SPEC sec. 3).
+//! A robot's observation and the local evidence `phi = D * G * O` it gives (docs/model.md, section 3).
 
 use mrbp_bp::Distribution;
 

@@ -1,9 +1,9 @@
-//! The parameters of the chain-of-sight model, with SPEC's defaults.
+//! The parameters of the chain-of-sight model, with the defaults of docs/model.md.
 
-/// How `psi` treats a location that itself sees the start (SPEC sec. 4).
+/// How `psi` treats a location that itself sees the start (docs/model.md, section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum PsiRule {
-    /// SPEC's deviation: such a location has no predecessor to ask for, so its row advises
+    /// A departure from the paper (docs/model.md, section 7): such a location has no predecessor to ask for, so its row advises
     /// nothing: it is uniform over all of `L`, stored as a uniform kernel row (an index, not
     /// `|L|` entries).
     #[default]

@@ -1,4 +1,4 @@
-//! The compatibility `psi` of SPEC sec. 4, built row by row in parallel.
+//! The compatibility `psi` (docs/model.md, section 4), built row by row in parallel.
 //!
 //! Row `l`: its target `t(l)` is the location `l` links to with the smallest geodesic distance
 //! to the start (ties: the one farther from `l`), or, under [`PsiTarget::FewestLinks`], the

@@ -23,7 +23,7 @@ pub enum WorldLine {
     Tick(Tick),
     /// The run is over and the summary computed.
     Finished {
-        /// Whether the run succeeded (SPEC section 7).
+        /// Whether the run succeeded (docs/model.md, section 9).
         success: bool,
     },
 }

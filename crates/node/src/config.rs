@@ -1,4 +1,4 @@
-//! The settings of one node (SPEC section 5 defaults).
+//! The settings of one node (the defaults of docs/model.md, section 5).
 
 use std::time::Duration;
 
@@ -7,7 +7,7 @@ use thiserror::Error;
 use crate::wire::{HEADER_LEN, MAX_BUDGET, TAG_LEN};
 use crate::ChainRules;
 
-/// Settings of a node. [`Default`] gives the SPEC's values.
+/// Settings of a node. [`Default`] gives the values of docs/model.md, section 5.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodeConfig {
     /// Time between beacons once the startup burst is over (0.5 s).
@@ -24,7 +24,7 @@ pub struct NodeConfig {
     /// Weight `eps_m` of the uniform floor mixed into every received advice message (1e-3).
     pub advice_floor: f32,
     /// Weight `lambda` of the previous advice from the same neighbour kept when a new one
-    /// arrives: `m <- (1 - lambda) m_new + lambda m_old` (0: none, as SPEC has it). Damping
+    /// arrives: `m <- (1 - lambda) m_new + lambda m_old` (0: none, as the model was first specified). Damping
     /// is loopy BP's usual cure for messages that oscillate.
     pub advice_damping: f32,
     /// How much more probable than the current allocation a location must be before the
@@ -33,7 +33,7 @@ pub struct NodeConfig {
     /// to its place, and whose travel-distance factor changes as it goes, from chattering
     /// between near-equal locations.
     pub allocation_hysteresis: f32,
-    /// The chain rules ([`ChainRules::PAPER`]: none, as SPEC has it).
+    /// The chain rules ([`ChainRules::PAPER`]: none, as the model was first specified).
     pub rules: ChainRules,
     /// Largest datagram in bytes, tag included (1200).
     pub payload_budget: usize,

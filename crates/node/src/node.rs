@@ -79,7 +79,7 @@ impl Inherited {
 /// A successor is replaced only by a neighbour whose score is this many times its own.
 const SUCCESSOR_SWITCH: f32 = 2.0;
 
-/// One robot's MRBP node (SPEC section 5): neighbours from beacons, advice to one random
+/// One robot's MRBP node (docs/model.md, section 5): neighbours from beacons, advice to one random
 /// neighbour every message period, belief and allocation from what arrives; or, under the
 /// [`ChainRules`](crate::ChainRules) of its configuration, advice to one chosen successor,
 /// with stages from the root.
@@ -99,7 +99,7 @@ const SUCCESSOR_SWITCH: f32 = 2.0;
 ///
 /// The times passed in must not decrease.
 ///
-/// # Choices the SPEC leaves open
+/// # Choices the model leaves open
 ///
 /// * An advice message addressed to another robot (overheard on a broadcast medium) is not
 ///   used as advice, but its sender's shared belief is: that belief is the sender's own and

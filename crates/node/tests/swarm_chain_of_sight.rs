@@ -4,7 +4,7 @@
 //!
 //! The scene is the paper's first configuration: start `(2, 10)` in the west corridor, the
 //! goal `(14, 18.5)` in the office above it, one robot at `(13, 17.5)` that sees the goal and
-//! four at fixed free places in the corridor. As SPEC section 7 warns for the faithful model,
+//! four at fixed free places in the corridor. As docs/model.md, section 9, says of the faithful model,
 //! chains form but need not hold, so the tests measure when the allocations *first* form a
 //! chain, over several seeds, and print per-seed figures (messages, time, whether the chain
 //! still stands at the end).

@@ -1,7 +1,7 @@
 //! The node in a swarm, on the toy corridor model: chains form, also with 30% loss, and
 //! form again after the robot whose loss breaks the chain is stopped.
 //!
-//! As SPEC section 7 warns for the faithful model, chains form but need not hold: these tests
+//! As docs/model.md, section 9, says of the faithful model, chains form but need not hold: these tests
 //! measure when the allocations *first* form a chain, over ten seeds each, and print how
 //! many still form one at the end.
 

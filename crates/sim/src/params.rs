@@ -12,11 +12,11 @@ use serde::{Deserialize, Serialize};
 /// Clearance routes keep from walls beyond a robot's radius, metres.
 pub const NAV_MARGIN_M: f64 = 0.05;
 
-/// Which psi rule a run uses (SPEC section 4).
+/// Which psi rule a run uses (docs/model.md, section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PsiRuleName {
-    /// A location that sees the start advises nothing (SPEC's choice).
+    /// A location that sees the start advises nothing (the model's choice, docs/model.md, section 4).
     #[default]
     SeesStartUniform,
     /// The paper's literal rule: such a location's target is the start itself.
@@ -49,9 +49,9 @@ pub enum OccupancyName {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Variant {
-    /// SPEC.md's values as written: the faithful model of the paper.
+    /// The model's values as first specified (docs/model.md, section 6): the faithful model of the paper.
     Paper,
-    /// SPEC's model with the parameters tuned to hold the chain (see [`MrbpParams::tuned`]).
+    /// The first-specified model with the parameters tuned to hold the chain (see [`MrbpParams::tuned`]).
     #[default]
     Tuned,
     /// The tuned parameters with the paper's broadcast advice: no chain rule (the default
@@ -77,7 +77,7 @@ impl Variant {
 pub struct MrbpParams {
     /// The set of defaults the other values started from.
     pub variant: Variant,
-    /// Spacing of the location lattice, metres (SPEC: every `stride`-th free cell; 0.5 m).
+    /// Spacing of the location lattice, metres (docs/model.md: every `stride`-th free cell; 0.5 m).
     pub spacing_m: f64,
     /// Sight range, metres: how far a robot sees the goal and another location.
     pub sight_range: f64,
@@ -144,7 +144,7 @@ impl Default for MrbpParams {
 }
 
 impl MrbpParams {
-    /// SPEC.md's values: the paper's model as the project first wrote it down.
+    /// The values of the model as first specified: the paper's model as the project first wrote it down.
     pub fn paper() -> Self {
         Self {
             variant: Variant::Paper,
@@ -176,7 +176,7 @@ impl MrbpParams {
         }
     }
 
-    /// The tuned values: SPEC's model with one parameter changed, chosen on the paper
+    /// The tuned values: the first-specified model with one parameter changed, chosen on the paper
     /// scenarios in the simulator. `sigma_goal_m` 0.5 -> 0.25: the paper's goal attraction
     /// "assures that a robot does not move if it sees the goal", but at 0.5 m a Gaussian is
     /// outvoted by two or three neighbours' advice (each peaked message multiplies a location
@@ -388,7 +388,7 @@ impl MrbpParams {
         }
     }
 
-    /// The bodies and sensors of the world for these parameters (SPEC section 6 defaults for
+    /// The bodies and sensors of the world for these parameters (the defaults for
     /// the rest).
     pub fn world_config(&self) -> WorldConfig {
         WorldConfig {

@@ -4,7 +4,7 @@
 //! advice and belief to one random neighbour within radio range, and datagrams arrive at once
 //! and intact. This is the idealised half of the paper's experiment: it measures how many
 //! advice messages the allocations (each robot's argmax) need to first form a chain of sight
-//! (SPEC section 7), and whether they keep forming one.
+//! (docs/model.md, section 9), and whether they keep forming one.
 
 use std::sync::Arc;
 

@@ -1,4 +1,4 @@
-//! Scenario files: one TOML file fixes a run (DESIGN.md "Files and formats").
+//! Scenario files: one TOML file fixes a run.
 //!
 //! A file is parsed into [`ScenarioFile`] (the keys as written, unknown keys rejected), then
 //! resolved into a checked [`Scenario`]: the map loaded, every position checked against it,
@@ -93,7 +93,7 @@ pub struct ScenarioFile {
     pub duration_s: f64,
     /// The robots.
     pub team: TeamFile,
-    /// MRBP's parameters (SPEC.md defaults for what is left out).
+    /// MRBP's parameters (the defaults of docs/model.md for what is left out).
     #[serde(default)]
     pub mrbp: MrbpParams,
     /// The radio medium.

@@ -1,4 +1,4 @@
-//! What a robot makes of its sensing: the observation its MRBP node takes (SPEC section 3).
+//! What a robot makes of its sensing: the observation its MRBP node takes (docs/model.md, section 3).
 //!
 //! The simulator's trial runner and a robot process over UDP both build observations here,
 //! so the two drivers hand their nodes the same thing.

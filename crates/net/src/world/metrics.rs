@@ -1,4 +1,4 @@
-//! What the world measures of a run (SPEC section 7), with the simulator's own tools:
+//! What the world measures of a run (docs/model.md, section 9), with the simulator's own tools:
 //! [`ChainWatch`] for formation and recovery, [`PoseLog`] and [`RunEvent`] for the records.
 
 use mrbp_cos::{chain, GridMap, Point};

@@ -3,7 +3,7 @@
 //!
 //! States are the cells `0..len` of a corridor; the start (base) is cell 0 and the goal is
 //! some cell `g`. Two cells see each other when they are at most `reach` apart. Robots form a
-//! chain when the start and the goal are connected through their cells. As in SPEC sections 3
+//! chain when the start and the goal are connected through their cells. As in docs/model.md, sections 3
 //! and 4: the local evidence is `D * G * O` (a linear preference for cells near the robot,
 //! a narrow peak on its own cell while it sees the goal, and `prod_k (1 - b_k)` for the
 //! neighbours' shared beliefs), and the compatibility row of cell `x` recommends cell
@@ -19,7 +19,7 @@ use mrbp_bp::AllocationModel;
 use super::Swarm;
 use crate::Instant;
 
-/// Floor of the distance preference `D` (SPEC: `eps = 0.01`).
+/// Floor of the distance preference `D` (docs/model.md: `eps = 0.01`).
 const D_FLOOR: f32 = 0.01;
 
 /// The corridor cannot be built.

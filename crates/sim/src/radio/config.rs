@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// How the medium behaves (SPEC section 6). Parses straight from a scenario's `[radio]`
+/// How the medium behaves. Parses straight from a scenario's `[radio]`
 /// table; unknown keys are an error, missing ones take the defaults (a perfect radio with
 /// 2 ms latency and unlimited range).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -49,7 +49,7 @@ impl PartialOrd for InFlight {
     }
 }
 
-/// The radio medium between `robots` robots (SPEC section 6). Call order: `send` whenever a
+/// The radio medium between `robots` robots. Call order: `send` whenever a
 /// node transmits, `poll` until it returns `None` each time the simulation's clock moves.
 #[derive(Debug, Clone)]
 pub struct Radio {

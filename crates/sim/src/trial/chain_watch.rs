@@ -1,5 +1,5 @@
 //! Watching the chain of sight over a run: when it forms, how long it holds, when it
-//! re-forms after a kill (SPEC section 7).
+//! re-forms after a kill (docs/model.md, section 9).
 
 /// How long a chain of the robots' positions must stand without a break to count, seconds.
 pub const HOLD_S: f64 = 5.0;

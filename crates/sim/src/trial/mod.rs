@@ -5,7 +5,7 @@
 //! over UDP, driven here by the simulated clock) and navigates to its allocation with the
 //! wavefront planner and VFH+ ([`Fleet`](crate::nav::Fleet)). Datagrams travel through the
 //! [`Radio`](crate::radio::Radio). Faults
-//! kill robots; [`ChainWatch`] measures SPEC section 7's criteria on the *positions*.
+//! kill robots; [`ChainWatch`] measures the success criteria of docs/model.md, section 9, on the *positions*.
 //!
 //! One step of `dt`, in this order: faults; radio deliveries due; observations due; node
 //! timers and transmissions; allocation events to navigation; navigation and physics; the

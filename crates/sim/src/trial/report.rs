@@ -1,4 +1,4 @@
-//! `run.json`: the summary of one simulated run (SPEC section 7).
+//! `run.json`: the summary of one simulated run (docs/model.md, section 9).
 
 use mrbp_cos::{minimal_chain, ChainOfSight};
 use serde::Serialize;
@@ -118,8 +118,8 @@ pub struct Measured<'a> {
 }
 
 impl RunReport {
-    /// The summary of a run of `scenario` that ended with `world` as it is. Success is SPEC
-    /// section 7's: a chain of the positions stood [`HOLD_S`](super::HOLD_S) seconds, and,
+    /// The summary of a run of `scenario` that ended with `world` as it is. Success, as docs/model.md
+    /// (section 9) defines it: a chain of the positions stood [`HOLD_S`](super::HOLD_S) seconds, and,
     /// in a fault run, stood as long again after the kill.
     pub fn new(
         scenario: &Scenario,

@@ -1,5 +1,5 @@
 //! Stepping one trial: world, radio, nodes and navigation on the simulated clock, and the
-//! measurements of SPEC section 7 (see the module above for the order of a step).
+//! measurements of docs/model.md, section 9 (see the module above for the order of a step).
 
 use std::sync::Arc;
 

@@ -1,10 +1,10 @@
-//! The world's parameters: body limits, laser, goal sensor and time step (SPEC section 6).
+//! The world's parameters: body limits, laser, goal sensor and time step.
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Everything the world needs to know besides the map and the starting poses. Defaults
-/// follow a Pioneer-class robot (SPEC section 6).
+/// follow a Pioneer-class robot.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WorldConfig {

@@ -8,7 +8,7 @@ use super::{wrap_angle, Pose, RayCaster, VelocityCommand, WorldConfig, WorldErro
 use mrbp_cos::{GridMap, Point};
 use std::sync::Arc;
 
-/// Bodies that drive and collide on an occupancy grid (SPEC section 6). Robots are indexed
+/// Bodies that drive and collide on an occupancy grid. Robots are indexed
 /// `0..len()` in the order of the starting poses; every step updates them in index order, so
 /// a run is a pure function of its inputs.
 #[derive(Debug, Clone)]
