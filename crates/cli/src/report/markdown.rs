@@ -77,7 +77,11 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
                 "| {} | {} | {} |",
                 r.id,
                 r.status.name(),
-                r.error.replace('|', "\\|")
+                // A table cell is one line: a panic's message may hold several.
+                r.error
+                    .replace('|', "\\|")
+                    .replace("\r\n", " ")
+                    .replace('\n', " ")
             );
         }
     }

@@ -1,11 +1,9 @@
-//! `results.csv`: one [`ResultRow`] per line under a fixed header (RFC 4180 quoting), written
-//! a line at a time so that a suite interrupted midway keeps every finished trial, and read
-//! back strictly: a malformed file is rejected with its line and column.
+//! `results.csv`: one [`ResultRow`] per record under a fixed header (RFC 4180, with the `csv`
+//! crate: the row's fields are the columns), written a record at a time so that a suite
+//! interrupted midway keeps every finished trial, and read back strictly: a malformed file is
+//! rejected with its line and column.
 
-use std::fmt::Display;
-use std::str::FromStr;
-
-use super::row::{ResultRow, Status};
+use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
@@ -47,202 +45,86 @@ pub fn header() -> String {
     format!("{}\n", COLUMNS.join(","))
 }
 
-/// A row as one CSV line, with its newline.
+/// A row as one CSV record (RFC 4180 quoting: a field with a comma, a quote or a line break
+/// is quoted, so a record may span lines), with its newline.
 pub fn line(r: &ResultRow) -> String {
-    fn opt<T: Display>(v: &Option<T>) -> String {
-        v.as_ref().map(ToString::to_string).unwrap_or_default()
-    }
-    let fields = [
-        r.id.clone(),
-        r.group.clone(),
-        r.method.name().to_owned(),
-        r.scenario.clone(),
-        r.seed.to_string(),
-        r.overrides.clone(),
-        r.fault.clone(),
-        opt(&r.robots),
-        opt(&r.radio_loss),
-        opt(&r.radio_range_m),
-        opt(&r.duration_s),
-        r.status.name().to_owned(),
-        r.error.clone(),
-        r.success.to_string(),
-        opt(&r.chain_formed_at_s),
-        opt(&r.messages_until_allocation_chain),
-        opt(&r.messages_until_position_chain),
-        opt(&r.messages_total),
-        opt(&r.chain_robots),
-        opt(&r.minimal_chain_robots),
-        opt(&r.distance_m),
-        opt(&r.chain_held_fraction),
-        opt(&r.chain_at_end),
-        opt(&r.killed),
-        opt(&r.killed_at_s),
-        opt(&r.recovered_at_s),
-        opt(&r.collisions),
-        opt(&r.robot_contacts),
-        opt(&r.longest_stuck_s),
-        format!("{:.3}", r.wall_s),
-    ];
-    let quoted: Vec<String> = fields.iter().map(|f| quote(f)).collect();
-    format!("{}\n", quoted.join(","))
+    let mut out = ::csv::WriterBuilder::new()
+        .has_headers(false)
+        .terminator(::csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // Writing plain fields to memory cannot fail, and the writer's output is UTF-8 because
+    // every field is.
+    out.serialize(r).expect("a row serialises");
+    let bytes = out.into_inner().expect("an in-memory writer flushes");
+    String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
 }
 
 /// Parses a whole `results.csv`. `file` names it in errors. A last line cut short (a suite
 /// killed mid-write) is an error like any other: the user decides whether to delete it.
 pub fn parse(file: &str, text: &str) -> Result<Vec<ResultRow>, ExperimentError> {
-    let bad = |line: usize, reason: String| ExperimentError::Csv {
+    let bad = |line: u64, reason: String| ExperimentError::Csv {
         file: file.to_owned(),
-        line,
+        line: line as usize,
         reason,
     };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h == COLUMNS.join(",") => {}
-        Some((_, h)) => {
-            return Err(bad(
-                1,
-                format!("the header is `{h}`, expected `{}`", COLUMNS.join(",")),
-            ))
-        }
-        None => return Err(bad(1, "the file is empty: no header".into())),
+    if text.trim().is_empty() {
+        return Err(bad(1, "the file is empty: no header".into()));
+    }
+    let mut reader = ::csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| bad(line_of(&e).unwrap_or(1), e.to_string()))?;
+    if headers.iter().ne(COLUMNS) {
+        let found: Vec<&str> = headers.iter().collect();
+        return Err(bad(
+            1,
+            format!(
+                "the header is `{}`, expected `{}`",
+                found.join(","),
+                COLUMNS.join(",")
+            ),
+        ));
     }
     let mut rows = Vec::new();
-    for (i, text) in lines {
-        let n = i + 1;
-        if text.is_empty() {
-            continue;
+    for record in reader.deserialize::<ResultRow>() {
+        let row = record.map_err(|e| bad(line_of(&e).unwrap_or(0), reason(&e)))?;
+        if row.id.is_empty() {
+            let at = rows.len() as u64 + 2;
+            return Err(bad(at, "column `id` is empty".into()));
         }
-        let fields = split(text).map_err(|r| bad(n, r))?;
-        if fields.len() != COLUMNS.len() {
-            return Err(bad(
-                n,
-                format!("{} fields, expected {}", fields.len(), COLUMNS.len()),
-            ));
-        }
-        rows.push(row(&fields).map_err(|r| bad(n, r))?);
+        rows.push(row);
     }
     Ok(rows)
 }
 
-fn row(f: &[String]) -> Result<ResultRow, String> {
-    let col = |name: &'static str| -> (&'static str, &str) {
-        // Every name asked for below is one of COLUMNS, and `f` has one field per column.
-        let k = COLUMNS.iter().position(|c| *c == name).unwrap_or(0);
-        (name, f[k].as_str())
-    };
-    Ok(ResultRow {
-        id: text(col("id"))?,
-        group: col("group").1.to_owned(),
-        method: req(col("method"))?,
-        scenario: col("scenario").1.to_owned(),
-        seed: req(col("seed"))?,
-        overrides: col("overrides").1.to_owned(),
-        fault: col("fault").1.to_owned(),
-        robots: opt(col("robots"))?,
-        radio_loss: opt(col("radio_loss"))?,
-        radio_range_m: opt(col("radio_range_m"))?,
-        duration_s: opt(col("duration_s"))?,
-        status: {
-            let (name, v) = col("status");
-            Status::parse(v).ok_or_else(|| format!("column `{name}`: unknown status `{v}`"))?
-        },
-        error: col("error").1.to_owned(),
-        success: req(col("success"))?,
-        chain_formed_at_s: opt(col("chain_formed_at_s"))?,
-        messages_until_allocation_chain: opt(col("messages_until_allocation_chain"))?,
-        messages_until_position_chain: opt(col("messages_until_position_chain"))?,
-        messages_total: opt(col("messages_total"))?,
-        chain_robots: opt(col("chain_robots"))?,
-        minimal_chain_robots: opt(col("minimal_chain_robots"))?,
-        distance_m: opt(col("distance_m"))?,
-        chain_held_fraction: opt(col("chain_held_fraction"))?,
-        chain_at_end: opt(col("chain_at_end"))?,
-        killed: opt(col("killed"))?,
-        killed_at_s: opt(col("killed_at_s"))?,
-        recovered_at_s: opt(col("recovered_at_s"))?,
-        collisions: opt(col("collisions"))?,
-        robot_contacts: opt(col("robot_contacts"))?,
-        longest_stuck_s: opt(col("longest_stuck_s"))?,
-        wall_s: req(col("wall_s"))?,
-    })
+/// The line a reading error is on, from 1.
+fn line_of(e: &::csv::Error) -> Option<u64> {
+    e.position().map(::csv::Position::line)
 }
 
-fn text((name, v): (&str, &str)) -> Result<String, String> {
-    if v.is_empty() {
-        return Err(format!("column `{name}` is empty"));
-    }
-    Ok(v.to_owned())
-}
-
-fn req<T: FromStr>((name, v): (&str, &str)) -> Result<T, String>
-where
-    T::Err: Display,
-{
-    v.parse()
-        .map_err(|e| format!("column `{name}`: `{v}` does not parse: {e}"))
-}
-
-fn opt<T: FromStr>((name, v): (&str, &str)) -> Result<Option<T>, String>
-where
-    T::Err: Display,
-{
-    if v.is_empty() {
-        return Ok(None);
-    }
-    req((name, v)).map(Some)
-}
-
-/// A field quoted when it holds a comma, a quote or a line break.
-fn quote(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", field.replace('"', "\"\""))
-    } else {
-        field.to_owned()
-    }
-}
-
-/// The fields of one line, quotes undone.
-fn split(line: &str) -> Result<Vec<String>, String> {
-    let mut fields = Vec::new();
-    let mut field = String::new();
-    let mut chars = line.chars().enumerate().peekable();
-    let mut quoted = false;
-    let mut at_start = true;
-    while let Some((i, c)) = chars.next() {
-        match (quoted, c) {
-            (false, '"') if at_start => quoted = true,
-            (false, '"') => return Err(format!("column {}: a quote inside a bare field", i + 1)),
-            (false, ',') => {
-                fields.push(std::mem::take(&mut field));
-                at_start = true;
-                continue;
-            }
-            (true, '"') => {
-                if chars.peek().is_some_and(|&(_, n)| n == '"') {
-                    chars.next();
-                    field.push('"');
-                } else {
-                    quoted = false;
-                    if chars.peek().is_some_and(|&(_, n)| n != ',') {
-                        return Err(format!("column {}: text after a closing quote", i + 2));
-                    }
-                }
-            }
-            (_, c) => field.push(c),
+/// What is wrong, naming the column where the reader knows it.
+fn reason(e: &::csv::Error) -> String {
+    match e.kind() {
+        ::csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => {
+            format!("{len} fields, expected {expected_len}")
         }
-        at_start = false;
+        ::csv::ErrorKind::Deserialize { err, .. } => {
+            let column = err
+                .field()
+                .and_then(|k| COLUMNS.get(k as usize))
+                .map_or_else(String::new, |c| format!("column `{c}`: "));
+            format!("{column}{}", err.kind())
+        }
+        _ => e.to_string(),
     }
-    if quoted {
-        return Err("a quoted field is not closed".into());
-    }
-    fields.push(field);
-    Ok(fields)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::row::Status;
     use crate::experiment::spec::TrialSpec;
     use crate::trial::Method;
 
@@ -269,6 +151,24 @@ mod tests {
         let r = sample();
         let text = format!("{}{}", header(), line(&r));
         assert_eq!(parse("r.csv", &text).expect("parses"), vec![r]);
+    }
+
+    #[test]
+    fn a_field_with_a_comma_a_quote_and_a_line_break_round_trips() {
+        let r = ResultRow {
+            error: "line one, with \"quotes\"\nline two\r\nline three".into(),
+            ..sample()
+        };
+        let text = format!("{}{}{}", header(), line(&r), line(&sample()));
+        assert_eq!(parse("r.csv", &text).expect("parses"), vec![r, sample()]);
+    }
+
+    #[test]
+    fn the_columns_are_the_row_fields_in_order() {
+        let mut out = ::csv::Writer::from_writer(Vec::new());
+        out.serialize(sample()).unwrap();
+        let text = String::from_utf8(out.into_inner().unwrap()).unwrap();
+        assert_eq!(text.lines().next(), Some(COLUMNS.join(",").as_str()));
     }
 
     #[test]

@@ -1,11 +1,14 @@
 //! One row of `results.csv`: a trial's parameters and metrics, or why it has none.
 
+use serde::{Deserialize, Serialize, Serializer};
+
 use super::spec::{kill_label, TrialSpec};
 use crate::trial::{Method, RunReport};
 use crate::Scenario;
 
 /// How a trial ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Status {
     /// It ran to its time limit; the metrics are its own.
     Ok,
@@ -27,17 +30,11 @@ impl Status {
             Status::TimedOut => "timed-out",
         }
     }
-
-    /// The status spelled `s`, if any.
-    pub fn parse(s: &str) -> Option<Status> {
-        [Status::Ok, Status::Error, Status::Crashed, Status::TimedOut]
-            .into_iter()
-            .find(|st| st.name() == s)
-    }
 }
 
-/// A trial's row.
-#[derive(Debug, Clone, PartialEq)]
+/// A trial's row. Its fields, in order, are the columns of `results.csv`
+/// ([`COLUMNS`](super::csv::COLUMNS)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ResultRow {
     /// The trial's id (its run folder's name).
     pub id: String,
@@ -97,8 +94,14 @@ pub struct ResultRow {
     pub robot_contacts: Option<u64>,
     /// The longest time one robot went without progress, seconds.
     pub longest_stuck_s: Option<f64>,
-    /// Wall-clock seconds the trial took.
+    /// Wall-clock seconds the trial took (written to the millisecond).
+    #[serde(serialize_with = "milliseconds")]
     pub wall_s: f64,
+}
+
+/// Seconds written with three decimals: a trial's wall time beyond that is noise.
+fn milliseconds<S: Serializer>(seconds: &f64, out: S) -> Result<S::Ok, S::Error> {
+    out.serialize_str(&format!("{seconds:.3}"))
 }
 
 impl ResultRow {
@@ -117,7 +120,7 @@ impl ResultRow {
             radio_range_m: None,
             duration_s: None,
             status,
-            error: error.replace(['\n', '\r'], " "),
+            error: error.to_owned(),
             success: false,
             chain_formed_at_s: None,
             messages_until_allocation_chain: None,
@@ -190,4 +193,17 @@ fn stem(path: &str) -> String {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_status_is_written_as_its_name() {
+        for s in [Status::Ok, Status::Error, Status::Crashed, Status::TimedOut] {
+            let json = serde_json::to_string(&s).expect("serialises");
+            assert_eq!(json, format!("\"{}\"", s.name()));
+        }
+    }
 }
