@@ -15,13 +15,12 @@ use crate::world::{LaserScan, Pose};
 const OCCUPIED_MARGIN_M: f64 = 0.2;
 
 /// How near the centre of a body the laser sees a location may lie before it is ruled out,
-/// metres. Robots keep 5 cm between their bodies (0.45 m centre to centre for 0.2 m radii)
-/// and arrive within 0.15 m of their location: one within 0.3 m of a body cannot be reached
-/// at all, and one within 0.5 m only from the body's far side, by going round it. (At 0.35 m
-/// a robot beside a dead body kept choosing places on its far side and spent up to 60 s
-/// stuck in front of it.) The body's centre is taken one radius behind the hit, along the
-/// beam.
-const BODY_KEEP_OUT_M: f64 = 0.5;
+/// metres: the distance robots keep between their centres (two 0.2 m radii and 5 cm), so
+/// that no robot could stand on it. (At 0.35 m a robot beside a dead body kept choosing
+/// places on its far side and spent up to 60 s stuck in front of it; at 0.5 m the places
+/// beside a dead root from which its successor sees the goal were ruled out too.) The body's
+/// centre is taken one radius behind the hit, along the beam.
+const BODY_KEEP_OUT_M: f64 = 0.45;
 
 /// Seconds a location the laser ruled out stays ruled out ([`BlockedMemory`]).
 pub const BLOCKED_HOLD_S: f64 = 3.0;
