@@ -59,8 +59,21 @@ enum Command {
     Scenario(scenario::ScenarioArgs),
 }
 
+/// The crates' `tracing` logs (dropped datagrams, failed sends, a node that cannot be built)
+/// go to standard error, filtered by `RUST_LOG` (`RUST_LOG=mrbp_net=debug`, say); warnings
+/// and errors when it is unset or does not parse.
+fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    init_logging();
     let result = match cli.command {
         Command::Infer(args) => infer::run(args),
         Command::Plan(args) => plan::run(args),

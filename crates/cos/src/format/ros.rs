@@ -53,7 +53,7 @@ pub fn load_ros(path: &Path) -> Result<GridMap, MapError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let yaml: RosYaml = serde_yaml::from_str(&text).map_err(|e| MapError::Yaml {
+    let yaml: RosYaml = serde_yaml_ng::from_str(&text).map_err(|e| MapError::Yaml {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
