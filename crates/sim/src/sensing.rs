@@ -85,7 +85,7 @@ impl BlockedMemory {
 
 /// The locations `M(x)` rules out: those with a laser hit on something that is not on the
 /// map (another robot, an obstacle) within a body's radius plus 0.2 m, or within
-/// [`BODY_KEEP_OUT_M`] of the body behind the hit (the far side of a robot, which the laser
+/// 0.45 m of the body behind the hit (the far side of a robot, which the laser
 /// does not see), except the ones the robot itself stands on (as near to its own position)
 /// when the hit is farther than a body's radius from them.
 ///

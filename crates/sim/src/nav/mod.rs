@@ -1,9 +1,11 @@
-//! Navigation: the wavefront planner and VFH+ local obstacle avoidance.
+//! Navigation: a route planner over a wall cost, a DWB-style local controller, recoveries and
+//! giving way; the paper's wavefront planner and VFH+ local avoidance as the faithful option.
 //!
-//! A [`Route`] is the geodesic distance field from a target over inflated free space
-//! (planned once per target, shared, and kept in a [`RouteCache`]); a [`Navigator`] steers toward a lookahead point
-//! down that field, lets [`Vfh`] pick a free direction on the laser scan, stops on arrival
-//! and reports [`NavEvent`]s. A [`Fleet`] runs every robot's navigator against a
+//! A [`Route`] is the distance field from a target over inflated free space, weighed by the
+//! [`mrbp_cos::WallCost`] of a [`NavSpace`] or plain geodesic (planned once per target,
+//! shared, and kept in a [`RouteCache`]); a [`Navigator`] steers toward a lookahead point
+//! down that field, lets [`Dwb`] (or [`Vfh`]) choose the command from the laser scan, stops
+//! on arrival, tries a [`Recovery`] when it makes no progress, and reports [`NavEvent`]s. A [`Fleet`] runs every robot's navigator against a
 //! [`crate::world::World`], and passes a stuck robot's route to the robots near it, so that
 //! one parked in its way gives way ([`Navigator::give_way`]).
 //!
@@ -30,6 +32,7 @@ mod dwb;
 mod fleet;
 mod nav_space;
 mod navigator;
+mod recovery;
 mod route;
 mod route_cache;
 mod vfh;
@@ -37,7 +40,8 @@ mod vfh;
 pub use dwb::{Dwb, DwbConfig, DwbInputs};
 pub use fleet::{Fleet, FleetStep};
 pub use nav_space::NavSpace;
-pub use navigator::{LocalController, NavConfig, NavEvent, Navigator, Recovery, WAIT_S};
+pub use navigator::{LocalController, NavConfig, NavEvent, Navigator};
+pub use recovery::{Recovery, WAIT_S};
 pub use route::Route;
 pub use route_cache::RouteCache;
 pub use vfh::{Vfh, VfhConfig};

@@ -1,11 +1,16 @@
-//! One robot's navigator: follows its route's lookahead point, avoids obstacles with VFH+,
-//! stops on arrival, says when it cannot get on, and, parked, stands aside for a robot stuck
-//! behind it.
+//! One robot's navigator: follows its route's lookahead point, avoids obstacles with the DWB
+//! controller or VFH+, stops on arrival, says when it cannot get on and recovers, and, parked
+//! or stalled, stands aside for a robot stuck behind it.
+//!
+//! The file is long (about 900 lines with its tests) because these behaviours share one state machine (the
+//! navigator's mode, route, detour and aside point): each is a method on it. Splitting them
+//! into files by behaviour is the next step (the recoveries' own types already live in
+//! `recovery.rs`, the controllers in `dwb.rs` and `vfh.rs`).
 
-use super::{Dwb, DwbConfig, DwbInputs, NavSpace, Route, Vfh, VfhConfig};
+use super::recovery::{most_open, ROTATE_S};
+use super::{Dwb, DwbConfig, DwbInputs, NavSpace, Recovery, Route, Vfh, VfhConfig, WAIT_S};
 use crate::world::{wrap_angle, LaserScan, Pose, VelocityCommand, WorldConfig};
 use mrbp_cos::{DistanceField, FreeSpace, Point, WallCostParams};
-use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 use std::sync::Arc;
 
@@ -119,48 +124,6 @@ pub enum NavEvent {
     /// Parked, it stands aside for a robot stuck behind it, then returns.
     GaveWay,
 }
-
-/// What a robot that has made no progress for a while does before it tries its route again
-/// (Nav2's recovery behaviours, in a fixed order).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Recovery {
-    /// Back up for [`NavConfig::backoff_s`], then follow a detour around the bodies in the
-    /// way (robots, what the laser finds that the map has not) for [`NavConfig::detour_s`].
-    BackUp,
-    /// Turn on the spot toward the most open direction of the laser scan.
-    Rotate,
-    /// Stand still for [`WAIT_S`]: what is in the way may be moving.
-    Wait,
-    /// A detour around the bodies in the way with a tighter margin, over plain geodesic
-    /// distance (no wall cost): a way through a gap the first plan kept clear of.
-    Replan,
-}
-
-impl Recovery {
-    /// Every recovery, in the order a stuck robot tries them.
-    pub const ALL: [Recovery; 4] = [
-        Recovery::BackUp,
-        Recovery::Rotate,
-        Recovery::Wait,
-        Recovery::Replan,
-    ];
-
-    /// The name used in events: `back-up`, `rotate`, `wait`, `replan`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Recovery::BackUp => "back-up",
-            Recovery::Rotate => "rotate",
-            Recovery::Wait => "wait",
-            Recovery::Replan => "replan",
-        }
-    }
-}
-
-/// Seconds a robot stands still in [`Recovery::Wait`].
-pub const WAIT_S: f64 = 3.0;
-/// At most this long a robot turns in [`Recovery::Rotate`], seconds.
-const ROTATE_S: f64 = 3.0;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Mode {
@@ -346,7 +309,7 @@ impl Navigator {
     }
 
     /// Another robot, at `blocked_at`, is stuck on `blocked_route`. If this robot is parked
-    /// (arrived, or without a target) on the way that route takes from there (its next [`GIVE_WAY_PATH_M`]), it stands
+    /// (arrived, or without a target) on the way that route takes from there (its next 4 m), it stands
     /// aside: it drives to the nearest point it can reach within
     /// [`NavConfig::give_way_radius_m`] that clears that way by a passing distance and, with
     /// this robot standing there, still leaves the other a way to its target; it stays there
@@ -906,31 +869,6 @@ fn robot_ahead(
         })
         .filter(|&(along, lateral)| along > 0.0 && along < range && lateral.abs() < pass)
         .min_by(|a, b| a.0.total_cmp(&b.0))
-}
-
-/// The direction of the scan (relative to the heading) with the most room: the middle of
-/// the widest run of readings at least 1 m long, or the longest reading when none is.
-fn most_open(scan: &LaserScan) -> f64 {
-    let mut best = (0usize, 0usize); // (length, first index)
-    let mut run = 0usize;
-    for (k, &r) in scan.ranges.iter().enumerate() {
-        if f64::from(r) >= 1.0 {
-            run += 1;
-            if run > best.0 {
-                best = (run, k + 1 - run);
-            }
-        } else {
-            run = 0;
-        }
-    }
-    if best.0 > 0 {
-        return scan.angle(best.1 + best.0 / 2);
-    }
-    scan.ranges
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(0.0, |(k, _)| scan.angle(k))
 }
 
 /// The shortest reading within `half_width` of direction `dir`.
