@@ -464,31 +464,8 @@ impl Navigator {
             self.recoveries_tried = 0;
             return (VelocityCommand::STOP, event);
         }
-        match self.mode {
-            Mode::Arrived if to_target <= self.cfg.hold_tolerance_m => {
-                return (VelocityCommand::STOP, None)
-            }
-            Mode::Waiting { until } if now < until => return (VelocityCommand::STOP, None),
-            Mode::BackingOff { until } if now < until => {
-                return (VelocityCommand::new(-0.3 * self.max_speed, 0.5), None)
-            }
-            Mode::Pausing { until } if now < until => return (VelocityCommand::STOP, None),
-            Mode::Rotating { until, heading } if now < until => {
-                let left = wrap_angle(heading - pose.theta);
-                if left.abs() > 0.1 {
-                    let w = self.max_turn_rate * 0.6 * left.signum();
-                    return (VelocityCommand::new(0.0, w), None);
-                }
-                self.recovered(now);
-            }
-            Mode::Waiting { .. } => {
-                self.best = f64::INFINITY;
-                self.best_at = now;
-            }
-            Mode::BackingOff { .. } | Mode::Pausing { .. } | Mode::Rotating { .. } => {
-                self.recovered(now)
-            }
-            _ => {}
+        if let Some(cmd) = self.keep_mode(now, pose, to_target) {
+            return (cmd, None);
         }
         self.mode = Mode::Driving;
         if self.detour.as_ref().is_some_and(|d| now >= d.until) {
@@ -535,6 +512,39 @@ impl Navigator {
         };
         let cmd = self.steer(now, pose, (&route, &free), look, to_target, scan, robots);
         (cmd, None)
+    }
+
+    /// The command while the mode still holds (parked within the hold tolerance, waiting to
+    /// retry, or in a recovery), or `None` when the robot drives its route this step (a
+    /// recovery that just ended says so first).
+    fn keep_mode(&mut self, now: f64, pose: Pose, to_target: f64) -> Option<VelocityCommand> {
+        match self.mode {
+            Mode::Arrived if to_target <= self.cfg.hold_tolerance_m => {
+                return Some(VelocityCommand::STOP)
+            }
+            Mode::Waiting { until } if now < until => return Some(VelocityCommand::STOP),
+            Mode::BackingOff { until } if now < until => {
+                return Some(VelocityCommand::new(-0.3 * self.max_speed, 0.5))
+            }
+            Mode::Pausing { until } if now < until => return Some(VelocityCommand::STOP),
+            Mode::Rotating { until, heading } if now < until => {
+                let left = wrap_angle(heading - pose.theta);
+                if left.abs() > 0.1 {
+                    let w = self.max_turn_rate * 0.6 * left.signum();
+                    return Some(VelocityCommand::new(0.0, w));
+                }
+                self.recovered(now);
+            }
+            Mode::Waiting { .. } => {
+                self.best = f64::INFINITY;
+                self.best_at = now;
+            }
+            Mode::BackingOff { .. } | Mode::Pausing { .. } | Mode::Rotating { .. } => {
+                self.recovered(now)
+            }
+            _ => {}
+        }
+        None
     }
 
     /// After `Stuck`: starts the next recovery of the list and says which.
