@@ -697,19 +697,8 @@ impl Navigator {
         if bearing.abs() > face_first {
             return turn_on_spot(bearing);
         }
-        // The last stretch, when nothing the laser sees comes within a body of the straight
-        // line: drive it. VFH's safety margin would keep the robot out of the band along a
-        // wall where locations still lie, and it would stop short, turning to and fro.
         if to_target < FINAL_APPROACH_M && line_clear(pose, look, scan, self.radius + 0.01) {
-            let w =
-                (self.cfg.heading_gain * bearing).clamp(-self.max_turn_rate, self.max_turn_rate);
-            let near = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
-            let align = if bearing.abs() > 0.3 {
-                0.0
-            } else {
-                bearing.cos().powi(2)
-            };
-            return VelocityCommand::new(self.max_speed * align * near, w);
+            return self.final_approach(bearing, to_target);
         }
         let pass = self.passing_distance();
         let ahead = robot_ahead(pose, bearing, robots, self.cfg.keep_right_m, pass);
@@ -768,6 +757,21 @@ impl Navigator {
 }
 
 impl Navigator {
+    /// The last stretch, when nothing the laser sees comes within a body of the straight
+    /// line: drive it, turning toward `bearing`. VFH's safety margin would keep the robot out
+    /// of the band along a wall where locations still lie, and it would stop short, turning
+    /// to and fro.
+    fn final_approach(&self, bearing: f64, to_target: f64) -> VelocityCommand {
+        let w = (self.cfg.heading_gain * bearing).clamp(-self.max_turn_rate, self.max_turn_rate);
+        let near = (to_target / self.cfg.slow_down_m).clamp(0.2, 1.0);
+        let align = if bearing.abs() > 0.3 {
+            0.0
+        } else {
+            bearing.cos().powi(2)
+        };
+        VelocityCommand::new(self.max_speed * align * near, w)
+    }
+
     /// The DWB controller's command toward `look` (aiming `aim` radians off the heading,
     /// beside a robot ahead), made afresh once per [`DwbConfig::period_s`] and kept in
     /// between; `None` when nothing forward is safe.
