@@ -102,26 +102,31 @@ impl Dwb {
         }
     }
 
-    /// The body radius plus the margin kept from obstacles, plus the rollouts' reach: the
-    /// obstacles farther than this from the robot cannot matter.
+    /// The body radius plus the margin kept from obstacles and the band that costs
+    /// closeness, plus the rollouts' reach at top speed: the obstacles farther than this from
+    /// the robot cannot matter.
     pub fn reach(&self) -> f64 {
-        self.max_speed * self.cfg.horizon_s + self.radius + self.cfg.margin_m + self.cfg.comfort_m
+        self.reach_at(self.max_speed)
+    }
+
+    /// [`Dwb::reach`] for rollouts at speed `v`.
+    fn reach_at(&self, v: f64) -> f64 {
+        v * self.cfg.horizon_s + self.radius + self.cfg.margin_m + self.cfg.comfort_m
     }
 
     /// The best command with some forward speed, or `None` when every rollout that moves
     /// forward would touch something (the caller turns on the spot or recovers).
     pub fn choose(&self, input: &DwbInputs) -> Option<VelocityCommand> {
-        let start = (input.field)(input.pose.position());
+        let here = input.pose.position();
+        let start = (input.field)(here);
         let mut best: Option<(f64, VelocityCommand)> = None;
         let speeds = self.cfg.speeds.max(1);
         let turns = self.cfg.turn_rates.max(1) | 1;
-        let here = input.pose.position();
         let mut near = Vec::with_capacity(input.obstacles.len());
         for a in 1..=speeds {
             let v = self.max_speed * a as f64 / speeds as f64;
             // What a rollout at this speed cannot reach does not matter to it.
-            let reach =
-                v * self.cfg.horizon_s + self.radius + self.cfg.margin_m + self.cfg.comfort_m;
+            let reach = self.reach_at(v);
             near.clear();
             near.extend(input.obstacles.iter().filter(|q| q.distance(here) <= reach));
             let input = &DwbInputs {
