@@ -564,11 +564,16 @@ impl Navigator {
         };
         self.recoveries_tried += 1;
         match recovery {
-            Recovery::BackUp => {
+            Recovery::BackUp | Recovery::Replan => {
                 self.mode = Mode::BackingOff {
                     until: now + self.cfg.backoff_s,
                 };
-                self.plan_detour(now, pose, scan, robots, target, DetourMargin::Wide);
+                let margin = if recovery == Recovery::BackUp {
+                    DetourMargin::Wide
+                } else {
+                    DetourMargin::Tight
+                };
+                self.plan_detour(now, pose, scan, robots, target, margin);
             }
             Recovery::Rotate => {
                 self.mode = Mode::Rotating {
@@ -580,12 +585,6 @@ impl Navigator {
                 self.mode = Mode::Pausing {
                     until: now + WAIT_S,
                 }
-            }
-            Recovery::Replan => {
-                self.mode = Mode::BackingOff {
-                    until: now + self.cfg.backoff_s,
-                };
-                self.plan_detour(now, pose, scan, robots, target, DetourMargin::Tight);
             }
         }
         recovery
@@ -712,13 +711,12 @@ impl Navigator {
             None => (bearing, false, 1.0),
         };
         if self.cfg.local == LocalController::Dwb {
-            let aim = target;
             let choice = self.dwb_choice(
                 now,
                 pose,
                 (route, free),
                 look,
-                aim,
+                target,
                 scan,
                 robots,
                 keep_right,
@@ -735,12 +733,24 @@ impl Navigator {
             };
         }
         let turn_radius = self.last_v.abs() / self.max_turn_rate;
-        let Some(dir) = self
+        match self
             .vfh
             .steer(scan, target, self.radius, turn_radius, keep_right)
-        else {
-            return turn_on_spot(bearing);
-        };
+        {
+            Some(dir) => self.drive_toward(dir, scan, to_target, yield_speed),
+            None => turn_on_spot(bearing),
+        }
+    }
+
+    /// VFH+'s choice `dir` (relative to the heading) as a command: slower with less room in
+    /// front, near the target, and behind a robot (`yield_speed`).
+    fn drive_toward(
+        &self,
+        dir: f64,
+        scan: &LaserScan,
+        to_target: f64,
+        yield_speed: f64,
+    ) -> VelocityCommand {
         let w = (self.cfg.heading_gain * dir).clamp(-self.max_turn_rate, self.max_turn_rate);
         let front = nearest_within(scan, dir, 0.35);
         let room = ((front - self.radius - 0.05) / 0.6).clamp(0.0, 1.0);

@@ -112,6 +112,27 @@ enum Victim {
     ChainMember(usize),
 }
 
+/// The scenario's faults as kills: those at a fixed time, and the one due a while after the
+/// chain stands (the last such fault given).
+#[allow(clippy::type_complexity)]
+fn kill_schedule(faults: &[Fault]) -> (Vec<(Victim, f64)>, Option<(Victim, f64)>) {
+    let mut kills = Vec::new();
+    let mut after_chain = None;
+    for fault in faults {
+        match *fault {
+            Fault::KillRobot { robot, at_s } => kills.push((Victim::Robot(robot as usize), at_s)),
+            Fault::KillCutVertex { after_chain_s } => {
+                after_chain = Some((Victim::CutVertex, after_chain_s))
+            }
+            Fault::KillChainMember {
+                member,
+                after_chain_s,
+            } => after_chain = Some((Victim::ChainMember(member as usize), after_chain_s)),
+        }
+    }
+    (kills, after_chain)
+}
+
 /// A trial in progress.
 struct Trial<'a> {
     scenario: &'a Scenario,
@@ -179,24 +200,7 @@ impl<'a> Trial<'a> {
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut kills = Vec::new();
-        let mut pending_chain_kill = None;
-        for fault in &scenario.faults {
-            match *fault {
-                Fault::KillRobot { robot, at_s } => {
-                    kills.push((Victim::Robot(robot as usize), at_s))
-                }
-                Fault::KillCutVertex { after_chain_s } => {
-                    pending_chain_kill = Some((Victim::CutVertex, after_chain_s))
-                }
-                Fault::KillChainMember {
-                    member,
-                    after_chain_s,
-                } => {
-                    pending_chain_kill = Some((Victim::ChainMember(member as usize), after_chain_s))
-                }
-            }
-        }
+        let (kills, pending_chain_kill) = kill_schedule(&scenario.faults);
         let mut trial = Self {
             scenario,
             model,
