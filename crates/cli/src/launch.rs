@@ -2,8 +2,8 @@
 //! ("each robot was controlled by its own process and communicated ... through UDP/IP").
 //!
 //! It starts `mrbp world` and `mrbp robot` (this executable) as children, reads the world's
-//! progress lines, kills robot processes (SIGKILL) when `--kill` or the scenario's faults say
-//! so and tells the world, and, when the world has written the run folder, adds each robot
+//! progress lines, kills a robot's process (SIGKILL) when the world says a fault (`--kill`
+//! or the scenario's) killed it, and, when the world has written the run folder, adds each robot
 //! process's id to `run.json`. Every child is killed and reaped on the way out, whatever the
 //! way (Ctrl-C reaches the children too: they share the terminal's process group).
 
@@ -12,13 +12,11 @@ use std::io::{BufRead, BufReader};
 use std::net::{SocketAddr, UdpSocket};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
-use std::str::FromStr;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context as _};
-use mrbp_net::progress::{Tick, WorldLine};
-use mrbp_net::protocol::{encode, ToWorld};
+use mrbp_net::progress::WorldLine;
 use mrbp_net::Children;
 use mrbp_sim::{Fault, Scenario};
 use serde_json::Value;
@@ -34,10 +32,12 @@ pub struct LaunchArgs {
     /// Where to write the run folder (and the processes' logs).
     #[arg(long, default_value = "runs/launch")]
     pub out: PathBuf,
-    /// Kill a robot process: `ID@SECONDS` (sim time) or `cut-vertex@SECONDS` (after the chain
-    /// first stands). Repeatable; without it, the scenario's faults.
+    /// Kill a robot process: `ID@SECONDS` (sim time), `cut-vertex@SECONDS` or
+    /// `chain-member-K@SECONDS` (after the chain first stands). Repeatable; replaces the
+    /// scenario's faults. The world picks the victim when the kill is due, by the rule of
+    /// the simulator, and says so; the launcher then kills the process.
     #[arg(long)]
-    pub kill: Vec<KillSpec>,
+    pub kill: Vec<Fault>,
     /// How MRBP datagrams travel.
     #[arg(long, value_enum, default_value_t = RadioArg::Relay)]
     pub radio: RadioArg,
@@ -58,53 +58,6 @@ pub struct LaunchArgs {
     pub no_render: bool,
 }
 
-/// When to kill which robot process.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum KillSpec {
-    /// Robot `id` at sim time `at_s`.
-    Robot {
-        /// The robot.
-        id: u32,
-        /// Sim seconds.
-        at_s: f64,
-    },
-    /// The chain's first cut vertex, `after_s` sim seconds after the chain first stands.
-    CutVertex {
-        /// Sim seconds after formation.
-        after_s: f64,
-    },
-    /// The robot at place `member` (from the start side) of the chain, `after_s` sim
-    /// seconds after the chain first stands.
-    ChainMember {
-        /// The place in the chain.
-        member: u32,
-        /// Sim seconds after formation.
-        after_s: f64,
-    },
-}
-
-impl FromStr for KillSpec {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        let (who, when) = s
-            .split_once('@')
-            .ok_or_else(|| format!("`{s}`: expected ID@SECONDS or cut-vertex@SECONDS"))?;
-        let t: f64 = when
-            .parse()
-            .ok()
-            .filter(|t: &f64| t.is_finite() && *t >= 0.0)
-            .ok_or_else(|| format!("`{when}` is not a non-negative number of seconds"))?;
-        if who == "cut-vertex" {
-            return Ok(KillSpec::CutVertex { after_s: t });
-        }
-        let id = who
-            .parse()
-            .map_err(|_| format!("`{who}` is neither a robot id nor `cut-vertex`"))?;
-        Ok(KillSpec::Robot { id, at_s: t })
-    }
-}
-
 /// Wall time to wait for the world's first line (it builds or reads the model first).
 const WORLD_START: Duration = Duration::from_secs(120);
 /// Wall time the processes get to exit on their own after the run.
@@ -112,12 +65,15 @@ const EXIT_GRACE: Duration = Duration::from_secs(5);
 
 /// Runs `mrbp launch`.
 pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let mut scenario = Scenario::load(&args.scenario, args.seed)?;
+    if !args.kill.is_empty() {
+        // Checked here, before any process starts; the world checks them again.
+        scenario.replace_faults(&args.kill)?;
+    }
     let dir = RunDir::create(&args.out)?;
     let cache = dir.cache_dir();
     // Build (or check) the psi cache once, so the processes only read it.
     scenario.model(Some(&cache))?;
-    let kills = kill_plan(&args, &scenario)?;
     let n = scenario.poses.len();
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let mut children = Children::new();
@@ -156,8 +112,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let duration = args.duration.unwrap_or(scenario.file.duration_s);
     let deadline =
         Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
-    let mut killer = Killer::new(kills, world_addr)?;
-    let success = watch(&lines, deadline, &mut killer, &mut children, &robots, &pids)?;
+    let success = watch(&lines, deadline, &mut children, &robots, &pids)?;
     let world_status = children.wait_timeout(w, EXIT_GRACE + Duration::from_secs(30))?;
     for &k in &robots {
         children.wait_timeout(k, EXIT_GRACE)?;
@@ -206,6 +161,9 @@ fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
     if args.no_render {
         world.arg("--no-render");
     }
+    for kill in &args.kill {
+        world.arg("--kill").arg(kill.to_string());
+    }
     world
 }
 
@@ -243,28 +201,24 @@ fn robot_command(
 }
 
 /// Follows the world's lines until it says the run finished (or the deadline passes, or it
-/// goes silent for good), killing robots as the kill plan falls due. Returns whether the
-/// world reported a success.
+/// goes silent for good), killing the process of every robot the world says a fault
+/// killed. Returns whether the world reported a success.
 fn watch(
     lines: &mpsc::Receiver<WorldLine>,
     deadline: Instant,
-    killer: &mut Killer,
     children: &mut Children,
     robots: &[usize],
     pids: &[u32],
 ) -> anyhow::Result<bool> {
     while Instant::now() < deadline {
         match lines.recv_timeout(Duration::from_millis(500)) {
-            Ok(WorldLine::Tick(tick)) => {
-                for id in killer.due(&tick) {
-                    if let Some(&k) = robots.get(id as usize) {
-                        children.kill(k)?;
-                        killer.announce(id);
-                        eprintln!(
-                            "killed robot {id} (pid {}) at {:.1} s",
-                            pids[id as usize], tick.t
-                        );
-                    }
+            Ok(WorldLine::Killed { robot, t }) => {
+                if let Some(&k) = robots.get(robot as usize) {
+                    children.kill(k)?;
+                    eprintln!(
+                        "killed robot {robot} (pid {}) at {t:.1} s",
+                        pids[robot as usize]
+                    );
                 }
             }
             Ok(WorldLine::Finished { success }) => return Ok(success),
@@ -279,105 +233,6 @@ fn radio_name(r: RadioArg) -> &'static str {
     match r {
         RadioArg::Relay => "relay",
         RadioArg::Direct => "direct",
-    }
-}
-
-/// The kills to do: `--kill`, or else the scenario's faults.
-fn kill_plan(args: &LaunchArgs, scenario: &Scenario) -> anyhow::Result<Vec<KillSpec>> {
-    let n = scenario.poses.len();
-    for k in &args.kill {
-        if let KillSpec::Robot { id, .. } = k {
-            if *id as usize >= n {
-                bail!("--kill {id}@..: the team has robots 0 to {}", n - 1);
-            }
-        }
-    }
-    if !args.kill.is_empty() {
-        return Ok(args.kill.clone());
-    }
-    Ok(scenario
-        .faults
-        .iter()
-        .map(|f| match *f {
-            Fault::KillRobot { robot, at_s } => KillSpec::Robot { id: robot, at_s },
-            Fault::KillCutVertex { after_chain_s } => KillSpec::CutVertex {
-                after_s: after_chain_s,
-            },
-            Fault::KillChainMember {
-                member,
-                after_chain_s,
-            } => KillSpec::ChainMember {
-                member,
-                after_s: after_chain_s,
-            },
-        })
-        .collect())
-}
-
-/// Decides, tick by tick, which robots to kill, and tells the world of each kill.
-struct Killer {
-    pending: Vec<KillSpec>,
-    formed_at: Option<f64>,
-    socket: UdpSocket,
-    world: SocketAddr,
-}
-
-impl Killer {
-    fn new(pending: Vec<KillSpec>, world: SocketAddr) -> anyhow::Result<Self> {
-        Ok(Self {
-            pending,
-            formed_at: None,
-            socket: UdpSocket::bind("127.0.0.1:0").context("cannot bind the launcher's socket")?,
-            world,
-        })
-    }
-
-    /// Robots to kill now.
-    fn due(&mut self, tick: &Tick) -> Vec<u32> {
-        if tick.formed && self.formed_at.is_none() {
-            self.formed_at = Some(tick.t);
-        }
-        let mut now = Vec::new();
-        let formed_at = self.formed_at;
-        self.pending.retain(|k| match *k {
-            KillSpec::Robot { id, at_s } if tick.t >= at_s => {
-                now.push(id);
-                false
-            }
-            KillSpec::CutVertex { after_s } if formed_at.is_some_and(|f| tick.t >= f + after_s) => {
-                // The cut vertex now; with no chain standing, the first robot of the chain.
-                match tick
-                    .cut
-                    .or_else(|| tick.chain.as_ref().and_then(|c| c.first().copied()))
-                {
-                    Some(id) => {
-                        now.push(id);
-                        false
-                    }
-                    None => true,
-                }
-            }
-            KillSpec::ChainMember { member, after_s }
-                if formed_at.is_some_and(|f| tick.t >= f + after_s) =>
-            {
-                // With no chain standing, or a shorter one, nobody: the kill is dropped.
-                if let Some(&id) = tick.chain.as_ref().and_then(|c| c.get(member as usize)) {
-                    now.push(id);
-                }
-                false
-            }
-            _ => true,
-        });
-        now
-    }
-
-    fn announce(&self, id: u32) {
-        // Loopback: a lost datagram is unlikely, and the world also notices the silence.
-        for _ in 0..3 {
-            let _ = self
-                .socket
-                .send_to(&encode(&ToWorld::Kill { id }), self.world);
-        }
     }
 }
 
@@ -432,24 +287,4 @@ fn add_pids(path: &Path, pids: &[u32]) -> anyhow::Result<()> {
     let mut out = serde_json::to_string_pretty(&v)?;
     out.push('\n');
     std::fs::write(path, out).with_context(|| format!("cannot write {}", path.display()))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn kill_specs_parse_and_bad_ones_say_why() {
-        assert_eq!("2@30".parse(), Ok(KillSpec::Robot { id: 2, at_s: 30.0 }));
-        assert_eq!(
-            "cut-vertex@5".parse(),
-            Ok(KillSpec::CutVertex { after_s: 5.0 })
-        );
-        assert!("2".parse::<KillSpec>().unwrap_err().contains("ID@SECONDS"));
-        assert!("x@1"
-            .parse::<KillSpec>()
-            .unwrap_err()
-            .contains("cut-vertex"));
-        assert!("1@-3".parse::<KillSpec>().is_err());
-    }
 }

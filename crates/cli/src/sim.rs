@@ -10,7 +10,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::Point;
 use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome};
-use mrbp_sim::Scenario;
+use mrbp_sim::{Fault, Scenario};
 
 use crate::fig4::save_beliefs;
 use crate::render::GifRecorder;
@@ -24,6 +24,11 @@ pub struct SimArgs {
     /// Overrides the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Kill a robot: `ID@SECONDS` (sim time), `cut-vertex@SECONDS` or
+    /// `chain-member-K@SECONDS` (after the chain first stands). Repeatable; replaces the
+    /// scenario's faults.
+    #[arg(long)]
+    pub kill: Vec<Fault>,
     /// Where to write the run folder.
     #[arg(long, default_value = "runs/sim")]
     pub out: PathBuf,
@@ -61,6 +66,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
     let code = run(SimArgs {
         scenario,
         seed: None,
+        kill: Vec::new(),
         out: args.out.clone(),
         no_render: false,
         method: Method::Mrbp,
@@ -76,7 +82,10 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
 
 /// Runs `mrbp sim`.
 pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let mut scenario = Scenario::load(&args.scenario, args.seed)?;
+    if !args.kill.is_empty() {
+        scenario.replace_faults(&args.kill)?;
+    }
     let dir = RunDir::create(&args.out)?;
     let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
     let options = TrialOptions {

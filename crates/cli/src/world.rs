@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use mrbp_net::progress::WorldLine;
 use mrbp_net::world::{WorldConfig, WorldOutcome, WorldServer};
-use mrbp_sim::Scenario;
+use mrbp_sim::{Fault, Scenario};
 
 use crate::run_dir::RunDir;
 
@@ -42,6 +42,11 @@ pub struct WorldArgs {
     /// Overrides the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Kill a robot: `ID@SECONDS` (sim time), `cut-vertex@SECONDS` or
+    /// `chain-member-K@SECONDS` (after the chain first stands). Repeatable; replaces the
+    /// scenario's faults. Each kill is announced on stdout for the robot's process.
+    #[arg(long)]
+    pub kill: Vec<Fault>,
     /// Where to write the run folder.
     #[arg(long, default_value = "runs/world")]
     pub out: PathBuf,
@@ -55,7 +60,10 @@ pub struct WorldArgs {
 
 /// Runs `mrbp world`.
 pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(&args.scenario, args.seed)?;
+    let mut scenario = Scenario::load(&args.scenario, args.seed)?;
+    if !args.kill.is_empty() {
+        scenario.replace_faults(&args.kill)?;
+    }
     let dir = RunDir::create(&args.out)?;
     let cache = args.cache_dir.clone().unwrap_or_else(|| dir.cache_dir());
     let model = Arc::new(scenario.model(Some(&cache))?);

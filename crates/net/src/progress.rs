@@ -21,6 +21,14 @@ pub enum WorldLine {
     },
     /// Every half second of sim time.
     Tick(Tick),
+    /// A fault killed a robot (the world chose it by the rule the simulator uses): its body
+    /// stopped, and its process must die too.
+    Killed {
+        /// The robot.
+        robot: u32,
+        /// Sim seconds.
+        t: f64,
+    },
     /// The run is over and the summary computed.
     Finished {
         /// Whether the run succeeded (docs/model.md, section 9).
@@ -35,8 +43,6 @@ pub struct Tick {
     pub t: f64,
     /// The chain of the live robots' positions, robot ids from the start side.
     pub chain: Option<Vec<u32>>,
-    /// The first cut vertex of that chain from the start side.
-    pub cut: Option<u32>,
     /// A chain has stood for the hold time.
     pub formed: bool,
     /// A chain has stood again for the hold time after a kill.
@@ -67,12 +73,13 @@ mod tests {
         let tick = WorldLine::Tick(Tick {
             t: 1.5,
             chain: Some(vec![2, 0]),
-            cut: Some(2),
             formed: false,
             recovered: false,
             messages: 7,
         });
         assert_eq!(WorldLine::parse(&tick.to_json()), Some(tick));
+        let killed = WorldLine::Killed { robot: 3, t: 41.2 };
+        assert_eq!(WorldLine::parse(&killed.to_json()), Some(killed));
         assert_eq!(WorldLine::parse("hello"), None);
     }
 }

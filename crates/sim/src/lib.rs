@@ -16,6 +16,7 @@
 //! ```
 
 pub mod experiment;
+mod fault;
 pub mod nav;
 mod params;
 mod plan;
@@ -27,10 +28,11 @@ pub mod sensing;
 pub mod trial;
 pub mod world;
 
+pub use fault::Fault;
 pub use params::{MrbpParams, OccupancyName, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M};
 pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot};
 pub use scenario::{
-    CutVertex, Fault, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
+    CutVertex, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
 };
 pub use scenario_draw::{draw_scenario, DrawError, DrawnScenario, ScenarioDraw};
 pub use seed::derive_seed;

@@ -32,6 +32,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::fault::Fault;
 use crate::params::MrbpParams;
 use crate::radio::RadioConfig;
 use crate::world::{clearance, Pose};
@@ -157,32 +158,6 @@ pub enum CutVertex {
     ChainMember,
 }
 
-/// A fault, checked.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Fault {
-    /// Kill robot `robot` at `at_s` seconds.
-    KillRobot {
-        /// The robot's id (index into the team).
-        robot: u32,
-        /// Simulated time of the kill.
-        at_s: f64,
-    },
-    /// Kill the cut vertex of the chain `after_chain_s` seconds after the chain first stands.
-    KillCutVertex {
-        /// Delay after the chain first stands.
-        after_chain_s: f64,
-    },
-    /// Kill the robot at place `member` of the standing chain (from the start side, from 0)
-    /// `after_chain_s` seconds after the chain first stands; no kill when the chain is
-    /// shorter.
-    KillChainMember {
-        /// The place in the chain.
-        member: u32,
-        /// Delay after the chain first stands.
-        after_chain_s: f64,
-    },
-}
-
 /// A checked scenario: the map is loaded and every position fits on it.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -281,6 +256,25 @@ impl Scenario {
             poses,
             faults,
         })
+    }
+
+    /// Replaces the faults (a command line's `--kill`), checked as the file's are; the
+    /// scenario the run folder keeps says the same.
+    pub fn replace_faults(&mut self, faults: &[Fault]) -> Result<(), ScenarioError> {
+        let written: Vec<FaultFile> = faults.iter().map(|&f| f.into()).collect();
+        self.faults = written
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                checked_fault(f, self.poses.len()).map_err(|reason| ScenarioError::Field {
+                    file: self.path.clone(),
+                    field: format!("--kill[{i}]"),
+                    reason,
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        self.file.faults = written;
+        Ok(())
     }
 
     /// Builds the chain-of-sight model of this scenario (reading or writing `psi` in
@@ -440,6 +434,35 @@ fn overlapping(poses: &[Pose], p: Point, radius: f64) -> Option<usize> {
     poses
         .iter()
         .position(|q| q.position().distance(p) < 2.0 * radius + 1e-9)
+}
+
+impl From<Fault> for FaultFile {
+    fn from(fault: Fault) -> Self {
+        let (kill, at_s, after_chain_s, member) = match fault {
+            Fault::KillRobot { robot, at_s } => (KillTarget::Robot(robot), Some(at_s), None, None),
+            Fault::KillCutVertex { after_chain_s } => (
+                KillTarget::Named(CutVertex::CutVertex),
+                None,
+                Some(after_chain_s),
+                None,
+            ),
+            Fault::KillChainMember {
+                member,
+                after_chain_s,
+            } => (
+                KillTarget::Named(CutVertex::ChainMember),
+                None,
+                Some(after_chain_s),
+                Some(member),
+            ),
+        };
+        FaultFile {
+            kill,
+            at_s,
+            after_chain_s,
+            member,
+        }
+    }
 }
 
 fn checked_fault(f: &FaultFile, robots: usize) -> Result<Fault, String> {

@@ -5,8 +5,9 @@ use thiserror::Error;
 
 /// The first two bytes of every world-protocol datagram.
 pub const MAGIC: [u8; 2] = *b"MW";
-/// The protocol version this build speaks (2: a `stuck` event names its recovery).
-pub const VERSION: u8 = 2;
+/// The protocol version this build speaks (2: a `stuck` event names its recovery; 3: the
+/// world decides kills itself, and no datagram can order one).
+pub const VERSION: u8 = 3;
 /// The largest datagram either side sends or accepts, bytes: an MRBP datagram (at most
 /// 1200 bytes in the default budget, 1472 at most) with its envelope, or a 181-beam scan.
 pub const MAX_DATAGRAM: usize = 2048;
@@ -111,7 +112,6 @@ mod tests {
         for m in [
             ToWorld::Hello { id: 3 },
             ToWorld::Drive { v: 0.5, w: -1.0 },
-            ToWorld::Kill { id: 1 },
             ToWorld::Radio {
                 to: None,
                 payload: vec![7; 1200],

@@ -40,11 +40,6 @@ pub enum ToWorld {
         /// The MRBP datagram as the node encoded it.
         payload: Vec<u8>,
     },
-    /// The launcher killed this robot's process: its body stops where it stands.
-    Kill {
-        /// The robot.
-        id: u32,
-    },
 }
 
 /// A message to a robot process.

@@ -75,11 +75,6 @@ impl Clients {
         Ok(())
     }
 
-    /// Whether `addr` is some robot's address.
-    pub fn is_robot(&self, addr: SocketAddr) -> bool {
-        self.by_addr.contains_key(&addr)
-    }
-
     /// Marks every joined robot heard at `now`: the run starts, and nobody's silence while
     /// the world waited for the others counts against it.
     pub fn heard_all(&mut self, now: WallInstant) {
@@ -146,11 +141,13 @@ mod tests {
             Err(Refused::Taken)
         );
         assert_eq!(c.get(0).addr, Some(addr(4000)));
-        assert!(c.is_robot(addr(4000)) && !c.is_robot(addr(5000)));
+        assert_eq!(c.heard_from(addr(4000), t0), Some(0));
+        assert_eq!(c.heard_from(addr(5000), t0), None);
         assert_eq!(c.hello(2, addr(5000), t0, SILENCE), Err(Refused::Stranger));
         let later = t0 + Duration::from_secs(3);
         assert_eq!(c.hello(0, addr(5000), later, SILENCE), Ok(()), "a restart");
-        assert!(c.is_robot(addr(5000)) && !c.is_robot(addr(4000)));
+        assert_eq!(c.heard_from(addr(5000), later), Some(0));
+        assert_eq!(c.heard_from(addr(4000), later), None);
     }
 
     fn addr(port: u16) -> SocketAddr {

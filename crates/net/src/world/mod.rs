@@ -9,7 +9,6 @@
 //! loading their model at different speeds all start at sim time 0.
 
 mod clients;
-mod metrics;
 mod outcome;
 mod server;
 

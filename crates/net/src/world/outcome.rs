@@ -49,8 +49,6 @@ pub struct ServerStats {
     pub stranger_datagrams: u64,
     /// Hellos for a robot heard lately from another address (a takeover refused).
     pub refused_hellos: u64,
-    /// Kills from an address not on loopback, or from a robot's address.
-    pub refused_kills: u64,
     /// Radio datagrams in direct mode, or for a robot outside the team.
     pub misrouted_datagrams: u64,
     /// Datagrams the server sent.

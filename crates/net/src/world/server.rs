@@ -6,18 +6,17 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, Measured, RunReport, StuckSpells, What};
+use mrbp_sim::trial::{Counts, Measurement, What};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::clients::{Clients, Refused};
-use super::metrics::Metrics;
 use super::{
     ServerStats, WorldConfig, WorldOutcome, WorldServerError, ROBOT_SILENCE, START_TIMEOUT,
 };
 use crate::clock::time_scale_ok;
 use crate::cpu::own_cpu_seconds;
-use crate::progress::WorldLine;
+use crate::progress::{Tick, WorldLine};
 use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
 use crate::transient::is_transient;
 
@@ -29,16 +28,13 @@ const LAST_WORDS: Duration = Duration::from_millis(400);
 /// A bound world server, ready to run.
 pub struct WorldServer<'a> {
     scenario: &'a Scenario,
-    model: Arc<ChainOfSight>,
     config: WorldConfig,
     socket: UdpSocket,
     world: World,
     radio: Radio,
     clients: Clients,
-    metrics: Metrics,
+    measurement: Measurement,
     stats: ServerStats,
-    counts: Counts,
-    stuck: StuckSpells,
     scan_period: u64,
 }
 
@@ -72,18 +68,15 @@ impl<'a> WorldServer<'a> {
         let scan_period = (1.0 / (wc.laser.rate_hz * wc.dt_s)).round().max(1.0) as u64;
         Ok(Self {
             scenario,
-            model,
             socket,
             radio,
             clients: Clients::new(n),
-            metrics: Metrics::new(scenario, &world),
+            measurement: Measurement::new(scenario, model, &world, None),
             stats: ServerStats {
                 radio: if config.relay { "relay" } else { "direct" }.into(),
                 time_scale: config.time_scale,
                 ..ServerStats::default()
             },
-            counts: Counts::default(),
-            stuck: StuckSpells::new(&scenario.file.mrbp.nav_config()),
             scan_period,
             world,
             config,
@@ -125,14 +118,15 @@ impl<'a> WorldServer<'a> {
         let mut due = began;
         for k in 0..steps {
             self.receive_until(due)?;
-            self.step();
-            if k % tick_every == 0 {
+            for robot in self.step() {
                 let t = self.world.time();
-                line(&WorldLine::Tick(self.metrics.tick(
+                line(&WorldLine::Killed {
+                    robot: robot as u32,
                     t,
-                    &self.world,
-                    self.clients.messages(),
-                )));
+                });
+            }
+            if k % tick_every == 0 {
+                line(&WorldLine::Tick(self.tick()));
             }
             due += period;
             let now = WallInstant::now();
@@ -240,21 +234,6 @@ impl<'a> WorldServer<'a> {
                 };
                 self.send(i, &welcome);
             }
-            ToWorld::Kill { id } => {
-                // The launcher's word: it killed the process. The launcher runs on this
-                // machine and is no robot: a kill from elsewhere, or from a robot's own
-                // address, is refused. Only ids of the team count.
-                if !kill_allowed(from, &self.clients) {
-                    self.stats.refused_kills += 1;
-                    return;
-                }
-                let i = id as usize;
-                if i < self.world.len() {
-                    self.kill(i);
-                } else {
-                    self.stats.stranger_datagrams += 1;
-                }
-            }
             message => {
                 let Some(i) = self.clients.heard_from(from, now) else {
                     self.stats.stranger_datagrams += 1;
@@ -287,7 +266,7 @@ impl<'a> WorldServer<'a> {
                     self.stats.misrouted_datagrams += 1;
                 }
             }
-            ToWorld::Hello { .. } | ToWorld::Kill { .. } => {}
+            ToWorld::Hello { .. } => {}
         }
     }
 
@@ -296,23 +275,18 @@ impl<'a> WorldServer<'a> {
         let t = time_us.min(self.world.time_us()) as f64 * 1e-6;
         let what = match event {
             NetEvent::Allocation([x, y]) => {
-                let messages = self.clients.messages();
-                self.metrics
-                    .allocation(t, i, Point::new(x, y), &self.world, messages);
+                self.measurement.allocation(t, i, Point::new(x, y));
                 return;
             }
             NetEvent::NeighbourUp(j) => What::NeighbourUp { neighbour: j },
             NetEvent::NeighbourDown(j) => What::NeighbourDown { neighbour: j },
             NetEvent::Arrived => What::Arrived,
             NetEvent::Unreachable => What::Unreachable,
-            NetEvent::Stuck(recovery) => {
-                self.stuck.stuck(i, t);
-                What::Stuck { recovery }
-            }
+            NetEvent::Stuck(recovery) => What::Stuck { recovery },
             NetEvent::GaveWay => What::GaveWay,
             NetEvent::Role { stage, predecessor } => What::Role { stage, predecessor },
         };
-        self.metrics.log(t, Some(i), what);
+        self.measurement.log(t, Some(i), what);
     }
 
     fn kill(&mut self, i: usize) {
@@ -322,11 +296,28 @@ impl<'a> WorldServer<'a> {
         self.world.kill(i);
         // `i` is a robot of this radio.
         let _ = self.radio.kill(i);
-        self.metrics.kill(self.world.time(), i);
+        self.measurement.killed(self.world.time(), i);
     }
 
-    /// One step: radio deliveries, silent robots, commands, physics, sensing, records.
-    fn step(&mut self) {
+    /// The state now, for the progress line.
+    fn tick(&self) -> Tick {
+        let ids = |robots: &[usize]| robots.iter().map(|&r| r as u32).collect();
+        Tick {
+            t: self.world.time(),
+            chain: self.measurement.chain().map(ids),
+            formed: self.measurement.formed(),
+            recovered: self.measurement.recovered(),
+            messages: self.clients.messages(),
+        }
+    }
+
+    /// One step: the kills due, radio deliveries, silent robots, commands, physics, sensing,
+    /// measurements. Returns the robots the faults killed (their processes must die too).
+    fn step(&mut self) -> Vec<usize> {
+        let victims = self.measurement.kills_due(&self.world);
+        for &victim in &victims {
+            self.kill(victim);
+        }
         let now_us = self.world.time_us();
         while let Some(d) = self.radio.poll(now_us) {
             self.send(
@@ -355,8 +346,6 @@ impl<'a> WorldServer<'a> {
             }
         }
         let report = self.world.step(&commands);
-        self.counts.collisions += report.collisions.len() as u64;
-        self.counts.robot_contacts += report.robot_contacts() as u64;
         let step = self.world.steps();
         for i in 0..n {
             if !self.world.alive(i) || self.clients.get(i).addr.is_none() {
@@ -376,12 +365,9 @@ impl<'a> WorldServer<'a> {
             }
             self.send(i, &sense);
         }
-        let sample_every = (0.1 / self.world.config().dt_s).round().max(1.0) as u64;
-        if step % sample_every == 0 {
-            let messages = self.clients.messages();
-            self.metrics
-                .sample(self.world.time(), &self.world, messages);
-        }
+        let messages = self.clients.messages();
+        self.measurement.after_step(&self.world, &report, messages);
+        victims
     }
 
     fn send(&mut self, i: usize, message: &ToRobot) {
@@ -395,23 +381,16 @@ impl<'a> WorldServer<'a> {
     }
 
     fn finish(mut self) -> WorldOutcome {
-        let s = self.scenario;
-        let m = &mut self.metrics;
         let statuses: Vec<_> = self.clients.statuses().map(|s| s.cloned()).collect();
         let reported = statuses.iter().flatten();
-        let mut counts = self.counts.clone();
-        counts.longest_stuck_s = self.stuck.longest_s();
+        let mut counts = Counts::default();
         for st in reported.clone() {
             add_status(&mut counts, st);
         }
         if self.config.relay {
             let r = self.radio.counters();
             counts.datagrams_delivered = r.delivered;
-            counts.datagrams_dropped_by_radio = r.dropped_loss
-                + r.dropped_range
-                + r.dropped_partition
-                + r.dropped_dead_sender
-                + r.dropped_dead_receiver;
+            counts.datagrams_dropped_by_radio = r.dropped_total();
         } else {
             // Counters come from the robots: a forged one saturates, it does not overflow.
             counts.datagrams_delivered = reported.clone().fold(0u64, |acc, st| {
@@ -419,41 +398,24 @@ impl<'a> WorldServer<'a> {
                     .saturating_add(st.advice_received)
             });
         }
-        let positions: Vec<Point> = (0..self.world.len())
-            .filter(|&i| self.world.alive(i))
-            .map(|i| self.world.pose(i).position())
-            .collect();
-        let chain_at_end = m.chain_of(&positions).is_some();
         self.stats.cpu_s = own_cpu_seconds();
-        let measured = Measured {
-            method: "mrbp",
-            watch: &m.watch,
-            recovery: m.recovery.as_ref(),
-            killed: m.killed,
-            messages_until_allocation_chain: m.allocation_chain_at,
-            messages_total: self.clients.messages(),
-            chain_at_end,
-            stuck: &self.stuck,
-        };
-        let report = RunReport::new(s, &self.model, &self.world, measured, counts);
-        let mut events = std::mem::take(&mut m.events);
-        events.sort_by(|a, b| a.t.total_cmp(&b.t));
-        let final_chain = m.chain.take();
+        let (report, records) = self.measurement.finish(
+            self.scenario,
+            &self.world,
+            "mrbp",
+            self.clients.messages(),
+            counts,
+        );
         WorldOutcome {
             report,
             statuses,
             server: self.stats,
-            poses: std::mem::take(&mut m.poses),
-            events,
-            trajectories: std::mem::take(&mut m.trajectories),
-            final_chain,
+            poses: records.poses,
+            events: records.events,
+            trajectories: records.trajectories,
+            final_chain: records.final_chain,
         }
     }
-}
-
-/// Whether a kill from `from` is the launcher's: from loopback, not from a robot.
-fn kill_allowed(from: SocketAddr, clients: &Clients) -> bool {
-    from.ip().is_loopback() && !clients.is_robot(from)
 }
 
 /// Adds one robot's reported counters to the run's, saturating (a robot's word is not
@@ -476,19 +438,6 @@ fn add_status(counts: &mut Counts, st: &RobotStatus) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn only_a_loopback_address_that_is_no_robot_may_kill() {
-        let robot: SocketAddr = "127.0.0.1:4000".parse().unwrap();
-        let mut clients = Clients::new(2);
-        assert!(clients
-            .hello(0, robot, WallInstant::now(), ROBOT_SILENCE)
-            .is_ok());
-        assert!(kill_allowed("127.0.0.1:4100".parse().unwrap(), &clients));
-        assert!(kill_allowed("[::1]:4100".parse().unwrap(), &clients));
-        assert!(!kill_allowed(robot, &clients));
-        assert!(!kill_allowed("192.0.2.7:4100".parse().unwrap(), &clients));
-    }
 
     #[test]
     fn forged_huge_counters_saturate_instead_of_overflowing() {

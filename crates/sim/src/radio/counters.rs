@@ -24,3 +24,14 @@ pub struct RadioCounters {
     /// Copies whose receiver was dead at send or delivery time.
     pub dropped_dead_receiver: u64,
 }
+
+impl RadioCounters {
+    /// Everything the radio lost or could not deliver, whatever the reason.
+    pub fn dropped_total(&self) -> u64 {
+        self.dropped_loss
+            + self.dropped_range
+            + self.dropped_partition
+            + self.dropped_dead_sender
+            + self.dropped_dead_receiver
+    }
+}

@@ -5,13 +5,16 @@
 //! over UDP, driven here by the simulated clock) and navigates to its allocation with the
 //! wavefront planner and VFH+ ([`Fleet`](crate::nav::Fleet)). Datagrams travel through the
 //! [`Radio`](crate::radio::Radio). Faults
-//! kill robots; [`ChainWatch`] measures the success criteria of docs/model.md, section 9, on the *positions*.
+//! kill robots; the [`Measurement`] (shared with the network world server) measures the
+//! success criteria of docs/model.md, section 9, on the *positions*.
 //!
 //! One step of `dt`, in this order: faults; radio deliveries due; observations due; node
 //! timers and transmissions; allocation events to navigation; navigation and physics; the
 //! chain check and the records.
 
 mod chain_watch;
+mod kills;
+mod measurement;
 mod method;
 mod record;
 mod report;
@@ -20,6 +23,8 @@ mod stuck_spells;
 mod victim;
 
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
+pub use kills::{KillSchedule, Victim};
+pub use measurement::{Measurement, Records, SAMPLE_PERIOD_S};
 pub use method::{BaselinePlan, Method, UnknownMethod};
 pub use record::{Frame, PoseLog, RunEvent, What};
 pub use report::{Counts, Measured, RobotReport, RunReport};

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use mrbp_cos::Point;
 use serde::Serialize;
 
-use crate::nav::Recovery;
+use crate::nav::{NavEvent, Recovery};
 use crate::world::Pose;
 
 /// Every robot's pose at the sensor rate, as `poses.csv` has it.
@@ -109,6 +109,17 @@ pub enum What {
         /// The margin planned with, metres.
         margin_m: f64,
     },
+}
+
+impl From<NavEvent> for What {
+    fn from(event: NavEvent) -> Self {
+        match event {
+            NavEvent::Arrived => What::Arrived,
+            NavEvent::Unreachable => What::Unreachable,
+            NavEvent::Stuck(recovery) => What::Stuck { recovery },
+            NavEvent::GaveWay => What::GaveWay,
+        }
+    }
 }
 
 /// One frame of the run's animation.

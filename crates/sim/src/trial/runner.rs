@@ -3,22 +3,19 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{chain, AssignmentError, ChainOfSight, LocationId, Point};
+use mrbp_cos::{AssignmentError, ChainOfSight, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
-use super::{
-    cut_vertex_victim, ChainWatch, Counts, Frame, Measured, Method, PoseLog, RunEvent, RunReport,
-    StuckSpells, What,
-};
+use super::{Counts, Frame, Measurement, Method, PoseLog, RunEvent, RunReport, What};
 
-use crate::nav::{Fleet, NavEvent};
+use crate::nav::Fleet;
 use crate::plan::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
 use crate::world::{World, WorldError};
-use crate::{Fault, Scenario};
+use crate::Scenario;
 
 /// A trial could not be set up.
 #[derive(Debug, Error)]
@@ -101,38 +98,6 @@ pub fn run_trial(
     Ok(trial.finish())
 }
 
-/// The robot a scheduled kill takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Victim {
-    /// A robot by index.
-    Robot(usize),
-    /// Whichever robot is the cut vertex of the chain when the kill is due.
-    CutVertex,
-    /// The robot at this place (from the start side) of the chain when the kill is due.
-    ChainMember(usize),
-}
-
-/// The scenario's faults as kills: those at a fixed time, and the one due a while after the
-/// chain stands (the last such fault given).
-#[allow(clippy::type_complexity)]
-fn kill_schedule(faults: &[Fault]) -> (Vec<(Victim, f64)>, Option<(Victim, f64)>) {
-    let mut kills = Vec::new();
-    let mut after_chain = None;
-    for fault in faults {
-        match *fault {
-            Fault::KillRobot { robot, at_s } => kills.push((Victim::Robot(robot as usize), at_s)),
-            Fault::KillCutVertex { after_chain_s } => {
-                after_chain = Some((Victim::CutVertex, after_chain_s))
-            }
-            Fault::KillChainMember {
-                member,
-                after_chain_s,
-            } => after_chain = Some((Victim::ChainMember(member as usize), after_chain_s)),
-        }
-    }
-    (kills, after_chain)
-}
-
 /// A trial in progress.
 struct Trial<'a> {
     scenario: &'a Scenario,
@@ -146,21 +111,8 @@ struct Trial<'a> {
     /// Each robot's memory of the locations its laser ruled out.
     blocked: Vec<BlockedMemory>,
     messages: u64,
-    allocation_chain_at: Option<u64>,
-    watch: ChainWatch,
-    recovery: Option<ChainWatch>,
-    killed: Option<(usize, f64)>,
-    /// A kill to schedule once the chain stands: whom, and how long after.
-    pending_chain_kill: Option<(Victim, f64)>,
-    kills: Vec<(Victim, f64)>,
-    last_chain: Option<Vec<usize>>,
-    last_positions: Vec<Point>,
-    poses: PoseLog,
-    events: Vec<RunEvent>,
-    frames: Vec<Frame>,
-    trajectories: Vec<Vec<Point>>,
     counts: Counts,
-    stuck: StuckSpells,
+    measurement: Measurement,
 }
 
 impl<'a> Trial<'a> {
@@ -200,7 +152,7 @@ impl<'a> Trial<'a> {
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let (kills, pending_chain_kill) = kill_schedule(&scenario.faults);
+        let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
         let mut trial = Self {
             scenario,
             model,
@@ -211,32 +163,23 @@ impl<'a> Trial<'a> {
             next_observation_s: vec![0.0; n],
             blocked: vec![BlockedMemory::new(BLOCKED_HOLD_S); n],
             messages: 0,
-            allocation_chain_at: None,
-            watch: ChainWatch::default(),
-            recovery: None,
-            killed: None,
-            pending_chain_kill,
-            kills,
-            last_chain: None,
-            last_positions: Vec::new(),
-            poses: PoseLog::new(),
-            events: Vec::new(),
-            frames: Vec::new(),
-            trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
             counts: Counts::default(),
-            stuck: StuckSpells::new(&params.nav_config()),
+            measurement,
             world,
         };
         if let Some(plan) = baseline {
             // A baseline that had to plan with a smaller margin says so.
             if plan.margin_m < params.link_margin_m {
                 let margin_m = plan.margin_m;
-                trial.log(0.0, None, What::ReducedMargin { margin_m });
+                trial
+                    .measurement
+                    .log(0.0, None, What::ReducedMargin { margin_m });
             }
             // Where it sent each robot, as MRBP's robots log their allocations.
             for (i, target) in plan.targets.iter().enumerate() {
                 if let Some(p) = target {
-                    trial.log(0.0, Some(i), What::Allocation { to: [p.x, p.y] });
+                    let what = What::Allocation { to: [p.x, p.y] };
+                    trial.measurement.log(0.0, Some(i), what);
                 }
             }
         }
@@ -286,21 +229,11 @@ impl<'a> Trial<'a> {
         self.handle_node_events(t);
 
         let fleet_step = self.fleet.step(&mut self.world);
-        self.counts.collisions += fleet_step.world.collisions.len() as u64;
-        self.counts.robot_contacts += fleet_step.world.robot_contacts() as u64;
         for (i, e) in fleet_step.events {
-            let what = match e {
-                NavEvent::Arrived => What::Arrived,
-                NavEvent::Unreachable => What::Unreachable,
-                NavEvent::Stuck(recovery) => {
-                    self.stuck.stuck(i, t);
-                    What::Stuck { recovery }
-                }
-                NavEvent::GaveWay => What::GaveWay,
-            };
-            self.log(t, Some(i), what);
+            self.measurement.log(t, Some(i), e.into());
         }
-        self.sample(self.world.time());
+        self.measurement
+            .after_step(&self.world, &fleet_step.world, self.messages);
     }
 
     /// Robot `i`'s observation: where it is, whether it sees the goal, and the locations its
@@ -319,255 +252,68 @@ impl<'a> Trial<'a> {
     }
 
     fn handle_node_events(&mut self, t: f64) {
-        let mut changed = false;
         for i in 0..self.nodes.len() {
             while let Some(event) = self.nodes[i].poll_event() {
-                match event {
+                let what = match event {
                     Event::AllocationChanged { to, .. } => {
-                        changed = true;
                         self.counts.allocation_changes += 1;
                         let target = self.model.lattice().point(LocationId(to as u32));
                         self.fleet.set_target(i, Some(target), t);
-                        self.log(
-                            t,
-                            Some(i),
-                            What::Allocation {
-                                to: [target.x, target.y],
-                            },
-                        );
+                        self.measurement.allocation(t, i, target);
+                        continue;
                     }
-                    Event::NeighbourUp(j) => {
-                        self.log(t, Some(i), What::NeighbourUp { neighbour: j.0 })
+                    Event::DegenerateUpdate => {
+                        self.counts.degenerate_updates += 1;
+                        continue;
                     }
-                    Event::NeighbourDown(j) => {
-                        self.log(t, Some(i), What::NeighbourDown { neighbour: j.0 })
-                    }
-                    Event::DegenerateUpdate => self.counts.degenerate_updates += 1,
-                    Event::RoleChanged { to, .. } => self.log(
-                        t,
-                        Some(i),
-                        What::Role {
-                            stage: to.stage(),
-                            predecessor: to.predecessor().map(|p| p.0),
-                        },
-                    ),
-                }
-            }
-        }
-        if changed && self.allocation_chain_at.is_none() && self.allocations_form_chain() {
-            self.allocation_chain_at = Some(self.messages);
-        }
-    }
-
-    fn allocations_form_chain(&self) -> bool {
-        let points: Vec<Point> = (0..self.nodes.len())
-            .filter(|&i| self.world.alive(i))
-            .filter_map(|i| self.nodes[i].allocation())
-            .map(|s| self.model.lattice().point(LocationId(s as u32)))
-            .collect();
-        self.chain_of(&points).is_some()
-    }
-
-    fn chain_of(&self, points: &[Point]) -> Option<Vec<usize>> {
-        let s = self.scenario;
-        chain(
-            self.model.map(),
-            s.start,
-            s.goal,
-            points,
-            s.file.mrbp.sight_range,
-        )
-    }
-
-    /// The chain of the live robots' positions, as robot ids.
-    fn position_chain(&mut self) -> Option<Vec<usize>> {
-        let alive: Vec<usize> = (0..self.world.len())
-            .filter(|&i| self.world.alive(i))
-            .collect();
-        let positions: Vec<Point> = alive
-            .iter()
-            .map(|&i| self.world.pose(i).position())
-            .collect();
-        // Robots stand still most of the time: the chain only changes when a robot moves.
-        if positions == self.last_positions {
-            return self.last_chain.clone();
-        }
-        let found = self
-            .chain_of(&positions)
-            .map(|c| c.into_iter().map(|k| alive[k]).collect());
-        self.last_positions = positions;
-        self.last_chain = found.clone();
-        found
-    }
-
-    /// Chain checks, records and frames after a step, at the laser's rate.
-    fn sample(&mut self, t: f64) {
-        let dt = self.world.config().dt_s;
-        let step = self.world.steps();
-        let sample_every = (0.1 / dt).round().max(1.0) as u64;
-        if step % sample_every != 0 {
-            return;
-        }
-        let chain = self.position_chain();
-        for i in 0..self.world.len() {
-            let pose = self.world.pose(i);
-            self.poses.push(t, i, pose);
-            if self.world.alive(i) {
-                self.trajectories[i].push(pose.position());
-            }
-        }
-        let messages = self.messages;
-        if let Some(f) = self.watch.sample(t, messages, chain.as_deref()).cloned() {
-            self.log(
-                f.at_s,
-                None,
-                What::ChainFormed {
-                    chain: ids(&f.robots),
-                },
-            );
-            if let Some((victim, after)) = self.pending_chain_kill {
-                self.kills.push((victim, t + after));
-            }
-        }
-        if let Some(recovery) = &mut self.recovery {
-            if let Some(f) = recovery.sample(t, messages, chain.as_deref()).cloned() {
-                self.log(
-                    f.at_s,
-                    None,
-                    What::ChainRecovered {
-                        chain: ids(&f.robots),
+                    Event::NeighbourUp(j) => What::NeighbourUp { neighbour: j.0 },
+                    Event::NeighbourDown(j) => What::NeighbourDown { neighbour: j.0 },
+                    Event::RoleChanged { to, .. } => What::Role {
+                        stage: to.stage(),
+                        predecessor: to.predecessor().map(|p| p.0),
                     },
-                );
-            }
-        }
-        if let Some(period) = self.options.frame_period_s {
-            let frame_every = (period / dt).round().max(1.0) as u64;
-            if step % frame_every == 0 {
-                self.frames.push(Frame {
-                    t,
-                    poses: (0..self.world.len())
-                        .map(|i| (self.world.pose(i).position(), self.world.pose(i).theta))
-                        .collect(),
-                    alive: (0..self.world.len()).map(|i| self.world.alive(i)).collect(),
-                    chain,
-                });
+                };
+                self.measurement.log(t, Some(i), what);
             }
         }
     }
 
-    /// Kills due at `t`.
+    /// Kills due at `t`: the body stops, the radio falls silent, the navigator lets go.
     fn apply_kills(&mut self, t: f64) {
-        let due: Vec<(Victim, f64)> = self
-            .kills
-            .iter()
-            .copied()
-            .filter(|&(_, at)| at <= t)
-            .collect();
-        self.kills.retain(|&(_, at)| at > t);
-        for (victim, _) in due {
-            let victim = match victim {
-                Victim::CutVertex => self.cut_vertex(),
-                Victim::ChainMember(k) => self.chain_member(k),
-                Victim::Robot(robot) => Some(robot),
-            };
-            let Some(victim) = victim.filter(|&v| self.world.alive(v)) else {
-                continue;
-            };
+        for victim in self.measurement.kills_due(&self.world) {
             self.world.kill(victim);
             // The victim is a robot of this radio: the index is in range.
             let _ = self.radio.kill(victim);
             self.fleet.set_target(victim, None, t);
-            self.log(t, Some(victim), What::Killed);
-            if self.killed.is_none() {
-                self.killed = Some((victim, t));
-                self.recovery = Some(ChainWatch::default());
-            }
+            self.measurement.killed(t, victim);
         }
     }
 
-    /// The robot whose loss breaks the standing chain ([`cut_vertex_victim`]), or, when no
-    /// chain stands now, the first robot of the chain at formation.
-    fn cut_vertex(&mut self) -> Option<usize> {
-        let robots: Vec<(usize, Point)> = (0..self.world.len())
-            .filter(|&i| self.world.alive(i))
-            .map(|i| (i, self.world.pose(i).position()))
-            .collect();
-        let s = self.scenario;
-        let chain = self.position_chain().unwrap_or_default();
-        cut_vertex_victim(
-            self.model.map(),
-            s.start,
-            s.goal,
-            s.file.mrbp.sight_range,
-            &robots,
-            &chain,
-        )
-        .or_else(|| self.watch.formed().and_then(|f| f.robots.first().copied()))
-    }
-
-    /// The robot at place `k` (from the start side) of the standing chain, or of the chain
-    /// at formation when none stands now; `None` when that chain is shorter.
-    fn chain_member(&mut self, k: usize) -> Option<usize> {
-        let chain = self
-            .position_chain()
-            .or_else(|| self.watch.formed().map(|f| f.robots.clone()))?;
-        chain.get(k).copied()
-    }
-
-    fn log(&mut self, t: f64, robot: Option<usize>, what: What) {
-        self.events.push(RunEvent {
-            t,
-            robot: robot.map(|r| r as u32),
-            what,
-        });
-    }
-
     fn finish(mut self) -> TrialOutcome {
-        let final_chain = self.position_chain();
-        let chain_at_end = final_chain.is_some();
         let radio = self.radio.counters();
         self.counts.datagrams_delivered = radio.delivered;
-        self.counts.longest_stuck_s = self.stuck.longest_s();
-        self.counts.datagrams_dropped_by_radio = radio.dropped_loss
-            + radio.dropped_range
-            + radio.dropped_partition
-            + radio.dropped_dead_sender
-            + radio.dropped_dead_receiver;
+        self.counts.datagrams_dropped_by_radio = radio.dropped_total();
         self.counts.datagrams_dropped_by_nodes = self
             .nodes
             .iter()
             .map(|n| n.counters().dropped_total())
             .sum();
-        let measured = Measured {
-            method: self.options.method.name(),
-            watch: &self.watch,
-            recovery: self.recovery.as_ref(),
-            killed: self.killed,
-            messages_until_allocation_chain: self.allocation_chain_at,
-            messages_total: self.messages,
-            chain_at_end,
-            stuck: &self.stuck,
-        };
-        let report = RunReport::new(
+        let (report, records) = self.measurement.finish(
             self.scenario,
-            self.model,
             &self.world,
-            measured,
+            self.options.method.name(),
+            self.messages,
             self.counts,
         );
         let belief = self.nodes.get(self.options.belief_robot).map(snapshot);
         TrialOutcome {
             report,
-            poses: self.poses,
-            events: self.events,
-            frames: self.frames,
-            trajectories: self.trajectories,
-            final_chain,
+            poses: records.poses,
+            events: records.events,
+            frames: records.frames,
+            trajectories: records.trajectories,
+            final_chain: records.final_chain,
             belief,
         }
     }
-}
-
-fn ids(robots: &[usize]) -> Vec<u32> {
-    robots.iter().map(|&r| r as u32).collect()
 }
