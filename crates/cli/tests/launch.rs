@@ -219,3 +219,55 @@ fn launch_run_folder_on_paper_3_looks_like_sim_and_its_chain_check_agrees_with_f
         "run.json's chain check disagrees with its final poses"
     );
 }
+
+/// The simulator and the processes run the same node, navigation and measurement: one
+/// scenario gives the same values both ways, not only the same keys. The world's clock runs
+/// on wall time and the robots' datagrams race on real sockets, so times differ a little;
+/// what must agree is the outcome, the robot the cut-vertex rule picks, and the traffic.
+#[test]
+fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let sim_out = tempfile::tempdir().expect("temp dir");
+    let net_out = tempfile::tempdir().expect("temp dir");
+    let scenario_path = scenario("paper-3.toml");
+    let kill = ["--seed", SEED, "--kill", "cut-vertex@5"];
+    let mut sim_args = vec![
+        "sim",
+        scenario_path.to_str().expect("utf-8"),
+        "--out",
+        sim_out.path().to_str().expect("utf-8"),
+        "--no-render",
+    ];
+    sim_args.extend_from_slice(&kill);
+    mrbp(&sim_args, Duration::from_secs(120));
+    let sim = read_json(&sim_out.path().join("run.json"));
+    let mut launch_args = vec!["--time-scale", "15"];
+    launch_args.extend_from_slice(&kill);
+    let net = launch("paper-3.toml", net_out.path(), &launch_args);
+
+    for key in ["success", "chain_at_end", "killed", "chain"] {
+        assert_eq!(sim[key], net[key], "{key}: sim {sim:#} net {net:#}");
+    }
+    assert!(
+        sim["killed"].is_number(),
+        "the fault killed nobody: {sim:#}"
+    );
+    let rate = |run: &Value| {
+        let robots = run["robots"].as_array().expect("robots").len() as f64;
+        run["messages_total"].as_f64().expect("messages")
+            / robots
+            / run["duration_s"].as_f64().expect("duration")
+    };
+    let (s, n) = (rate(&sim), rate(&net));
+    assert!(
+        (n - s).abs() <= 0.1 * s,
+        "advice messages per robot per second: sim {s:.3}, net {n:.3}"
+    );
+    let at = |run: &Value, key: &str| run[key].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        (at(&sim, "killed_at_s") - at(&net, "killed_at_s")).abs() < 5.0,
+        "the kill came at {} in the simulator and {} over UDP",
+        at(&sim, "killed_at_s"),
+        at(&net, "killed_at_s")
+    );
+}
