@@ -102,147 +102,186 @@ pub fn plan(
     model: &Arc<ChainOfSight>,
     options: PlanOptions,
 ) -> Result<Plan, ConfigError> {
-    let params = &scenario.file.mrbp;
-    let positions: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
+    let mut planner = Planner::new(scenario, model)?;
     let t0 = Instant::ZERO;
-    let mut nodes = positions
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| {
-            let seed = derive_seed(scenario.file.seed, "node", i as u64);
-            let mut node = Node::new(
-                RobotId(i as u32),
-                params.node_config(seed),
-                model.clone(),
-                t0,
-            )?;
-            let sees_goal = model.sees(p, scenario.goal);
-            node.observe(t0, model.observe(p, sees_goal, Vec::new()));
-            Ok(node)
-        })
-        .collect::<Result<Vec<Node<ChainOfSight, u32>>, ConfigError>>()?;
-    let in_range = |a: usize, b: usize| {
-        scenario
-            .file
-            .radio
-            .range_m
-            .is_none_or(|r| positions[a].distance(positions[b]) <= r)
-    };
-    // Every node observed at t0, so every node has an allocation; one without would stand
-    // where it is.
-    let allocated_points = |nodes: &[Node<ChainOfSight, u32>]| -> Vec<Point> {
-        nodes
-            .iter()
-            .zip(&positions)
-            .map(|(n, &p)| {
-                n.allocation()
-                    .map_or(p, |a| model.lattice().point(LocationId(a as u32)))
-            })
-            .collect()
-    };
-    let forms_chain = |points: &[Point]| {
-        chain(
-            model.map(),
-            scenario.start,
-            scenario.goal,
-            points,
-            params.sight_range,
-        )
-        .is_some()
-    };
-
-    let end = t0 + params.node_config(0).message_period * options.rounds;
+    let end = t0 + scenario.file.mrbp.node_config(0).message_period * options.rounds;
     let mut now = t0;
-    let mut messages = 0u64;
-    let mut first_chain: Option<FirstChain> = None;
-    let (mut later, mut later_held) = (0u64, 0u64);
-    let mut degenerate_updates = 0u64;
     while now <= end {
-        for i in 0..nodes.len() {
-            nodes[i].handle_timeout(now);
-            while let Some(t) = nodes[i].poll_transmit(now) {
-                match t.destination {
-                    Destination::Broadcast => {
-                        for j in (0..nodes.len()).filter(|&j| j != i && in_range(i, j)) {
-                            nodes[j].handle_datagram(now, i as u32, &t.payload);
-                        }
-                    }
-                    Destination::Unicast(j) => {
-                        let j = j as usize;
-                        if j >= nodes.len() || !in_range(i, j) {
-                            continue;
-                        }
-                        nodes[j].handle_datagram(now, i as u32, &t.payload);
-                        messages += 1;
-                        let points = allocated_points(&nodes);
-                        let standing = forms_chain(&points);
-                        match &first_chain {
-                            None if standing => {
-                                first_chain = Some(FirstChain {
-                                    messages,
-                                    allocated: points.iter().map(|p| [p.x, p.y]).collect(),
-                                })
-                            }
-                            None => {}
-                            Some(_) => {
-                                later += 1;
-                                later_held += standing as u64;
-                            }
-                        }
-                    }
-                }
-            }
+        for i in 0..planner.nodes.len() {
+            planner.nodes[i].handle_timeout(now);
+            planner.transmit(i, now);
         }
-        for node in &mut nodes {
+        for node in &mut planner.nodes {
             while let Some(event) = node.poll_event() {
-                degenerate_updates += matches!(event, Event::DegenerateUpdate) as u64;
+                planner.degenerate_updates += matches!(event, Event::DegenerateUpdate) as u64;
             }
         }
-        match nodes.iter().filter_map(|n| n.poll_timeout()).min() {
+        match planner.nodes.iter().filter_map(|n| n.poll_timeout()).min() {
             Some(next) if next > now => now = next,
             _ => break,
         }
     }
+    Ok(planner.finish(options))
+}
 
-    let points = allocated_points(&nodes);
-    let final_chain = chain(
-        model.map(),
-        scenario.start,
-        scenario.goal,
-        &points,
-        params.sight_range,
-    );
-    let report = PlanReport {
-        locations: model.states(),
-        rounds: options.rounds,
-        messages,
-        allocations: positions
+/// A plan in progress: the nodes at the robots' positions, and what their allocations did.
+struct Planner<'a> {
+    scenario: &'a Scenario,
+    model: &'a Arc<ChainOfSight>,
+    positions: Vec<Point>,
+    nodes: Vec<Node<ChainOfSight, u32>>,
+    /// Advice messages delivered.
+    messages: u64,
+    first_chain: Option<FirstChain>,
+    /// Advice messages after the first chain, and of those, the ones after which the
+    /// allocations formed a chain.
+    later: u64,
+    later_held: u64,
+    degenerate_updates: u64,
+}
+
+impl<'a> Planner<'a> {
+    /// Every robot's node, having observed its position once.
+    fn new(scenario: &'a Scenario, model: &'a Arc<ChainOfSight>) -> Result<Self, ConfigError> {
+        let params = &scenario.file.mrbp;
+        let positions: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
+        let t0 = Instant::ZERO;
+        let nodes = positions
             .iter()
-            .zip(&points)
             .enumerate()
-            .map(|(i, (p, a))| PlannedRobot {
-                robot: i as u32,
-                position: [p.x, p.y],
-                allocated: [a.x, a.y],
+            .map(|(i, &p)| {
+                let seed = derive_seed(scenario.file.seed, "node", i as u64);
+                let id = RobotId(i as u32);
+                let mut node = Node::new(id, params.node_config(seed), model.clone(), t0)?;
+                let sees_goal = model.sees(p, scenario.goal);
+                node.observe(t0, model.observe(p, sees_goal, Vec::new()));
+                Ok(node)
             })
-            .collect(),
-        chain_valid: final_chain.is_some(),
-        chain: final_chain
-            .unwrap_or_default()
-            .into_iter()
-            .map(|r| r as u32)
-            .collect(),
-        held_fraction: if later == 0 {
-            first_chain.is_some() as u8 as f64
-        } else {
-            later_held as f64 / later as f64
-        },
-        first_chain,
-        minimal_chain_robots: minimal_chain(model, scenario.goal).map(|c| c.len()),
-        degenerate_updates,
-    };
-    let beliefs = nodes.iter().map(snapshot).collect();
-    Ok(Plan { report, beliefs })
+            .collect::<Result<Vec<_>, ConfigError>>()?;
+        Ok(Self {
+            scenario,
+            model,
+            positions,
+            nodes,
+            messages: 0,
+            first_chain: None,
+            later: 0,
+            later_held: 0,
+            degenerate_updates: 0,
+        })
+    }
+
+    fn in_range(&self, a: usize, b: usize) -> bool {
+        self.scenario
+            .file
+            .radio
+            .range_m
+            .is_none_or(|r| self.positions[a].distance(self.positions[b]) <= r)
+    }
+
+    /// Robot `i`'s datagrams, delivered at once and intact to the robots in range; after
+    /// each advice message, whether the allocations form a chain.
+    fn transmit(&mut self, i: usize, now: Instant) {
+        while let Some(t) = self.nodes[i].poll_transmit(now) {
+            match t.destination {
+                Destination::Broadcast => {
+                    for j in 0..self.nodes.len() {
+                        if j != i && self.in_range(i, j) {
+                            self.nodes[j].handle_datagram(now, i as u32, &t.payload);
+                        }
+                    }
+                }
+                Destination::Unicast(j) => {
+                    let j = j as usize;
+                    if j >= self.nodes.len() || !self.in_range(i, j) {
+                        continue;
+                    }
+                    self.nodes[j].handle_datagram(now, i as u32, &t.payload);
+                    self.messages += 1;
+                    self.after_advice();
+                }
+            }
+        }
+    }
+
+    fn after_advice(&mut self) {
+        let points = self.allocated_points();
+        let standing = self.chain_of(&points).is_some();
+        match &self.first_chain {
+            None if standing => {
+                self.first_chain = Some(FirstChain {
+                    messages: self.messages,
+                    allocated: points.iter().map(|p| [p.x, p.y]).collect(),
+                })
+            }
+            None => {}
+            Some(_) => {
+                self.later += 1;
+                self.later_held += standing as u64;
+            }
+        }
+    }
+
+    /// Every robot's allocation as a point. Every node observed at the start, so every node
+    /// has an allocation; one without would stand where it is.
+    fn allocated_points(&self) -> Vec<Point> {
+        self.nodes
+            .iter()
+            .zip(&self.positions)
+            .map(|(n, &p)| {
+                n.allocation()
+                    .map_or(p, |a| self.model.lattice().point(LocationId(a as u32)))
+            })
+            .collect()
+    }
+
+    fn chain_of(&self, points: &[Point]) -> Option<Vec<usize>> {
+        let s = self.scenario;
+        chain(
+            self.model.map(),
+            s.start,
+            s.goal,
+            points,
+            s.file.mrbp.sight_range,
+        )
+    }
+
+    fn finish(self, options: PlanOptions) -> Plan {
+        let points = self.allocated_points();
+        let final_chain = self.chain_of(&points);
+        let report = PlanReport {
+            locations: self.model.states(),
+            rounds: options.rounds,
+            messages: self.messages,
+            allocations: self
+                .positions
+                .iter()
+                .zip(&points)
+                .enumerate()
+                .map(|(i, (p, a))| PlannedRobot {
+                    robot: i as u32,
+                    position: [p.x, p.y],
+                    allocated: [a.x, a.y],
+                })
+                .collect(),
+            chain_valid: final_chain.is_some(),
+            chain: final_chain
+                .unwrap_or_default()
+                .into_iter()
+                .map(|r| r as u32)
+                .collect(),
+            held_fraction: if self.later == 0 {
+                self.first_chain.is_some() as u8 as f64
+            } else {
+                self.later_held as f64 / self.later as f64
+            },
+            first_chain: self.first_chain,
+            minimal_chain_robots: minimal_chain(self.model, self.scenario.goal).map(|c| c.len()),
+            degenerate_updates: self.degenerate_updates,
+        };
+        let beliefs = self.nodes.iter().map(snapshot).collect();
+        Plan { report, beliefs }
+    }
 }
 
 /// What a node believes now, for the paper's Fig. 4.
