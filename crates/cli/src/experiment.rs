@@ -138,10 +138,10 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// A trial's scenario and model, or why it has none.
-type Ready = Result<(Scenario, Arc<ChainOfSight>), String>;
+type Prepared = Result<(Scenario, Arc<ChainOfSight>), String>;
 
 /// Resolves every pending trial's scenario and builds each distinct model once (in parallel).
-fn prepare<'a>(pending: &[&'a TrialSpec], cache: &Path) -> Vec<(&'a TrialSpec, Ready)> {
+fn prepare<'a>(pending: &[&'a TrialSpec], cache: &Path) -> Vec<(&'a TrialSpec, Prepared)> {
     let mut bases: BTreeMap<&Path, Result<Scenario, String>> = BTreeMap::new();
     for spec in pending {
         bases
@@ -204,7 +204,7 @@ fn model_key(s: &Scenario) -> String {
 /// Runs one trial and writes its run folder; never fails: a failure is the row's status.
 fn run_one(
     spec: &TrialSpec,
-    ready: &Ready,
+    ready: &Prepared,
     dir: &RunDir,
     pictures: bool,
     budget: Duration,

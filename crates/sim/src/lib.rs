@@ -19,7 +19,7 @@ pub mod experiment;
 mod fault;
 pub mod nav;
 mod params;
-mod plan;
+mod plan_in_place;
 pub mod radio;
 mod scenario;
 mod scenario_draw;
@@ -30,7 +30,9 @@ pub mod world;
 
 pub use fault::Fault;
 pub use params::{MrbpParams, OccupancyName, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M};
-pub use plan::{plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot};
+pub use plan_in_place::{
+    plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot,
+};
 pub use scenario::{
     CutVertex, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
 };

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use mrbp_cos::minimal_chain;
-use mrbp_sim::trial::{Counts, Measurement, What, HOLD_S, SAMPLE_PERIOD_S};
+use mrbp_sim::trial::{Counts, EventKind, Measurement, HOLD_S, SAMPLE_PERIOD_S};
 use mrbp_sim::world::{Pose, VelocityCommand, World};
 use mrbp_sim::{Fault, Scenario};
 
@@ -79,9 +79,12 @@ fn a_standing_chain_forms_after_the_hold_time_and_the_cut_vertex_kill_breaks_it(
         pose_lines.abs_diff(samples * poses.len()) <= poses.len(),
         "{pose_lines} lines"
     );
-    let whats: Vec<&What> = records.events.iter().map(|e| &e.what).collect();
-    assert!(matches!(whats[0], What::ChainFormed { .. }), "{whats:?}");
-    assert!(whats.contains(&&What::Killed));
+    let whats: Vec<&EventKind> = records.events.iter().map(|e| &e.what).collect();
+    assert!(
+        matches!(whats[0], EventKind::ChainFormed { .. }),
+        "{whats:?}"
+    );
+    assert!(whats.contains(&&EventKind::Killed));
     assert!(
         records.events.windows(2).all(|w| w[0].t <= w[1].t),
         "events in time order"

@@ -122,5 +122,5 @@ fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
     assert!(outcome
         .events
         .iter()
-        .any(|e| e.what == mrbp_sim::trial::What::ReducedMargin { margin_m: half }));
+        .any(|e| e.what == mrbp_sim::trial::EventKind::ReducedMargin { margin_m: half }));
 }

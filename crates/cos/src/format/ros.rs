@@ -57,6 +57,37 @@ pub fn load_ros(path: &Path) -> Result<GridMap, MapError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
+    let (negate, mode) = check(&yaml, path)?;
+    let image_path = resolve(path, &yaml.image);
+    let img = open_image(&image_path)?;
+    let origin = Point::new(yaml.origin[0], yaml.origin[1]);
+    let occupied = classify(&img, |v, alpha| {
+        if alpha == 0 && mode != Mode::Raw {
+            return true;
+        }
+        let p = match mode {
+            Mode::Raw => {
+                if v > 100.0 {
+                    return true;
+                }
+                v / 100.0
+            }
+            _ if negate => v / 255.0,
+            _ => (255.0 - v) / 255.0,
+        };
+        // Free only below free_thresh: above occupied_thresh is occupied, between is unknown,
+        // and unknown counts as occupied.
+        p >= yaml.free_thresh
+    });
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    GridMap::new(w, h, yaml.resolution, origin, occupied).map_err(|source| MapError::Grid {
+        path: image_path,
+        source,
+    })
+}
+
+/// The YAML's fields checked: whether the image is negated, and how its pixels read.
+fn check(yaml: &RosYaml, path: &Path) -> Result<(bool, Mode), MapError> {
     let field = |field: &'static str, message: String| MapError::Field {
         path: path.to_path_buf(),
         field,
@@ -113,32 +144,7 @@ pub fn load_ros(path: &Path) -> Result<GridMap, MapError> {
             ))
         }
     };
-    let image_path = resolve(path, &yaml.image);
-    let img = open_image(&image_path)?;
-    let origin = Point::new(yaml.origin[0], yaml.origin[1]);
-    let occupied = classify(&img, |v, alpha| {
-        if alpha == 0 && mode != Mode::Raw {
-            return true;
-        }
-        let p = match mode {
-            Mode::Raw => {
-                if v > 100.0 {
-                    return true;
-                }
-                v / 100.0
-            }
-            _ if negate => v / 255.0,
-            _ => (255.0 - v) / 255.0,
-        };
-        // Free only below free_thresh: above occupied_thresh is occupied, between is unknown,
-        // and unknown counts as occupied.
-        p >= yaml.free_thresh
-    });
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    GridMap::new(w, h, yaml.resolution, origin, occupied).map_err(|source| MapError::Grid {
-        path: image_path,
-        source,
-    })
+    Ok((negate, mode))
 }
 
 /// The image path relative to the YAML file (absolute paths stay as they are).

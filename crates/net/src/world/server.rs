@@ -6,7 +6,7 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, Measurement, What};
+use mrbp_sim::trial::{Counts, EventKind, Measurement};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -278,13 +278,13 @@ impl<'a> WorldServer<'a> {
                 self.measurement.allocation(t, i, Point::new(x, y));
                 return;
             }
-            NetEvent::NeighbourUp(j) => What::NeighbourUp { neighbour: j },
-            NetEvent::NeighbourDown(j) => What::NeighbourDown { neighbour: j },
-            NetEvent::Arrived => What::Arrived,
-            NetEvent::Unreachable => What::Unreachable,
-            NetEvent::Stuck(recovery) => What::Stuck { recovery },
-            NetEvent::GaveWay => What::GaveWay,
-            NetEvent::Role { stage, predecessor } => What::Role { stage, predecessor },
+            NetEvent::NeighbourUp(j) => EventKind::NeighbourUp { neighbour: j },
+            NetEvent::NeighbourDown(j) => EventKind::NeighbourDown { neighbour: j },
+            NetEvent::Arrived => EventKind::Arrived,
+            NetEvent::Unreachable => EventKind::Unreachable,
+            NetEvent::Stuck(recovery) => EventKind::Stuck { recovery },
+            NetEvent::GaveWay => EventKind::GaveWay,
+            NetEvent::Role { stage, predecessor } => EventKind::Role { stage, predecessor },
         };
         self.measurement.log(t, Some(i), what);
     }

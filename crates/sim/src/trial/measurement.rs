@@ -13,8 +13,8 @@ use std::sync::Arc;
 use mrbp_cos::{chain, ChainOfSight, Point};
 
 use super::{
-    cut_vertex_victim, ChainWatch, Counts, Frame, KillSchedule, Measured, PoseLog, RunEvent,
-    RunReport, StuckSpells, Victim, What,
+    cut_vertex_victim, ChainWatch, Counts, EventKind, Frame, KillSchedule, PoseLog, RunEvent,
+    RunMeasures, RunReport, StuckSpells, Victim,
 };
 use crate::world::{StepReport, World};
 use crate::Scenario;
@@ -105,8 +105,8 @@ impl Measurement {
     }
 
     /// Records an event; a `Stuck` one also starts or extends the robot's stuck spell.
-    pub fn log(&mut self, t: f64, robot: Option<usize>, what: What) {
-        if let (What::Stuck { .. }, Some(i)) = (&what, robot) {
+    pub fn log(&mut self, t: f64, robot: Option<usize>, what: EventKind) {
+        if let (EventKind::Stuck { .. }, Some(i)) = (&what, robot) {
             self.stuck.stuck(i, t);
         }
         self.events.push(RunEvent {
@@ -122,7 +122,7 @@ impl Measurement {
             *slot = Some(to);
             self.allocations_changed = true;
         }
-        self.log(t, Some(robot), What::Allocation { to: [to.x, to.y] });
+        self.log(t, Some(robot), EventKind::Allocation { to: [to.x, to.y] });
     }
 
     /// The kills due now, each victim chosen by its rule, alive, once each. The driver kills
@@ -147,7 +147,7 @@ impl Measurement {
     /// Robot `robot` died at `t` (a fault, or silence in a network run). The first death
     /// starts the watch for recovery.
     pub fn killed(&mut self, t: f64, robot: usize) {
-        self.log(t, Some(robot), What::Killed);
+        self.log(t, Some(robot), EventKind::Killed);
         if self.killed.is_none() {
             self.killed = Some((robot, t));
             self.recovery = Some(ChainWatch::default());
@@ -188,13 +188,13 @@ impl Measurement {
         }
         if let Some(f) = self.watch.sample(t, messages, chain.as_deref()).cloned() {
             let chain = ids(&f.robots);
-            self.log(f.at_s, None, What::ChainFormed { chain });
+            self.log(f.at_s, None, EventKind::ChainFormed { chain });
             self.kills.chain_formed(t);
         }
         if let Some(recovery) = &mut self.recovery {
             if let Some(f) = recovery.sample(t, messages, chain.as_deref()).cloned() {
                 let chain = ids(&f.robots);
-                self.log(f.at_s, None, What::ChainRecovered { chain });
+                self.log(f.at_s, None, EventKind::ChainRecovered { chain });
             }
         }
         if self
@@ -241,7 +241,7 @@ impl Measurement {
         counts.collisions = self.collisions;
         counts.robot_contacts = self.robot_contacts;
         counts.longest_stuck_s = self.stuck.longest_s();
-        let measured = Measured {
+        let measured = RunMeasures {
             method,
             watch: &self.watch,
             recovery: self.recovery.as_ref(),

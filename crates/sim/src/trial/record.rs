@@ -49,13 +49,13 @@ pub struct RunEvent {
     pub robot: Option<u32>,
     /// What happened.
     #[serde(flatten)]
-    pub what: What,
+    pub what: EventKind,
 }
 
 /// The kinds of [`RunEvent`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
-pub enum What {
+pub enum EventKind {
     /// The robot's allocation moved to a location.
     Allocation {
         /// The location, `[x, y]` metres.
@@ -111,13 +111,13 @@ pub enum What {
     },
 }
 
-impl From<NavEvent> for What {
+impl From<NavEvent> for EventKind {
     fn from(event: NavEvent) -> Self {
         match event {
-            NavEvent::Arrived => What::Arrived,
-            NavEvent::Unreachable => What::Unreachable,
-            NavEvent::Stuck(recovery) => What::Stuck { recovery },
-            NavEvent::GaveWay => What::GaveWay,
+            NavEvent::Arrived => EventKind::Arrived,
+            NavEvent::Unreachable => EventKind::Unreachable,
+            NavEvent::Stuck(recovery) => EventKind::Stuck { recovery },
+            NavEvent::GaveWay => EventKind::GaveWay,
         }
     }
 }

@@ -98,7 +98,7 @@ pub struct Counts {
 /// What a run measured beyond the world's own state: the ingredients of a [`RunReport`]
 /// that the simulator and the world server both have.
 #[derive(Debug, Clone, Copy)]
-pub struct Measured<'a> {
+pub struct RunMeasures<'a> {
     /// What allocated the robots: `mrbp` or a baseline's name.
     pub method: &'a str,
     /// The chain watch from the start of the run.
@@ -125,7 +125,7 @@ impl RunReport {
         scenario: &Scenario,
         model: &ChainOfSight,
         world: &World,
-        measured: Measured<'_>,
+        measured: RunMeasures<'_>,
         counts: Counts,
     ) -> Self {
         let formed = measured.watch.formed();

@@ -7,10 +7,10 @@ use mrbp_cos::{AssignmentError, ChainOfSight, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
-use super::{Counts, Frame, Measurement, Method, PoseLog, RunEvent, RunReport, What};
+use super::{Counts, EventKind, Frame, Measurement, Method, PoseLog, RunEvent, RunReport};
 
 use crate::nav::Fleet;
-use crate::plan::{snapshot, BeliefSnapshot};
+use crate::plan_in_place::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::seed::derive_seed;
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
@@ -173,12 +173,12 @@ impl<'a> Trial<'a> {
                 let margin_m = plan.margin_m;
                 trial
                     .measurement
-                    .log(0.0, None, What::ReducedMargin { margin_m });
+                    .log(0.0, None, EventKind::ReducedMargin { margin_m });
             }
             // Where it sent each robot, as MRBP's robots log their allocations.
             for (i, target) in plan.targets.iter().enumerate() {
                 if let Some(p) = target {
-                    let what = What::Allocation { to: [p.x, p.y] };
+                    let what = EventKind::Allocation { to: [p.x, p.y] };
                     trial.measurement.log(0.0, Some(i), what);
                 }
             }
@@ -266,9 +266,9 @@ impl<'a> Trial<'a> {
                         self.counts.degenerate_updates += 1;
                         continue;
                     }
-                    Event::NeighbourUp(j) => What::NeighbourUp { neighbour: j.0 },
-                    Event::NeighbourDown(j) => What::NeighbourDown { neighbour: j.0 },
-                    Event::RoleChanged { to, .. } => What::Role {
+                    Event::NeighbourUp(j) => EventKind::NeighbourUp { neighbour: j.0 },
+                    Event::NeighbourDown(j) => EventKind::NeighbourDown { neighbour: j.0 },
+                    Event::RoleChanged { to, .. } => EventKind::Role {
                         stage: to.stage(),
                         predecessor: to.predecessor().map(|p| p.0),
                     },

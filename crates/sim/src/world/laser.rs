@@ -1,6 +1,6 @@
 //! The laser range finder: beams cast against the map and the other robots' discs.
 
-use super::raycast::ray_disc;
+use super::grid_walk::ray_disc;
 use super::{LaserConfig, Pose, RayCaster};
 use mrbp_cos::Point;
 

@@ -27,19 +27,18 @@ mod body;
 mod clearance;
 mod config;
 mod error;
+mod grid_walk;
 mod laser;
+mod physics;
 mod pose;
 mod ray_caster;
-mod raycast;
-#[allow(clippy::module_inception)]
-mod world;
 
 pub use advance::Blocker;
 pub use clearance::clearance;
 pub use config::{LaserConfig, WorldConfig};
 pub use error::WorldError;
+pub use grid_walk::first_occupied;
 pub use laser::LaserScan;
+pub use physics::{Collision, StepReport, World};
 pub use pose::{wrap_angle, Pose, VelocityCommand};
 pub use ray_caster::RayCaster;
-pub use raycast::first_occupied;
-pub use world::{Collision, StepReport, World};

@@ -9,7 +9,7 @@
 //! from the ray's origin with the walk's own formula, so the reading is the walk's, bit for
 //! bit, except for a ray that passes within rounding of a cell corner.
 
-use super::raycast::{cell_index, Axis};
+use super::grid_walk::{cell_index, Axis};
 use mrbp_cos::{Clearance, GridMap, Point};
 use std::f64::consts::SQRT_2;
 use std::sync::Arc;
@@ -126,7 +126,7 @@ impl RayCaster {
 
 #[cfg(test)]
 mod tests {
-    use super::super::raycast::first_occupied;
+    use super::super::grid_walk::first_occupied;
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
