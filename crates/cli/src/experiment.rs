@@ -9,17 +9,18 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::{Arc, Mutex, Once};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::ChainOfSight;
-use mrbp_sim::experiment::{csv, expand, ResultRow, Status, Suite, TrialSpec};
-use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
+use mrbp_sim::experiment::{csv, expand, ResultRow, Status, Suite, Summary, TrialSpec};
+use mrbp_sim::trial::{run_trial, TrialError, TrialOptions, TrialOutcome};
 use mrbp_sim::Scenario;
 use rayon::prelude::*;
 
@@ -44,9 +45,6 @@ pub struct ExperimentArgs {
     #[arg(long, default_value_t = 600.0)]
     pub trial_timeout_s: f64,
 }
-
-/// The panic payload that stops a trial over its wall-clock budget.
-struct TimedOut;
 
 /// Runs `mrbp experiment`.
 pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
@@ -89,45 +87,14 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     let prepared = pool.install(|| prepare(&pending, &cache));
     let bar = progress(pending.len());
     let budget = Duration::from_secs_f64(args.trial_timeout_s.max(0.001));
-    quiet_timeouts();
-    let failures: Vec<String> = pool.install(|| {
-        prepared
-            .par_iter()
-            .filter_map(|(spec, ready)| {
-                let row = run_one(spec, ready, &dir, args.pictures, budget);
-                let line = csv::line(&row);
-                let written = results
-                    .lock()
-                    .map_err(|_| anyhow::anyhow!("a writer of results.csv panicked"))
-                    .and_then(|mut f| {
-                        f.write_all(line.as_bytes())?;
-                        f.flush()?;
-                        Ok(())
-                    });
-                bar.inc(1);
-                report_line(&bar, &row);
-                written.err().map(|e| format!("{}: {e:#}", row.id))
-            })
-            .collect()
-    });
+    let failures = pool.install(|| run_all(&prepared, &dir, &results, &bar, &args, budget));
     bar.finish_and_clear();
     if let Some(first) = failures.first() {
         anyhow::bail!("cannot append to {}: {first}", dir.path(RESULTS).display());
     }
     let rows = read_results(&out)?;
     let summary = write_report(&out, &suite.file.name, &rows)?;
-    let against_paper = if summary.ours.successes == "0/0" {
-        // A suite of grids only has no trials at the paper's own settings to compare.
-        String::new()
-    } else {
-        format!(
-            "; MRBP {} successes (paper {}), {} fault recoveries (paper {})",
-            summary.ours.successes,
-            summary.paper.successes,
-            summary.ours.recoveries,
-            summary.paper.recoveries
-        )
-    };
+    let against_paper = against_paper(&summary);
     eprintln!(
         "{} trials in {:.0} s wall time ({jobs} jobs){against_paper}; wrote {}",
         rows.len(),
@@ -135,6 +102,51 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         out.join("report.md").display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Runs the prepared trials on the current thread pool, appending each row to `results` as
+/// it finishes. Returns the rows that could not be written.
+fn run_all(
+    prepared: &[(&TrialSpec, Prepared)],
+    dir: &RunDir,
+    results: &Mutex<File>,
+    bar: &ProgressBar,
+    args: &ExperimentArgs,
+    budget: Duration,
+) -> Vec<String> {
+    prepared
+        .par_iter()
+        .filter_map(|(spec, ready)| {
+            let row = run_one(spec, ready, dir, args.pictures, budget);
+            let line = csv::line(&row);
+            let written = results
+                .lock()
+                .map_err(|_| anyhow::anyhow!("a writer of results.csv panicked"))
+                .and_then(|mut f| {
+                    f.write_all(line.as_bytes())?;
+                    f.flush()?;
+                    Ok(())
+                });
+            bar.inc(1);
+            report_line(bar, &row);
+            written.err().map(|e| format!("{}: {e:#}", row.id))
+        })
+        .collect()
+}
+
+/// The last line's comparison with the paper's figures (empty for a suite without trials
+/// at the paper's own settings).
+fn against_paper(summary: &Summary) -> String {
+    if summary.ours.successes == "0/0" {
+        return String::new();
+    }
+    format!(
+        "; MRBP {} successes (paper {}), {} fault recoveries (paper {})",
+        summary.ours.successes,
+        summary.paper.successes,
+        summary.ours.recoveries,
+        summary.paper.recoveries
+    )
 }
 
 /// A trial's scenario and model, or why it has none.
@@ -222,18 +234,23 @@ fn run_one(
     let result = catch_unwind(AssertUnwindSafe(|| {
         run_trial(scenario, model, &options, |_| {
             if started.elapsed() > budget {
-                std::panic::panic_any(TimedOut);
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
             }
         })
     }));
     let wall_s = started.elapsed().as_secs_f64();
     let outcome = match result {
         Ok(Ok(outcome)) => outcome,
-        Ok(Err(e)) => return ResultRow::failed(spec, Status::Error, &e.to_string(), wall_s),
-        Err(payload) if payload.is::<TimedOut>() => {
-            let why = format!("over the budget of {:.0} s wall time", budget.as_secs_f64());
+        Ok(Err(TrialError::Stopped { at_s })) => {
+            let why = format!(
+                "over the budget of {:.0} s wall time, at {at_s:.0} s of sim time",
+                budget.as_secs_f64()
+            );
             return ResultRow::failed(spec, Status::TimedOut, &why, wall_s);
         }
+        Ok(Err(e)) => return ResultRow::failed(spec, Status::Error, &e.to_string(), wall_s),
         Err(payload) => {
             let why = payload
                 .downcast_ref::<&str>()
@@ -323,17 +340,4 @@ fn report_line(bar: &ProgressBar, r: &ResultRow) {
     } else {
         bar.println(line);
     }
-}
-
-/// Keeps the panic hook from printing the payload that stops a trial over its budget.
-fn quiet_timeouts() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let default = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !info.payload().is::<TimedOut>() {
-                default(info);
-            }
-        }));
-    });
 }

@@ -1,6 +1,7 @@
 //! `mrbp sim` and `mrbp demo`: a scenario played out in the simulated world.
 
 use std::io::IsTerminal;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -94,7 +95,10 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         ..TrialOptions::default()
     };
     let bar = progress_bar(scenario.file.duration_s);
-    let outcome = run_trial(&scenario, &model, &options, |t| bar.set_position(t as u64))?;
+    let outcome = run_trial(&scenario, &model, &options, |t| {
+        bar.set_position(t as u64);
+        ControlFlow::Continue(())
+    })?;
     bar.finish_and_clear();
 
     dir.write_run(&scenario, &outcome.report, &outcome.poses, &outcome.events)?;

@@ -169,3 +169,31 @@ fn a_malformed_results_csv_is_rejected_naming_its_line() {
         "{err}"
     );
 }
+
+#[test]
+fn a_trial_over_its_wall_time_budget_is_recorded_as_timed_out_and_the_suite_goes_on() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let suite = tiny_suite(dir.path());
+    let out = dir.path().join("out");
+    let out_s = out.to_str().expect("a UTF-8 path");
+    let suite_s = suite.to_str().expect("a UTF-8 path");
+    let run = mrbp(&[
+        "experiment",
+        suite_s,
+        "--jobs",
+        "1",
+        "--out",
+        out_s,
+        "--trial-timeout-s",
+        "0.000001",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let csv = read(&out.join("results.csv"));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    for row in rows {
+        assert!(row.contains("timed-out"), "{row}");
+        assert!(row.contains("over the budget"), "{row}");
+    }
+    assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
+}

@@ -1,4 +1,10 @@
 //! One robot's MRBP node as a sans-IO state machine.
+//!
+//! The file is long (about 820 lines before its tests) because the node is one state machine
+//! whose parts read and write the same state: observing, receiving beacons, advice and shared
+//! beliefs, the stage rules, timers and transmissions. The pieces that stand alone (the
+//! neighbour table, the wire codec, the counters, the stage rules' role) live in files of
+//! their own.
 
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;

@@ -11,6 +11,7 @@ mod common;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mrbp_sim::trial::{run_trial, TrialOptions};
 use mrbp_sim::Scenario;
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -26,7 +27,10 @@ fn paper_1(c: &mut Criterion) {
         frame_period_s: None,
         ..TrialOptions::default()
     };
-    let run = || run_trial(&scenario, &model, &options, |_| {}).expect("the trial runs");
+    let run = || {
+        run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(()))
+            .expect("the trial runs")
+    };
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
     group.throughput(Throughput::Elements(scenario.file.duration_s.round() as u64));

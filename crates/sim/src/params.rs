@@ -1,4 +1,8 @@
 //! The `[mrbp]` table of a scenario: the model's and the protocol's parameters.
+//!
+//! The file is a little over 500 lines because every parameter of docs/model.md has its
+//! field, default, check and translation into the crate that uses it (the model, the node,
+//! the world, the navigator) here, in one table a user reads once.
 
 use std::time::Duration;
 

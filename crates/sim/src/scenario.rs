@@ -2,7 +2,9 @@
 //!
 //! A file is parsed into [`ScenarioFile`] (the keys as written, unknown keys rejected), then
 //! resolved into a checked [`Scenario`]: the map loaded, every position checked against it,
-//! the random poses drawn from the seed. Positions are metres in the map frame.
+//! the random poses drawn from the seed. Positions are metres in the map frame. The file is a
+//! little over 500 lines because the file's keys and every check of them, each naming its
+//! key, belong together.
 //!
 //! ```toml
 //! map = "../maps/floor.yaml"        # relative to this file

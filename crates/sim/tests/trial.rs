@@ -1,5 +1,6 @@
 //! The trial runner on the shipped floor: determinism and physical honesty of a whole run.
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -17,7 +18,10 @@ fn scenario(seed: u64, duration_s: f64) -> Scenario {
 
 fn run(s: &Scenario) -> TrialOutcome {
     let model = Arc::new(s.model(None).unwrap());
-    run_trial(s, &model, &TrialOptions::default(), |_| {}).unwrap()
+    run_trial(s, &model, &TrialOptions::default(), |_| {
+        ControlFlow::Continue(())
+    })
+    .unwrap()
 }
 
 fn digest(outcome: &TrialOutcome) -> ([u8; 32], [u8; 32]) {
@@ -98,7 +102,7 @@ fn a_baseline_that_cannot_assign_says_why_instead_of_running_a_trial() {
         method: mrbp_sim::trial::Method::Optimal,
         ..TrialOptions::default()
     };
-    let Err(err) = run_trial(&s, &model, &options, |_| {}) else {
+    let Err(err) = run_trial(&s, &model, &options, |_| ControlFlow::Continue(())) else {
         panic!("no trial without a plan");
     };
     let text = err.to_string();
@@ -117,7 +121,7 @@ fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
         method: mrbp_sim::trial::Method::Optimal,
         ..TrialOptions::default()
     };
-    let outcome = run_trial(&s, &model, &options, |_| {}).unwrap();
+    let outcome = run_trial(&s, &model, &options, |_| ControlFlow::Continue(())).unwrap();
     let half = s.file.mrbp.link_margin_m / 2.0;
     assert!(outcome
         .events

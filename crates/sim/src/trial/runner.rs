@@ -1,6 +1,7 @@
 //! Stepping one trial: world, radio, nodes and navigation on the simulated clock, and the
 //! measurements of docs/model.md, section 9 (see the module above for the order of a step).
 
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use mrbp_cos::{AssignmentError, ChainOfSight, LocationId, Point};
@@ -32,6 +33,12 @@ pub enum TrialError {
     /// A centralised baseline could not assign the robots.
     #[error("the baseline cannot assign the robots: {0}")]
     Assignment(#[from] AssignmentError),
+    /// The caller's progress callback stopped the trial.
+    #[error("stopped by its caller at {at_s:.1} s of sim time")]
+    Stopped {
+        /// Sim seconds when it stopped.
+        at_s: f64,
+    },
 }
 
 /// How a trial runs and what it records.
@@ -79,20 +86,23 @@ pub struct TrialOutcome {
 }
 
 /// Runs a scenario to its time limit. `progress` is called with the simulated time about
-/// once per simulated second.
+/// once per simulated second; when it breaks, the trial stops there
+/// ([`TrialError::Stopped`]).
 pub fn run_trial(
     scenario: &Scenario,
     model: &Arc<ChainOfSight>,
     options: &TrialOptions,
-    mut progress: impl FnMut(f64),
+    mut progress: impl FnMut(f64) -> ControlFlow<()>,
 ) -> Result<TrialOutcome, TrialError> {
     let mut trial = Trial::new(scenario, model, options)?;
     let steps = (scenario.file.duration_s / trial.world.config().dt_s).round() as u64;
     let per_second = (1.0 / trial.world.config().dt_s).round().max(1.0) as u64;
     for k in 0..steps {
         trial.step();
-        if k % per_second == 0 {
-            progress(trial.world.time());
+        if k % per_second == 0 && progress(trial.world.time()).is_break() {
+            return Err(TrialError::Stopped {
+                at_s: trial.world.time(),
+            });
         }
     }
     Ok(trial.finish())
