@@ -21,7 +21,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::ChainOfSight;
 use mrbp_sim::experiment::{csv, expand, ResultRow, Status, Suite, Summary, TrialSpec};
 use mrbp_sim::trial::{run_trial, TrialError, TrialOptions, TrialOutcome};
-use mrbp_sim::Scenario;
+use mrbp_sim::{Scenario, ScenarioSource};
 use rayon::prelude::*;
 
 use crate::report::{read_results, write_report, RESULTS, SUITE_COPY};
@@ -154,11 +154,11 @@ type Prepared = Result<(Scenario, Arc<ChainOfSight>), String>;
 
 /// Resolves every pending trial's scenario and builds each distinct model once (in parallel).
 fn prepare<'a>(pending: &[&'a TrialSpec], cache: &Path) -> Vec<(&'a TrialSpec, Prepared)> {
-    let mut bases: BTreeMap<&Path, Result<Scenario, String>> = BTreeMap::new();
+    let mut bases: BTreeMap<&Path, Result<ScenarioSource, String>> = BTreeMap::new();
     for spec in pending {
         bases
             .entry(spec.scenario.as_path())
-            .or_insert_with(|| Scenario::load(&spec.scenario, None).map_err(|e| e.to_string()));
+            .or_insert_with(|| ScenarioSource::read(&spec.scenario).map_err(|e| e.to_string()));
     }
     let resolved: Vec<(&TrialSpec, Result<Scenario, String>)> = pending
         .iter()
@@ -209,7 +209,7 @@ fn model_key(s: &Scenario) -> String {
         s.path.display(),
         s.start.x,
         s.start.y,
-        serde_json::to_string(&s.file.mrbp).unwrap_or_default()
+        serde_json::to_string(&s.mrbp).unwrap_or_default()
     )
 }
 

@@ -109,7 +109,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     }
     let pids: Vec<u32> = robots.iter().map(|&k| children.pid(k)).collect();
 
-    let duration = args.duration.unwrap_or(scenario.file.duration_s);
+    let duration = args.duration.unwrap_or(scenario.duration_s);
     let deadline =
         Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
     let success = watch(&lines, deadline, &mut children, &robots, &pids)?;

@@ -94,7 +94,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         method: args.method,
         ..TrialOptions::default()
     };
-    let bar = progress_bar(scenario.file.duration_s);
+    let bar = progress_bar(scenario.duration_s);
     let outcome = run_trial(&scenario, &model, &options, |t| {
         bar.set_position(t as u64);
         ControlFlow::Continue(())

@@ -211,7 +211,7 @@ fn launch_run_folder_on_paper_3_looks_like_sim_and_its_chain_check_agrees_with_f
         s.start,
         s.goal,
         &live_positions(&run),
-        s.file.mrbp.sight_range,
+        s.mrbp.sight_range,
     );
     assert_eq!(
         run["chain_at_end"],

@@ -33,7 +33,7 @@ fn paper_1(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
-    group.throughput(Throughput::Elements(scenario.file.duration_s.round() as u64));
+    group.throughput(Throughput::Elements(scenario.duration_s.round() as u64));
     group.bench_function("paper-1 300 s no render", |b| b.iter(run));
     group.finish();
 }

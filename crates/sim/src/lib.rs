@@ -29,12 +29,15 @@ pub mod trial;
 pub mod world;
 
 pub use fault::Fault;
-pub use params::{MrbpParams, OccupancyName, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M};
+pub use params::{
+    MrbpParams, OccupancyName, ParamError, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M,
+};
 pub use plan_in_place::{
     plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot,
 };
 pub use scenario::{
-    CutVertex, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, TeamFile,
+    CutVertex, FaultFile, KillTarget, Scenario, ScenarioError, ScenarioFile, ScenarioSource,
+    TeamFile,
 };
 pub use scenario_draw::{draw_scenario, DrawError, DrawnScenario, ScenarioDraw};
 pub use seed::derive_seed;

@@ -298,9 +298,25 @@ impl From<MrbpTable> for MrbpParams {
     }
 }
 
+/// A value of the `[mrbp]` table that cannot work.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("mrbp.{field}: {reason}")]
+pub struct ParamError {
+    /// The key, e.g. `sight_range`.
+    pub field: &'static str,
+    /// What is wrong with its value.
+    pub reason: String,
+}
+
+impl ParamError {
+    fn new(field: &'static str, reason: String) -> Self {
+        Self { field, reason }
+    }
+}
+
 impl MrbpParams {
     /// Checks every value; the error names the key and says why.
-    pub fn check(&self) -> Result<(), (&'static str, String)> {
+    pub fn check(&self) -> Result<(), ParamError> {
         let positive = [
             ("spacing_m", self.spacing_m),
             ("sight_range", self.sight_range),
@@ -313,7 +329,10 @@ impl MrbpParams {
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err((name, format!("must be a positive number, got {value}")));
+                return Err(ParamError::new(
+                    name,
+                    format!("must be a positive number, got {value}"),
+                ));
             }
         }
         for (name, value) in [
@@ -323,11 +342,14 @@ impl MrbpParams {
             ("psi_backward", self.psi_backward),
         ] {
             if !(0.0..1.0).contains(&value) {
-                return Err((name, format!("must lie in [0, 1), got {value}")));
+                return Err(ParamError::new(
+                    name,
+                    format!("must lie in [0, 1), got {value}"),
+                ));
             }
         }
         if !(self.allocation_hysteresis.is_finite() && self.allocation_hysteresis >= 0.0) {
-            return Err((
+            return Err(ParamError::new(
                 "allocation_hysteresis",
                 format!(
                     "must be a non-negative number, got {}",
@@ -340,11 +362,14 @@ impl MrbpParams {
             ("advice_expiry_s", self.advice_expiry_s),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err((name, format!("must be a non-negative number, got {value}")));
+                return Err(ParamError::new(
+                    name,
+                    format!("must be a non-negative number, got {value}"),
+                ));
             }
         }
         if 2.0 * self.link_margin_m >= self.sight_range {
-            return Err((
+            return Err(ParamError::new(
                 "link_margin_m",
                 format!(
                     "{} m leaves no sight range of {} m for a link",
@@ -353,7 +378,7 @@ impl MrbpParams {
             ));
         }
         if self.neighbour_timeout_s < self.beacon_period_s {
-            return Err((
+            return Err(ParamError::new(
                 "neighbour_timeout_s",
                 format!(
                     "{} s is shorter than the beacon period {} s: every neighbour would time out",
@@ -485,7 +510,7 @@ mod tests {
             ..MrbpParams::default()
         };
         assert!(MrbpParams::tuned().check().is_ok());
-        assert_eq!(p.check().unwrap_err().0, "sight_range");
+        assert_eq!(p.check().unwrap_err().field, "sight_range");
     }
 
     #[test]

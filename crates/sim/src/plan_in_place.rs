@@ -104,7 +104,7 @@ pub fn plan(
 ) -> Result<Plan, ConfigError> {
     let mut planner = Planner::new(scenario, model)?;
     let t0 = Instant::ZERO;
-    let end = t0 + scenario.file.mrbp.node_config(0).message_period * options.rounds;
+    let end = t0 + scenario.mrbp.node_config(0).message_period * options.rounds;
     let mut now = t0;
     while now <= end {
         for i in 0..planner.nodes.len() {
@@ -143,14 +143,14 @@ struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// Every robot's node, having observed its position once.
     fn new(scenario: &'a Scenario, model: &'a Arc<ChainOfSight>) -> Result<Self, ConfigError> {
-        let params = &scenario.file.mrbp;
+        let params = &scenario.mrbp;
         let positions: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
         let t0 = Instant::ZERO;
         let nodes = positions
             .iter()
             .enumerate()
             .map(|(i, &p)| {
-                let seed = derive_seed(scenario.file.seed, "node", i as u64);
+                let seed = derive_seed(scenario.seed, "node", i as u64);
                 let id = RobotId(i as u32);
                 let mut node = Node::new(id, params.node_config(seed), model.clone(), t0)?;
                 let sees_goal = model.sees(p, scenario.goal);
@@ -173,7 +173,6 @@ impl<'a> Planner<'a> {
 
     fn in_range(&self, a: usize, b: usize) -> bool {
         self.scenario
-            .file
             .radio
             .range_m
             .is_none_or(|r| self.positions[a].distance(self.positions[b]) <= r)
@@ -242,7 +241,7 @@ impl<'a> Planner<'a> {
             s.start,
             s.goal,
             points,
-            s.file.mrbp.sight_range,
+            s.mrbp.sight_range,
         )
     }
 

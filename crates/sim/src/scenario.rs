@@ -165,10 +165,18 @@ pub enum CutVertex {
 pub struct Scenario {
     /// The file it came from.
     pub path: PathBuf,
-    /// The keys as written (with the seed as resolved), for the run folder.
-    pub file: ScenarioFile,
+    /// The map's file, as the scenario names it joined to the scenario's folder.
+    pub map_file: PathBuf,
     /// The map.
     pub map: GridMap,
+    /// Seed of every random choice of the run.
+    pub seed: u64,
+    /// Simulated time limit of a run, seconds.
+    pub duration_s: f64,
+    /// MRBP's parameters, checked.
+    pub mrbp: MrbpParams,
+    /// The radio medium, checked.
+    pub radio: RadioConfig,
     /// The start location.
     pub start: Point,
     /// The goal object.
@@ -179,31 +187,65 @@ pub struct Scenario {
     pub faults: Vec<Fault>,
 }
 
-impl Scenario {
-    /// Reads, parses and checks a scenario file; `seed` overrides the file's seed.
-    pub fn load(path: &Path, seed: Option<u64>) -> Result<Self, ScenarioError> {
+/// A scenario file read and its map loaded, not yet checked: what an experiment varies
+/// (seed, overrides, faults) before it [`resolve`](ScenarioSource::resolve)s each trial.
+#[derive(Debug, Clone)]
+pub struct ScenarioSource {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The keys as written.
+    pub file: ScenarioFile,
+    /// The map the file names.
+    pub map: GridMap,
+}
+
+impl ScenarioSource {
+    /// Reads and parses a scenario file and loads its map.
+    pub fn read(path: &Path) -> Result<Self, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
             file: path.to_owned(),
             source,
         })?;
-        let mut file: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Syntax {
+        let file: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Syntax {
             file: path.to_owned(),
             message: syntax_message(&text, &e),
         })?;
-        if let Some(seed) = seed {
-            file.seed = seed;
-        }
-        let base = path.parent().unwrap_or(Path::new("."));
-        let map_path = base.join(&file.map);
-        let map = load_map(&map_path).map_err(|source| ScenarioError::Map {
+        let map = load_map(&map_file(path, &file)).map_err(|source| ScenarioError::Map {
             file: path.to_owned(),
             source,
         })?;
-        Self::resolve(path.to_owned(), file, map)
+        Ok(Self {
+            path: path.to_owned(),
+            file,
+            map,
+        })
+    }
+
+    /// `file` (this source's, or a variation of it) checked against the map, with the
+    /// random poses drawn.
+    pub fn resolve(&self, file: ScenarioFile) -> Result<Scenario, ScenarioError> {
+        Scenario::resolve(self.path.clone(), file, self.map.clone())
+    }
+}
+
+/// The map's file: the scenario's `map` joined to the scenario's folder.
+fn map_file(scenario: &Path, file: &ScenarioFile) -> PathBuf {
+    scenario.parent().unwrap_or(Path::new(".")).join(&file.map)
+}
+
+impl Scenario {
+    /// Reads, parses and checks a scenario file; `seed` overrides the file's seed.
+    pub fn load(path: &Path, seed: Option<u64>) -> Result<Self, ScenarioError> {
+        let source = ScenarioSource::read(path)?;
+        let mut file = source.file.clone();
+        if let Some(seed) = seed {
+            file.seed = seed;
+        }
+        source.resolve(file)
     }
 
     /// Checks a parsed scenario against its map and draws the random poses.
-    pub fn resolve(path: PathBuf, file: ScenarioFile, map: GridMap) -> Result<Self, ScenarioError> {
+    fn resolve(path: PathBuf, file: ScenarioFile, map: GridMap) -> Result<Self, ScenarioError> {
         let field = |field: &str, reason: String| ScenarioError::Field {
             file: path.clone(),
             field: field.to_owned(),
@@ -211,7 +253,7 @@ impl Scenario {
         };
         file.mrbp
             .check()
-            .map_err(|(name, reason)| field(&format!("mrbp.{name}"), reason))?;
+            .map_err(|e| field(&format!("mrbp.{}", e.field), e.reason))?;
         file.radio
             .check()
             .map_err(|e| field("radio", e.to_string()))?;
@@ -250,9 +292,13 @@ impl Scenario {
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Scenario {
+            map_file: map_file(&path, &file),
             path,
-            file,
             map,
+            seed: file.seed,
+            duration_s: file.duration_s,
+            mrbp: file.mrbp,
+            radio: file.radio,
             start,
             goal,
             poses,
@@ -275,7 +321,6 @@ impl Scenario {
                 })
             })
             .collect::<Result<_, _>>()?;
-        self.file.faults = written;
         Ok(())
     }
 
@@ -290,7 +335,7 @@ impl Scenario {
         let model = ChainOfSight::build(
             self.map.clone(),
             self.start,
-            self.file.mrbp.cos_params(),
+            self.mrbp.cos_params(),
             cache_dir,
         )
         .map_err(|e| field("start", e.to_string()))?;
@@ -299,7 +344,7 @@ impl Scenario {
                 "goal",
                 format!(
                     "no chain of sight from the start can reach the goal ({}, {}) with sight range {} m",
-                    self.goal.x, self.goal.y, self.file.mrbp.sight_range
+                    self.goal.x, self.goal.y, self.mrbp.sight_range
                 ),
             ));
         }
@@ -310,11 +355,20 @@ impl Scenario {
     /// repeats the run wherever the folder is. Every pose is fixed (the random ones as
     /// drawn), every parameter explicit, and the map's path absolute.
     pub fn to_toml(&self) -> String {
-        let mut file = self.file.clone();
-        let base = self.path.parent().unwrap_or(Path::new("."));
-        let map = base.join(&self.file.map);
-        file.map = std::fs::canonicalize(&map).unwrap_or(map);
-        file.team.poses = self.poses.iter().map(|p| [p.x, p.y, p.theta]).collect();
+        let file = ScenarioFile {
+            map: std::fs::canonicalize(&self.map_file).unwrap_or_else(|_| self.map_file.clone()),
+            start: [self.start.x, self.start.y],
+            goal: [self.goal.x, self.goal.y],
+            seed: self.seed,
+            duration_s: self.duration_s,
+            team: TeamFile {
+                robots: self.poses.len(),
+                poses: self.poses.iter().map(|p| [p.x, p.y, p.theta]).collect(),
+            },
+            mrbp: self.mrbp.clone(),
+            radio: self.radio.clone(),
+            faults: self.faults.iter().map(|&f| f.into()).collect(),
+        };
         // A ScenarioFile holds only strings, numbers, arrays and tables: it always serialises.
         toml::to_string_pretty(&file).unwrap_or_default()
     }

@@ -7,30 +7,35 @@ use std::sync::Arc;
 
 use mrbp_cos::minimal_chain;
 use mrbp_sim::trial::{Counts, EventKind, Measurement, HOLD_S, SAMPLE_PERIOD_S};
-use mrbp_sim::world::{Pose, VelocityCommand, World};
-use mrbp_sim::{Fault, Scenario};
+use mrbp_sim::world::{VelocityCommand, World};
+use mrbp_sim::{Fault, ScenarioSource};
 
 #[test]
 fn a_standing_chain_forms_after_the_hold_time_and_the_cut_vertex_kill_breaks_it() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-3.toml");
-    let mut scenario = Scenario::load(&path, Some(1)).unwrap();
-    scenario
-        .replace_faults(&[Fault::KillCutVertex { after_chain_s: 2.0 }])
-        .unwrap();
+    let source = ScenarioSource::read(&path).unwrap();
+    let mut scenario = source.resolve(source.file.clone()).unwrap();
     let model = Arc::new(scenario.model(None).unwrap());
     let chain = minimal_chain(&model, scenario.goal).expect("paper-3 has a chain");
     assert!(chain.len() >= 2, "a chain with a cut vertex to kill");
     // The chain's robots at its locations, from the start side; one spare at the start.
-    let mut poses: Vec<Pose> = chain
+    let mut file = source.file.clone();
+    file.team.poses = chain
         .iter()
         .map(|&l| {
             let p = model.lattice().point(l);
-            Pose::new(p.x, p.y, 0.0)
+            [p.x, p.y, 0.0]
         })
         .collect();
-    poses.push(scenario.poses[0]);
-    scenario.poses = poses.clone();
-    let params = &scenario.file.mrbp;
+    file.team.robots = chain.len() + 1;
+    scenario = source
+        .resolve(file)
+        .expect("robots on the chain's locations");
+    scenario
+        .replace_faults(&[Fault::KillCutVertex { after_chain_s: 2.0 }])
+        .unwrap();
+    let poses = scenario.poses.clone();
+    let params = &scenario.mrbp;
     let mut world = World::new(scenario.map.clone(), params.world_config(), &poses).unwrap();
     let mut m = Measurement::new(&scenario, model.clone(), &world, None);
     let stop = vec![VelocityCommand::STOP; poses.len()];

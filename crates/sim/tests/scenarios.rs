@@ -225,8 +225,8 @@ fn the_resolved_scenario_reads_back_as_the_same_scenario_from_anywhere() {
     std::fs::write(&path, s.to_toml()).unwrap();
     let again = Scenario::load(&path, None).unwrap();
     assert_eq!(again.poses, s.poses);
-    assert_eq!(again.file.seed, 6);
-    assert_eq!(again.file.mrbp, s.file.mrbp);
+    assert_eq!(again.seed, 6);
+    assert_eq!(again.mrbp, s.mrbp);
     assert_eq!((again.start, again.goal), (s.start, s.goal));
 }
 

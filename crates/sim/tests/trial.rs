@@ -6,14 +6,16 @@ use std::sync::Arc;
 
 use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
 use mrbp_sim::world::clearance;
-use mrbp_sim::Scenario;
+use mrbp_sim::{Scenario, ScenarioSource};
 use sha2::{Digest, Sha256};
 
 fn scenario(seed: u64, duration_s: f64) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
-    let mut s = Scenario::load(&path, Some(seed)).unwrap();
-    s.file.duration_s = duration_s;
-    s
+    let source = ScenarioSource::read(&path).unwrap();
+    let mut file = source.file.clone();
+    file.seed = seed;
+    file.duration_s = duration_s;
+    source.resolve(file).unwrap()
 }
 
 fn run(s: &Scenario) -> TrialOutcome {
@@ -46,7 +48,7 @@ fn the_same_scenario_and_seed_give_byte_identical_run_json_and_poses_csv() {
 fn a_run_never_puts_a_robot_in_a_wall_or_on_another_robot_and_never_teleports() {
     let s = scenario(1, 60.0);
     let outcome = run(&s);
-    let radius = s.file.mrbp.robot_radius_m;
+    let radius = s.mrbp.robot_radius_m;
     let top_speed = 0.5;
     let mut last: Vec<Option<(f64, f64, f64)>> = vec![None; s.poses.len()];
     let mut now: Vec<(f64, f64)> = Vec::new();
@@ -122,7 +124,7 @@ fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
         ..TrialOptions::default()
     };
     let outcome = run_trial(&s, &model, &options, |_| ControlFlow::Continue(())).unwrap();
-    let half = s.file.mrbp.link_margin_m / 2.0;
+    let half = s.mrbp.link_margin_m / 2.0;
     assert!(outcome
         .events
         .iter()

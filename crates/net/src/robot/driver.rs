@@ -87,14 +87,14 @@ impl Robot {
         config: RobotConfig,
         socket: UdpSocket,
     ) -> Result<Self, RobotError> {
-        let params = &scenario.file.mrbp;
+        let params = &scenario.mrbp;
         let world = params.world_config();
         let nav = params.nav_config();
         let space = NavSpace::new(
             Arc::new(params.nav_free_space(&scenario.map)),
             nav.wall_cost,
         );
-        let seed = derive_seed(scenario.file.seed, "node", u64::from(config.id));
+        let seed = derive_seed(scenario.seed, "node", u64::from(config.id));
         let node_config = mrbp_node::NodeConfig {
             team_key: config.team_key,
             epoch: config.epoch,

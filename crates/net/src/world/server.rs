@@ -51,14 +51,14 @@ impl<'a> WorldServer<'a> {
         if let Some(d) = config.duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
             return Err(WorldServerError::Duration(d));
         }
-        let params = &scenario.file.mrbp;
+        let params = &scenario.mrbp;
         let body = params.world_config();
         let world = World::new(scenario.map.clone(), body, &scenario.poses)?;
         let n = world.len();
         let radio = Radio::new(
-            scenario.file.radio.clone(),
+            scenario.radio.clone(),
             n,
-            derive_seed(scenario.file.seed, "radio", 0),
+            derive_seed(scenario.seed, "radio", 0),
         )?;
         let socket = UdpSocket::bind(config.listen).map_err(|source| WorldServerError::Bind {
             addr: config.listen,
@@ -106,10 +106,7 @@ impl<'a> WorldServer<'a> {
         line(&WorldLine::Started {
             joined: self.clients.joined() as u32,
         });
-        let duration = self
-            .config
-            .duration_s
-            .unwrap_or(self.scenario.file.duration_s);
+        let duration = self.config.duration_s.unwrap_or(self.scenario.duration_s);
         let dt = self.world.config().dt_s;
         let period = Duration::from_secs_f64(dt / self.config.time_scale);
         let steps = (duration / dt).round() as u64;

@@ -150,9 +150,9 @@ impl ResultRow {
         };
         Self {
             robots: Some(scenario.poses.len()),
-            radio_loss: Some(scenario.file.radio.loss),
-            radio_range_m: scenario.file.radio.range_m,
-            duration_s: Some(scenario.file.duration_s),
+            radio_loss: Some(scenario.radio.loss),
+            radio_range_m: scenario.radio.range_m,
+            duration_s: Some(scenario.duration_s),
             status: Status::Ok,
             error: String::new(),
             success,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::suite::{Suite, SuiteFault};
 use super::ExperimentError;
 use crate::trial::Method;
-use crate::{FaultFile, MrbpParams, Scenario, ScenarioFile};
+use crate::{FaultFile, MrbpParams, Scenario, ScenarioFile, ScenarioSource};
 
 /// The value that removes a key from a scenario, so that it takes its default.
 pub const UNLIMITED: &str = "unlimited";
@@ -48,7 +48,7 @@ impl TrialSpec {
 
     /// This trial's scenario: `base` (loaded from [`TrialSpec::scenario`]) with the seed,
     /// time limit, overrides and fault applied, re-checked against the map.
-    pub fn resolve(&self, base: &Scenario) -> Result<Scenario, ExperimentError> {
+    pub fn resolve(&self, base: &ScenarioSource) -> Result<Scenario, ExperimentError> {
         let mut file = base.file.clone();
         file.seed = self.seed;
         if let Some(d) = self.duration_s {
@@ -63,11 +63,9 @@ impl TrialSpec {
                 reason: format!("field `{field}`: {reason}"),
             }
         })?;
-        Scenario::resolve(base.path.clone(), file, base.map.clone()).map_err(|e| {
-            ExperimentError::Trial {
-                id: self.id.clone(),
-                reason: e.to_string(),
-            }
+        base.resolve(file).map_err(|e| ExperimentError::Trial {
+            id: self.id.clone(),
+            reason: e.to_string(),
         })
     }
 }

@@ -137,9 +137,9 @@ impl RunReport {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
-            seed: scenario.file.seed,
+            seed: scenario.seed,
             method: measured.method.to_owned(),
-            variant: scenario.file.mrbp.variant.name().to_owned(),
+            variant: scenario.mrbp.variant.name().to_owned(),
             duration_s: world.time(),
             success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
             chain_formed_at_s: formed.map(|f| f.at_s),

@@ -95,7 +95,7 @@ pub fn run_trial(
     mut progress: impl FnMut(f64) -> ControlFlow<()>,
 ) -> Result<TrialOutcome, TrialError> {
     let mut trial = Trial::new(scenario, model, options)?;
-    let steps = (scenario.file.duration_s / trial.world.config().dt_s).round() as u64;
+    let steps = (scenario.duration_s / trial.world.config().dt_s).round() as u64;
     let per_second = (1.0 / trial.world.config().dt_s).round().max(1.0) as u64;
     for k in 0..steps {
         trial.step();
@@ -131,7 +131,7 @@ impl<'a> Trial<'a> {
         model: &'a Arc<ChainOfSight>,
         options: &'a TrialOptions,
     ) -> Result<Self, TrialError> {
-        let params = &scenario.file.mrbp;
+        let params = &scenario.mrbp;
         let world = World::new(scenario.map.clone(), params.world_config(), &scenario.poses)?;
         let nav_free = Arc::new(params.nav_free_space(&scenario.map));
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
@@ -144,16 +144,16 @@ impl<'a> Trial<'a> {
             fleet.set_target(i, *target, 0.0);
         }
         let radio = Radio::new(
-            scenario.file.radio.clone(),
+            scenario.radio.clone(),
             n,
-            derive_seed(scenario.file.seed, "radio", 0),
+            derive_seed(scenario.seed, "radio", 0),
         )?;
         let t0 = Instant::ZERO;
         // A baseline runs no nodes: its robots drive to their assigned targets.
         let node_count = if baseline.is_some() { 0 } else { n };
         let nodes = (0..node_count)
             .map(|i| {
-                let seed = derive_seed(scenario.file.seed, "node", i as u64);
+                let seed = derive_seed(scenario.seed, "node", i as u64);
                 Node::new(
                     RobotId(i as u32),
                     params.node_config(seed),
