@@ -279,15 +279,8 @@ fn write_trial(
     pictures: bool,
 ) -> anyhow::Result<()> {
     let trial = RunDir::create(&dir.path("trials").join(&spec.id))?;
-    trial.write_run(scenario, &outcome.report, &outcome.poses, &outcome.events)?;
-    if pictures {
-        trial.save_run_picture(
-            scenario,
-            &outcome.report.robots,
-            &outcome.trajectories,
-            outcome.final_chain.as_deref(),
-        )?;
-    }
+    let report = &outcome.report;
+    trial.write_run(scenario, report, &report.robots, &outcome.records, pictures)?;
     Ok(())
 }
 

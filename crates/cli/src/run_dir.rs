@@ -39,43 +39,38 @@ impl RunDir {
         self.write(name, text.as_bytes())
     }
 
-    /// Writes the files every run folder has: the resolved `scenario.toml`, `run.json`,
-    /// `poses.csv` and `events.jsonl` (one JSON object a line).
-    pub fn write_run<R: serde::Serialize, E: serde::Serialize>(
+    /// Writes the files every run folder has: the resolved `scenario.toml`, `run` as
+    /// `run.json`, `poses.csv` and `events.jsonl` (one JSON object a line) from `records`,
+    /// and, with `picture`, `run.png`: the map, every robot's path, and the chain of the
+    /// positions at the end when one stands.
+    pub fn write_run<R: serde::Serialize>(
         &self,
         scenario: &mrbp_sim::Scenario,
         run: &R,
-        poses: &mrbp_sim::trial::PoseLog,
-        events: &[E],
+        robots: &[mrbp_sim::trial::RobotReport],
+        records: &mrbp_sim::trial::Records,
+        picture: bool,
     ) -> anyhow::Result<()> {
         self.write("scenario.toml", scenario.to_toml().as_bytes())?;
         self.write_json("run.json", run)?;
-        self.write("poses.csv", poses.as_csv().as_bytes())?;
+        self.write("poses.csv", records.poses.as_csv().as_bytes())?;
         let mut lines = String::new();
-        for e in events {
+        for e in &records.events {
             lines.push_str(&serde_json::to_string(e)?);
             lines.push('\n');
         }
-        self.write("events.jsonl", lines.as_bytes())
-    }
-
-    /// Draws `run.png`: the map, every robot's path, and the chain of the positions at the
-    /// end (`final_chain`, robot ids from start to goal) when one stands.
-    pub fn save_run_picture(
-        &self,
-        scenario: &mrbp_sim::Scenario,
-        robots: &[mrbp_sim::trial::RobotReport],
-        trajectories: &[Vec<mrbp_cos::Point>],
-        final_chain: Option<&[usize]>,
-    ) -> anyhow::Result<()> {
+        self.write("events.jsonl", lines.as_bytes())?;
+        if !picture {
+            return Ok(());
+        }
         let alive: Vec<bool> = robots.iter().map(|r| r.alive).collect();
         crate::render::render_run(
             &scenario.map,
             scenario.start,
             scenario.goal,
-            trajectories,
+            &records.trajectories,
             &alive,
-            final_chain,
+            records.final_chain.as_deref(),
         )
         .save_png(&self.path("run.png"))
     }

@@ -101,8 +101,10 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     })?;
     bar.finish_and_clear();
 
-    dir.write_run(&scenario, &outcome.report, &outcome.poses, &outcome.events)?;
-    if !args.no_render {
+    let picture = !args.no_render;
+    let report = &outcome.report;
+    dir.write_run(&scenario, report, &report.robots, &outcome.records, picture)?;
+    if picture {
         render(&scenario, &model, &outcome, &dir)?;
     }
 
@@ -135,26 +137,20 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     })
 }
 
+/// The animation (`run.gif`) and the chosen robot's belief (`beliefs.png`).
 fn render(
     scenario: &Scenario,
     model: &mrbp_cos::ChainOfSight,
     outcome: &TrialOutcome,
     dir: &RunDir,
 ) -> anyhow::Result<()> {
-    dir.save_run_picture(
-        scenario,
-        &outcome.report.robots,
-        &outcome.trajectories,
-        outcome.final_chain.as_deref(),
-    )?;
-
     let mut gif = GifRecorder::new(
         &scenario.map,
         scenario.start,
         scenario.goal,
         Duration::from_millis(100),
     )?;
-    for frame in &outcome.frames {
+    for frame in &outcome.records.frames {
         gif.add_frame(frame.t, &frame.poses, &frame.alive, frame.chain.as_deref())
             .context("cannot draw the animation")?;
     }

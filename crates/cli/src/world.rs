@@ -111,19 +111,13 @@ fn write_run_folder(
     dir: &RunDir,
     render: bool,
 ) -> anyhow::Result<()> {
+    let robots = &outcome.report.robots;
     dir.write_run(
         scenario,
         &outcome.run_json(),
-        &outcome.poses,
-        &outcome.events,
+        robots,
+        &outcome.records,
+        render,
     )?;
-    if render {
-        dir.save_run_picture(
-            scenario,
-            &outcome.report.robots,
-            &outcome.trajectories,
-            outcome.final_chain.as_deref(),
-        )?;
-    }
     Ok(())
 }

@@ -30,7 +30,7 @@ fn digest(outcome: &TrialOutcome) -> ([u8; 32], [u8; 32]) {
     let json = serde_json::to_string_pretty(&outcome.report).unwrap();
     (
         Sha256::digest(json.as_bytes()).into(),
-        Sha256::digest(outcome.poses.as_csv().as_bytes()).into(),
+        Sha256::digest(outcome.records.poses.as_csv().as_bytes()).into(),
     )
 }
 
@@ -54,7 +54,7 @@ fn a_run_never_puts_a_robot_in_a_wall_or_on_another_robot_and_never_teleports() 
     let mut now: Vec<(f64, f64)> = Vec::new();
     let mut now_t = f64::NAN;
     let mut moved = 0.0;
-    for line in outcome.poses.as_csv().lines().skip(1) {
+    for line in outcome.records.poses.as_csv().lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         let (t, robot, x, y) = (v[0], v[1] as usize, v[2], v[3]);
         if t != now_t {
@@ -126,6 +126,7 @@ fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
     let outcome = run_trial(&s, &model, &options, |_| ControlFlow::Continue(())).unwrap();
     let half = s.mrbp.link_margin_m / 2.0;
     assert!(outcome
+        .records
         .events
         .iter()
         .any(|e| e.what == mrbp_sim::trial::EventKind::ReducedMargin { margin_m: half }));

@@ -4,9 +4,9 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
-use mrbp_cos::{ChainOfSight, LocationId};
+use mrbp_cos::{ChainOfSight, GridMap, LocationId, Point};
 use mrbp_node::{Destination, Event, Node, RobotId};
-use mrbp_sim::nav::{NavEvent, NavSpace, Navigator, RouteCache};
+use mrbp_sim::nav::{robots_seen, NavEvent, NavSpace, Navigator, RouteCache};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -62,16 +62,18 @@ struct Robot {
     /// fleet keeps them).
     routes: RouteCache,
     node_config: mrbp_node::NodeConfig,
-    node: Option<Node<ChainOfSight, Peer>>,
-    clock: Option<SimClock>,
+    phase: Phase,
     scan: Option<LaserScan>,
+    /// The other robots the latest scan shows, map frame (as the simulator's fleet sees them).
+    seen: Vec<Point>,
+    /// The map and the robots' radius, to tell robots from walls in a scan.
+    map: GridMap,
+    radius_m: f64,
     sees_goal: bool,
     next_observe_us: u64,
     /// The locations its laser ruled out recently.
     blocked: BlockedMemory,
     next_status_us: u64,
-    /// Sim time of the last sensing accepted; `None` before the first.
-    last_sense_us: Option<u64>,
     /// When the last hello went out.
     last_hello: WallInstant,
     status: RobotStatus,
@@ -108,14 +110,15 @@ impl Robot {
             socket,
             model,
             node_config,
-            node: None,
-            clock: None,
+            phase: Phase::Joining,
             scan: None,
+            seen: Vec::new(),
+            map: scenario.map.clone(),
+            radius_m: world.radius_m,
             sees_goal: false,
             next_observe_us: 0,
             blocked: BlockedMemory::new(BLOCKED_HOLD_S),
             next_status_us: 0,
-            last_sense_us: None,
             last_hello: WallInstant::now(),
             status: RobotStatus {
                 pid: std::process::id(),
@@ -131,7 +134,7 @@ impl Robot {
     /// Hello until welcomed.
     fn join(&mut self) -> Result<(), RobotError> {
         let begun = WallInstant::now();
-        while self.clock.is_none() {
+        while matches!(self.phase, Phase::Joining) {
             if begun.elapsed() > JOIN_TIMEOUT {
                 return Err(RobotError::NoWelcome {
                     world: self.config.world,
@@ -140,7 +143,7 @@ impl Robot {
             }
             self.hello();
             let until = WallInstant::now() + HELLO_PERIOD;
-            while self.clock.is_none() && WallInstant::now() < until {
+            while matches!(self.phase, Phase::Joining) && WallInstant::now() < until {
                 self.receive(until - WallInstant::now())?;
             }
         }
@@ -157,13 +160,14 @@ impl Robot {
                     silent,
                 });
             }
-            if self.last_sense_us.is_none() && self.last_hello.elapsed() >= HELLO_PERIOD {
+            let waiting = matches!(self.phase, Phase::Welcomed { .. });
+            if waiting && self.last_hello.elapsed() >= HELLO_PERIOD {
                 // Welcomed, but the run has not started: keep saying hello, so that the
                 // world hears this robot and answers (each welcome keeps the world heard).
                 self.hello();
             }
-            let wait = match (&self.node, &mut self.clock) {
-                (Some(node), Some(clock)) => node
+            let wait = match &mut self.phase {
+                Phase::Running { node, clock, .. } => node
                     .poll_timeout()
                     .map_or(Duration::from_millis(50), |due| clock.wall_until(due)),
                 _ => Duration::from_millis(50),
@@ -221,8 +225,10 @@ impl Robot {
                 time_scale,
                 ..
             } if id == self.config.id && time_scale_ok(time_scale) => {
-                if self.clock.is_none() {
-                    self.clock = Some(SimClock::new(time_us, time_scale));
+                if matches!(self.phase, Phase::Joining) {
+                    self.phase = Phase::Welcomed {
+                        clock: SimClock::new(time_us, time_scale),
+                    };
                 }
             }
             ToRobot::Welcome { .. } => self.status.bad_world_datagrams += 1,
@@ -249,36 +255,27 @@ impl Robot {
         scan: Option<crate::protocol::Scan>,
         sees_goal: bool,
     ) {
-        if !fresh(self.last_sense_us, time_us) {
+        if !self.phase.fresh(time_us) {
             // An older sensing overtaken by a newer one: the clock never goes back.
             return;
         }
-        let Some(clock) = &mut self.clock else {
-            return;
-        };
-        clock.anchor(time_us);
-        let now = clock.now();
         if !pose.is_finite() {
             self.status.bad_world_datagrams += 1;
             return;
         }
-        self.last_sense_us = Some(time_us);
-        if let Some(scan) = scan {
-            self.scan = Some(scan.into());
-            self.sees_goal = sees_goal;
-        }
-        if self.node.is_none() {
-            // Robot ids are below the team size, checked at start.
-            let node = Node::new(
-                RobotId(self.config.id),
-                self.node_config.clone(),
-                self.model.clone(),
-                now,
-            );
-            match node {
-                Ok(node) => self.node = Some(node),
-                Err(e) => tracing::error!("node: {e}"),
+        let now = match &mut self.phase {
+            Phase::Joining => return,
+            Phase::Welcomed { clock } | Phase::Running { clock, .. } => {
+                clock.anchor(time_us);
+                clock.now()
             }
+        };
+        self.start_running(now, time_us);
+        if let Some(scan) = scan {
+            let scan: LaserScan = scan.into();
+            self.seen = robots_seen(&self.map, pose, &scan, self.radius_m);
+            self.scan = Some(scan);
+            self.sees_goal = sees_goal;
         }
         let Some(scan) = self.scan.clone() else {
             self.to_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
@@ -295,13 +292,15 @@ impl Robot {
                 &mut self.blocked,
                 t,
             );
-            if let Some(node) = &mut self.node {
+            if let Phase::Running { node, .. } = &mut self.phase {
                 node.observe(now, o);
             }
             self.drain();
         }
         let t = time_us as f64 * 1e-6;
-        let (cmd, event) = self.navigator.command(t, pose, &scan);
+        let (cmd, event) = self
+            .navigator
+            .command_with_robots(t, pose, &scan, &self.seen);
         self.to_world(&ToWorld::Drive { v: cmd.v, w: cmd.w });
         if let Some(e) = event {
             let event = match e {
@@ -318,8 +317,43 @@ impl Robot {
         }
     }
 
+    /// The first sensing starts the run: the node is built on the world's clock. Later
+    /// sensings note their time.
+    fn start_running(&mut self, now: mrbp_node::Instant, time_us: u64) {
+        match std::mem::replace(&mut self.phase, Phase::Joining) {
+            Phase::Welcomed { clock } => {
+                let id = RobotId(self.config.id);
+                let config = self.node_config.clone();
+                self.phase = match Node::new(id, config, self.model.clone(), now) {
+                    Ok(node) => Phase::Running {
+                        clock,
+                        node: Box::new(node),
+                        last_sense_us: time_us,
+                    },
+                    Err(e) => {
+                        // The configuration was validated when the process started.
+                        tracing::error!("node: {e}");
+                        Phase::Welcomed { clock }
+                    }
+                };
+            }
+            Phase::Running {
+                clock,
+                node,
+                last_sense_us,
+            } => {
+                self.phase = Phase::Running {
+                    clock,
+                    node,
+                    last_sense_us: last_sense_us.max(time_us),
+                }
+            }
+            Phase::Joining => {}
+        }
+    }
+
     fn mrbp_datagram(&mut self, from: Peer, bytes: &[u8]) {
-        let (Some(node), Some(clock)) = (&mut self.node, &mut self.clock) else {
+        let Phase::Running { node, clock, .. } = &mut self.phase else {
             return;
         };
         node.handle_datagram(clock.now(), from, bytes);
@@ -327,7 +361,7 @@ impl Robot {
     }
 
     fn timers(&mut self) {
-        let (Some(node), Some(clock)) = (&mut self.node, &mut self.clock) else {
+        let Phase::Running { node, clock, .. } = &mut self.phase else {
             return;
         };
         let now = clock.now();
@@ -339,7 +373,7 @@ impl Robot {
 
     /// Sends what the node transmits and acts on its events.
     fn drain(&mut self) {
-        let (Some(node), Some(clock)) = (&mut self.node, &mut self.clock) else {
+        let Phase::Running { node, clock, .. } = &mut self.phase else {
             return;
         };
         let now = clock.now();
@@ -428,7 +462,7 @@ impl Robot {
     /// The status now: the node's counters, this process's CPU time.
     fn status(&self) -> RobotStatus {
         let mut s = self.status.clone();
-        if let Some(node) = &self.node {
+        if let Phase::Running { node, .. } = &self.phase {
             let c = node.counters();
             s.beacons_sent = c.beacons_sent;
             s.advice_sent = c.advice_sent;
@@ -456,10 +490,36 @@ impl Robot {
     }
 }
 
-/// Whether a sensing at `time_us` is news after the last one accepted (at `last`): not
-/// earlier.
-fn fresh(last: Option<u64>, time_us: u64) -> bool {
-    last.is_none_or(|l| time_us >= l)
+/// Where a robot process is in its life: each phase holds what it knows.
+enum Phase {
+    /// Saying hello until the world welcomes it.
+    Joining,
+    /// Welcomed: the world's clock is known, but no sensing has come yet (the world waits
+    /// for the whole team).
+    Welcomed {
+        /// The world's clock.
+        clock: SimClock,
+    },
+    /// Sensing comes and the node runs.
+    Running {
+        /// The world's clock, anchored at every sensing.
+        clock: SimClock,
+        /// The robot's MRBP node, built at the first sensing (boxed: the phases before
+        /// are small).
+        node: Box<Node<ChainOfSight, Peer>>,
+        /// Sim time of the last sensing accepted.
+        last_sense_us: u64,
+    },
+}
+
+impl Phase {
+    /// Whether a sensing at `time_us` is news: not earlier than the last one accepted.
+    fn fresh(&self, time_us: u64) -> bool {
+        match self {
+            Phase::Running { last_sense_us, .. } => time_us >= *last_sense_us,
+            _ => true,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -468,10 +528,9 @@ mod tests {
 
     #[test]
     fn a_sensing_earlier_than_the_last_is_stale_and_due_times_saturate() {
-        assert!(fresh(None, 0));
-        assert!(fresh(Some(100), 100));
-        assert!(fresh(Some(100), u64::MAX));
-        assert!(!fresh(Some(u64::MAX), 100));
+        assert!(Phase::Joining.fresh(0));
+        let clock = SimClock::new(0, 1.0);
+        assert!(Phase::Welcomed { clock }.fresh(0));
         assert_eq!(u64::MAX.saturating_add(OBSERVE_PERIOD_US), u64::MAX);
     }
 }

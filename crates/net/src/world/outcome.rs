@@ -1,8 +1,7 @@
 //! What a world server run produced: the simulator's summary plus what only a networked run
 //! has (each robot process's counters, the server's own).
 
-use mrbp_cos::Point;
-use mrbp_sim::trial::{PoseLog, RunEvent, RunReport};
+use mrbp_sim::trial::{Records, RunReport};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -17,14 +16,8 @@ pub struct WorldOutcome {
     pub statuses: Vec<Option<RobotStatus>>,
     /// The server's own counters.
     pub server: ServerStats,
-    /// Poses at 10 Hz sim.
-    pub poses: PoseLog,
-    /// Events, sorted by time.
-    pub events: Vec<RunEvent>,
-    /// Every robot's path.
-    pub trajectories: Vec<Vec<Point>>,
-    /// The chain of the positions at the end.
-    pub final_chain: Option<Vec<usize>>,
+    /// Poses, events and paths, as the simulator records them.
+    pub records: Records,
 }
 
 /// The world server's counters.

@@ -407,10 +407,7 @@ impl<'a> WorldServer<'a> {
             report,
             statuses,
             server: self.stats,
-            poses: records.poses,
-            events: records.events,
-            trajectories: records.trajectories,
-            final_chain: records.final_chain,
+            records,
         }
     }
 }

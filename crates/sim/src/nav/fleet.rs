@@ -2,7 +2,7 @@
 //! robots), one command per robot per step, and routes shared between robots with the same
 //! target and kept for the next robot sent there ([`RouteCache`]).
 
-use super::{NavConfig, NavEvent, NavSpace, Navigator, RouteCache};
+use super::{robots_seen, NavConfig, NavEvent, NavSpace, Navigator, RouteCache};
 use crate::world::{LaserScan, Pose, StepReport, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
 use std::sync::Arc;
@@ -26,6 +26,8 @@ pub struct Fleet {
     /// A scan is a pure function of them (and the map), so while they stand still the last
     /// scan is the next one, bit for bit, and is not cast again.
     scanned_from: Vec<Vec<u64>>,
+    /// The other robots each robot's latest scan shows ([`robots_seen`]), map frame.
+    seen: Vec<Vec<Point>>,
     /// Routes by target, shared by every robot going there and kept after they arrive.
     routes: RouteCache,
     scan_period: u64,
@@ -45,6 +47,7 @@ impl Fleet {
                 .collect(),
             scans: vec![None; world.len()],
             scanned_from: vec![Vec::new(); world.len()],
+            seen: vec![Vec::new(); world.len()],
             space,
             scan_period,
         }
@@ -80,7 +83,7 @@ impl Fleet {
         let mut commands = vec![VelocityCommand::STOP; world.len()];
         let mut events = Vec::new();
         let positions = world.positions();
-        let mut others = Vec::with_capacity(positions.len());
+        let radius = world.config().radius_m;
         for (i, nav) in self.navigators.iter_mut().enumerate() {
             if !world.alive(i) {
                 continue;
@@ -89,21 +92,16 @@ impl Fleet {
             if due || self.scans[i].is_none() {
                 let inputs = scan_inputs(world.pose(i), &positions);
                 if self.scans[i].is_none() || self.scanned_from[i] != inputs {
-                    self.scans[i] = Some(world.scan(i));
+                    let scan = world.scan(i);
+                    self.seen[i] = robots_seen(world.map(), world.pose(i), &scan, radius);
+                    self.scans[i] = Some(scan);
                     self.scanned_from[i] = inputs;
                 }
             }
             // Safe: the scan was filled just above when it was missing.
             let scan = self.scans[i].as_ref().expect("scan present");
-            others.clear();
-            others.extend(
-                positions
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &p)| p),
-            );
-            let (cmd, event) = nav.command_with_robots(now, world.pose(i), scan, &others);
+            let seen = &self.seen[i];
+            let (cmd, event) = nav.command_with_robots(now, world.pose(i), scan, seen);
             commands[i] = cmd;
             if let Some(e) = event {
                 events.push((i, e));

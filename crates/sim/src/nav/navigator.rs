@@ -286,8 +286,8 @@ impl Navigator {
     }
 
     /// The command for this step from the robot's pose, its latest laser scan, and where the
-    /// other robots are (map frame, as their beacons say): one on the way makes the robot
-    /// keep right and slow down.
+    /// other robots are (map frame, as its laser shows them: [`robots_seen`](super::robots_seen)):
+    /// one on the way makes the robot keep right and slow down.
     pub fn command_with_robots(
         &mut self,
         now_s: f64,

@@ -8,7 +8,7 @@ use mrbp_cos::{AssignmentError, ChainOfSight, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use thiserror::Error;
 
-use super::{Counts, EventKind, Frame, Measurement, Method, PoseLog, RunEvent, RunReport};
+use super::{Counts, EventKind, Measurement, Method, Records, RunReport};
 
 use crate::nav::Fleet;
 use crate::plan_in_place::{snapshot, BeliefSnapshot};
@@ -71,16 +71,8 @@ impl Default for TrialOptions {
 pub struct TrialOutcome {
     /// The summary (`run.json`).
     pub report: RunReport,
-    /// Poses at the sensor rate (`poses.csv`).
-    pub poses: PoseLog,
-    /// Events (`events.jsonl`).
-    pub events: Vec<RunEvent>,
-    /// Animation frames.
-    pub frames: Vec<Frame>,
-    /// Every robot's path, for the picture of the run.
-    pub trajectories: Vec<Vec<Point>>,
-    /// The chain of the live robots' positions at the end (robot ids, start to goal).
-    pub final_chain: Option<Vec<usize>>,
+    /// Poses, events, frames and paths.
+    pub records: Records,
     /// The chosen robot's belief at the end.
     pub belief: Option<BeliefSnapshot>,
 }
@@ -318,11 +310,7 @@ impl<'a> Trial<'a> {
         let belief = self.nodes.get(self.options.belief_robot).map(snapshot);
         TrialOutcome {
             report,
-            poses: records.poses,
-            events: records.events,
-            frames: records.frames,
-            trajectories: records.trajectories,
-            final_chain: records.final_chain,
+            records,
             belief,
         }
     }

@@ -11,12 +11,10 @@ use mrbp_cos::{GridMap, Point};
 /// on one map, [`super::RayCaster`] gives the same answers faster.
 pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64) -> Option<f64> {
     let (dx, dy) = dir;
-    if !(dx.is_finite() && dy.is_finite() && from.x.is_finite() && from.y.is_finite()) {
+    let Some((gx, gy)) = grid_start(map, from, dir) else {
         return Some(0.0);
-    }
+    };
     let h = map.resolution();
-    let o = map.origin();
-    let (gx, gy) = ((from.x - o.x) / h, (from.y - o.y) / h);
     let (mut ix, mut iy) = (cell_index(gx), cell_index(gy));
     if map.is_occupied_xy(ix, iy) {
         return Some(0.0);
@@ -47,6 +45,18 @@ pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64)
 
 /// `g.floor() as i64`, without the library call that `floor` is on a baseline x86-64 target
 /// (no SSE4.1): the walk restarts after every jump of a laser beam, so this is hot.
+/// Where a ray from `from` starts, in cell units of `map`'s grid; `None` when the ray or its
+/// direction `dir` is not finite (such a ray hits at once).
+pub(super) fn grid_start(map: &GridMap, from: Point, dir: (f64, f64)) -> Option<(f64, f64)> {
+    let (dx, dy) = dir;
+    if !(dx.is_finite() && dy.is_finite() && from.x.is_finite() && from.y.is_finite()) {
+        return None;
+    }
+    let h = map.resolution();
+    let o = map.origin();
+    Some(((from.x - o.x) / h, (from.y - o.y) / h))
+}
+
 pub(super) fn cell_index(g: f64) -> i64 {
     let i = g as i64;
     if (i as f64) > g {

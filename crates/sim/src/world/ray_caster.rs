@@ -9,7 +9,7 @@
 //! from the ray's origin with the walk's own formula, so the reading is the walk's, bit for
 //! bit, except for a ray that passes within rounding of a cell corner.
 
-use super::grid_walk::{cell_index, Axis};
+use super::grid_walk::{cell_index, grid_start, Axis};
 use mrbp_cos::{Clearance, GridMap, Point};
 use std::f64::consts::SQRT_2;
 use std::sync::Arc;
@@ -61,12 +61,10 @@ impl RayCaster {
     pub fn first_occupied(&self, from: Point, dir: (f64, f64), max_len: f64) -> Option<f64> {
         let map = &*self.map;
         let (dx, dy) = dir;
-        if !(dx.is_finite() && dy.is_finite() && from.x.is_finite() && from.y.is_finite()) {
+        let Some((gx, gy)) = grid_start(map, from, dir) else {
             return Some(0.0);
-        }
+        };
         let h = map.resolution();
-        let o = map.origin();
-        let (gx, gy) = ((from.x - o.x) / h, (from.y - o.y) / h);
         let (mut ix, mut iy) = (cell_index(gx), cell_index(gy));
         let mut code = self.code_at(ix, iy);
         if code == 0 {
