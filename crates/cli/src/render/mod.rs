@@ -22,7 +22,6 @@ mod style;
 mod view;
 
 pub use beliefs::render_beliefs;
-pub use canvas::Canvas;
 pub use color::{robot_color, Rgb};
 pub use gif::GifRecorder;
 pub use plan_picture::render_plan;

@@ -1,7 +1,22 @@
-//! A grouped chart: categories along x, one bar or one strip of dots per series in each,
-//! drawn on any [`Surface`] so that the SVG and the PNG of a plot are the same picture.
+//! A grouped chart: categories along x, one bar or one strip of dots per series in each, drawn
+//! with plotters on any backend, so that the SVG and the PNG of a plot are one drawing. Text
+//! is set in DejaVu Sans, which the project ships (the PNG needs the font's outlines; the SVG
+//! names the family and carries real text).
+//!
+//! The y axis is logarithmic when a strip's values span more than a decade and a half (the
+//! messages until the chain run from about 1 to 1000), linear otherwise.
 
-use super::surface::{Anchor, Surface};
+use std::ops::Range;
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::Context as _;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{register_font, FontStyle};
+
 use crate::render::Rgb;
 
 /// How a series shows its values in a category.
@@ -43,124 +58,173 @@ pub struct Chart {
     pub band: Option<(f64, f64, String)>,
 }
 
-const LEFT: f64 = 64.0;
-const RIGHT: f64 = 16.0;
-const TOP: f64 = 56.0;
-const BOTTOM: f64 = 56.0;
-const PLOT_H: f64 = 240.0;
-const SLOT_W: f64 = 34.0;
-const GAP_W: f64 = 26.0;
-const AXIS: Rgb = Rgb([60, 60, 60]);
-const GRID: Rgb = Rgb([225, 225, 225]);
-const BAND: Rgb = Rgb([255, 236, 200]);
+/// The font family every chart's text is set in.
+const FAMILY: &str = "sans-serif";
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+const AXIS: RGBColor = RGBColor(60, 60, 60);
+const BAND: RGBColor = RGBColor(255, 236, 200);
+/// Pixels per series in a category, and between categories.
+const SLOT_W: u32 = 44;
+const GAP_W: u32 = 36;
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 impl Chart {
-    /// The picture's size in pixels.
+    /// The picture's size in pixels: wide enough for every slot, at least 720 x 480.
     pub fn size(&self) -> (u32, u32) {
-        let per_category = self.series.len().max(1) as f64 * SLOT_W + GAP_W;
-        let plot_w = (self.categories.len().max(1) as f64 * per_category).max(360.0);
-        (
-            (LEFT + plot_w + RIGHT).ceil() as u32,
-            (TOP + PLOT_H + BOTTOM).ceil() as u32,
-        )
+        let per_category = self.series.len().max(1) as u32 * SLOT_W + GAP_W;
+        let plot_w = self.categories.len().max(1) as u32 * per_category;
+        ((plot_w + 140).max(720), 480)
     }
 
-    /// Draws the chart on `s`, which is [`Chart::size`] big.
-    pub fn draw(&self, s: &mut dyn Surface) {
-        let (w, _) = self.size();
-        let plot_w = w as f64 - LEFT - RIGHT;
-        let top = self.y_top();
-        let y_of = |v: f64| TOP + PLOT_H * (1.0 - (v / top).clamp(0.0, 1.0));
+    /// The chart as an SVG document.
+    pub fn to_svg(&self) -> anyhow::Result<String> {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
+            self.draw(&root)
+                .map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", self.title))?;
+            root.present()
+                .map_err(|e| anyhow::anyhow!("cannot finish `{}`: {e}", self.title))?;
+        }
+        Ok(svg)
+    }
 
-        s.text(LEFT, 16.0, &self.title, Anchor::Start, true, Rgb::BLACK);
-        self.legend(s, w as f64 - RIGHT);
+    /// Writes the chart as a PNG file.
+    pub fn save_png(&self, path: &Path) -> anyhow::Result<()> {
+        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
+        self.draw(&root)
+            .map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", self.title))?;
+        root.present()
+            .map_err(|e| anyhow::anyhow!("{e}"))
+            .with_context(|| format!("cannot write {}", path.display()))
+    }
+
+    /// Draws the chart on `root`.
+    pub fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        register_font_once();
+        root.fill(&WHITE)?;
+        match self.log_range() {
+            Some(range) => self.draw_with(root, range.log_scale()),
+            // Bars leave room above for their values and the legend.
+            None if self.kind == Kind::Bars => self.draw_with(root, 0.0..1.5 * self.y_top()),
+            None => self.draw_with(root, 0.0..self.y_top()),
+        }
+    }
+
+    fn draw_with<DB, Y>(&self, root: &DrawingArea<DB, Shift>, y: Y) -> DrawResult<DB>
+    where
+        DB: DrawingBackend,
+        Y: AsRangedCoord<Value = f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let n = self.categories.len().max(1);
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FAMILY, 24))
+            .margin(16)
+            .x_label_area_size(56)
+            .y_label_area_size(72)
+            .build_cartesian_2d(0.0..n as f64, y)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .disable_x_axis()
+            .max_light_lines(1)
+            .y_desc(&self.y_label)
+            .label_style((FAMILY, 15))
+            .axis_desc_style((FAMILY, 16))
+            .y_label_formatter(&|v| tick_label(*v))
+            .draw()?;
+        let y_lo = chart.y_range().start;
         if let Some((lo, hi, label)) = &self.band {
-            s.rect(LEFT, y_of(*hi), plot_w, y_of(*lo) - y_of(*hi), BAND);
-            s.text(
-                LEFT + plot_w - 4.0,
-                y_of(*hi) + 8.0,
-                label,
-                Anchor::End,
-                false,
-                AXIS,
-            );
+            let band = Rectangle::new([(0.0, *lo), (n as f64, *hi)], BAND.filled());
+            chart.draw_series([band])?;
+            let style = TextStyle::from((FAMILY, 14).into_font())
+                .color(&AXIS)
+                .pos(Pos::new(HPos::Left, VPos::Top));
+            // At the band's top left: the legend takes the top right.
+            chart.draw_series([Text::new(label.clone(), (0.02, *hi), style)])?;
         }
-        let step = nice_step(top / 5.0);
-        let mut tick = 0.0;
-        while tick <= top + 1e-9 {
-            let y = y_of(tick);
-            s.line((LEFT, y), (LEFT + plot_w, y), 1.0, GRID);
-            s.text(
-                LEFT - 6.0,
-                y,
-                &tick_label(tick, step),
-                Anchor::End,
-                false,
-                AXIS,
-            );
-            tick += step;
-        }
-        s.text(8.0, TOP - 14.0, &self.y_label, Anchor::Start, false, AXIS);
-        s.line((LEFT, TOP), (LEFT, TOP + PLOT_H), 1.5, AXIS);
-        s.line(
-            (LEFT, TOP + PLOT_H),
-            (LEFT + plot_w, TOP + PLOT_H),
-            1.5,
-            AXIS,
-        );
-
-        let per_category = plot_w / self.categories.len().max(1) as f64;
-        let slot = (per_category - GAP_W) / self.series.len().max(1) as f64;
-        for (c, label) in self.categories.iter().enumerate() {
-            let left = LEFT + c as f64 * per_category + GAP_W / 2.0;
-            let y = TOP + PLOT_H + 14.0 + if c % 2 == 1 { 14.0 } else { 0.0 };
-            s.text(
-                left + (per_category - GAP_W) / 2.0,
-                y,
-                label,
-                Anchor::Middle,
-                false,
-                Rgb::BLACK,
-            );
-            for (k, series) in self.series.iter().enumerate() {
+        let slot = 1.0 - f64::from(GAP_W) / f64::from(self.series.len() as u32 * SLOT_W + GAP_W);
+        let per_series = slot / self.series.len().max(1) as f64;
+        let value_style = TextStyle::from((FAMILY, 13).into_font())
+            .color(&AXIS)
+            .pos(Pos::new(HPos::Center, VPos::Bottom));
+        for (k, series) in self.series.iter().enumerate() {
+            let fill = color(series.color);
+            let (mut bars, mut labels, mut dots, mut medians) =
+                (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            for c in 0..self.categories.len() {
                 let values = series.values.get(c).map(Vec::as_slice).unwrap_or(&[]);
-                let x0 = left + k as f64 * slot;
+                let x0 = c as f64 + (1.0 - slot) / 2.0 + k as f64 * per_series;
+                let at = |f: f64| x0 + f * per_series;
                 match self.kind {
                     Kind::Bars => {
                         if let Some(&v) = values.first() {
-                            let y = y_of(v);
-                            s.rect(x0 + 3.0, y, slot - 6.0, TOP + PLOT_H - y, series.color);
-                            s.text(
-                                x0 + slot / 2.0,
-                                y - 8.0,
-                                &format!("{v:.2}"),
-                                Anchor::Middle,
-                                false,
-                                AXIS,
-                            );
+                            bars.push(Rectangle::new(
+                                [(at(0.1), y_lo), (at(0.9), v)],
+                                fill.filled(),
+                            ));
+                            let text = format!("{v:.2}");
+                            labels.push(Text::new(text, (at(0.5), v), value_style.clone()));
                         }
                     }
-                    Kind::Strip => strip(s, x0, slot, values, &y_of, series.color),
+                    Kind::Strip => {
+                        for (i, &v) in values.iter().enumerate() {
+                            // A fixed spread across the slot, so that equal values stay apart.
+                            let spread = ((i * 7) % 11) as f64 / 10.0 - 0.5;
+                            let point = (at(0.5 + 0.7 * spread), v.max(y_lo));
+                            dots.push(Circle::new(point, 4, fill.filled()));
+                        }
+                        if let Some(m) = median(values) {
+                            let line = vec![(at(0.08), m), (at(0.92), m)];
+                            medians.push(PathElement::new(line, BLACK.stroke_width(3)));
+                        }
+                    }
                 }
             }
+            chart
+                .draw_series(bars)?
+                .label(series.name.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], fill.filled()));
+            chart.draw_series(labels)?;
+            chart.draw_series(dots)?;
+            chart.draw_series(medians)?;
         }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FAMILY, 15))
+            .background_style(WHITE.mix(0.85))
+            .border_style(AXIS)
+            .draw()?;
+        // Category names under the axis, every other one a line lower so that long names
+        // do not run into each other.
+        let style =
+            TextStyle::from((FAMILY, 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        for (c, label) in self.categories.iter().enumerate() {
+            let (px, py) = chart.backend_coord(&(c as f64 + 0.5, y_lo));
+            let py = py + 8 + if c % 2 == 1 { 18 } else { 0 };
+            root.draw(&Text::new(label.clone(), (px, py), style.clone()))?;
+        }
+        Ok(())
     }
 
-    fn legend(&self, s: &mut dyn Surface, right: f64) {
-        let mut x = right;
-        for series in self.series.iter().rev() {
-            let w = series.name.chars().count() as f64 * 7.0 + 22.0;
-            x -= w;
-            s.rect(x, 34.0, 12.0, 12.0, series.color);
-            s.text(
-                x + 16.0,
-                40.0,
-                &series.name,
-                Anchor::Start,
-                false,
-                Rgb::BLACK,
-            );
+    /// The y range of a log axis, when the chart wants one: strips whose positive values
+    /// span more than a factor of 30.
+    fn log_range(&self) -> Option<Range<f64>> {
+        if self.kind != Kind::Strip || self.y_max.is_some() {
+            return None;
         }
+        let values = self.series.iter().flat_map(|s| s.values.iter().flatten());
+        let (lo, hi) = values
+            .copied()
+            .chain(self.band.iter().flat_map(|b| [b.0, b.1]))
+            .filter(|v| *v > 0.0)
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        (hi / lo > 30.0).then(|| 10f64.powf(lo.log10().floor())..10f64.powf(hi.log10().ceil()))
     }
 
     fn y_top(&self) -> f64 {
@@ -173,34 +237,25 @@ impl Chart {
             .flat_map(|s| s.values.iter().flatten())
             .copied()
             .chain(self.band.iter().map(|b| b.1))
-            .fold(0.0_f64, f64::max);
+            .fold(0.0_f64, f64::max)
+            // Headroom for the legend.
+            * 1.2;
         let step = nice_step(data.max(1e-9) / 5.0);
         (data / step).ceil().max(1.0) * step
     }
 }
 
-/// Dots spread across the slot in a fixed pattern, and the median as a black bar.
-fn strip(
-    s: &mut dyn Surface,
-    x0: f64,
-    slot: f64,
-    values: &[f64],
-    y_of: &dyn Fn(f64) -> f64,
-    color: Rgb,
-) {
-    let mid = x0 + slot / 2.0;
-    for (i, &v) in values.iter().enumerate() {
-        let spread = ((i * 7) % 11) as f64 / 10.0 - 0.5;
-        s.dot((mid + spread * (slot - 10.0), y_of(v)), 3.0, color);
-    }
-    if let Some(m) = median(values) {
-        s.line(
-            (x0 + 4.0, y_of(m)),
-            (x0 + slot - 4.0, y_of(m)),
-            2.5,
-            Rgb::BLACK,
-        );
-    }
+fn color(c: Rgb) -> RGBColor {
+    RGBColor(c.0[0], c.0[1], c.0[2])
+}
+
+/// Registers the shipped font under [`FAMILY`] before the first drawing.
+fn register_font_once() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is the one compiled in; it parses.
+        let _ = register_font(FAMILY, FontStyle::Normal, FONT);
+    });
 }
 
 fn median(values: &[f64]) -> Option<f64> {
@@ -224,47 +279,83 @@ fn nice_step(raw: f64) -> f64 {
         .unwrap_or(10.0 * p)
 }
 
-fn tick_label(v: f64, step: f64) -> String {
-    if step >= 1.0 {
+/// A tick's label: whole numbers without decimals, others with at most two.
+fn tick_label(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
         format!("{v:.0}")
-    } else if step >= 0.1 {
-        format!("{v:.1}")
     } else {
-        format!("{v:.2}")
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').to_owned()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::svg::SvgSurface;
 
-    #[test]
-    fn nice_steps_are_one_two_or_five() {
-        assert_eq!(nice_step(0.17), 0.2);
-        assert_eq!(nice_step(3.0), 5.0);
-        assert_eq!(nice_step(40.0), 50.0);
-    }
-
-    #[test]
-    fn a_strip_chart_draws_a_dot_per_value_and_the_band() {
-        let chart = Chart {
+    fn strip(values: Vec<Vec<f64>>, band: Option<(f64, f64, String)>) -> Chart {
+        Chart {
             title: "t".into(),
             y_label: "y".into(),
             categories: vec!["a".into(), "b".into()],
             series: vec![Series {
                 name: "mrbp".into(),
                 color: Rgb::GOAL,
-                values: vec![vec![1.0, 2.0, 3.0], vec![5.0]],
+                values,
             }],
             kind: Kind::Strip,
             y_max: None,
-            band: Some((10.0, 80.0, "paper".into())),
-        };
-        let mut s = SvgSurface::new(chart.size().0, chart.size().1);
-        chart.draw(&mut s);
-        let doc = s.finish();
-        assert_eq!(doc.matches("<circle").count(), 4);
-        assert!(doc.contains(">paper<"));
+            band,
+        }
+    }
+
+    #[test]
+    fn nice_steps_are_one_two_or_five_and_ticks_read_plainly() {
+        assert_eq!(nice_step(0.17), 0.2);
+        assert_eq!(nice_step(3.0), 5.0);
+        assert_eq!(nice_step(40.0), 50.0);
+        assert_eq!(tick_label(100.0), "100");
+        assert_eq!(tick_label(0.25), "0.25");
+        assert_eq!(tick_label(0.5), "0.5");
+    }
+
+    #[test]
+    fn a_strip_chart_draws_a_dot_per_value_the_band_and_real_text() {
+        let chart = strip(
+            vec![vec![1.0, 2.0, 3.0], vec![5.0]],
+            Some((1.5, 4.0, "paper".into())),
+        );
+        assert!(
+            chart.log_range().is_none(),
+            "values within a decade: linear"
+        );
+        let svg = chart.to_svg().unwrap();
+        assert_eq!(svg.matches("<circle").count(), 4, "{svg}");
+        // plotters writes each text on a line of its own.
+        assert!(
+            svg.contains("\npaper\n") && svg.contains("\nmrbp\n"),
+            "{svg}"
+        );
+        assert!(svg.contains("font-family=\"sans-serif\""));
+    }
+
+    #[test]
+    fn values_over_three_decades_get_a_log_axis_from_decade_to_decade() {
+        let chart = strip(vec![vec![1.0, 40.0], vec![1154.0]], None);
+        assert_eq!(chart.log_range(), Some(1.0..10_000.0));
+        let svg = chart.to_svg().unwrap();
+        for tick in ["\n1\n", "\n10\n", "\n100\n", "\n1000\n"] {
+            assert!(svg.contains(tick), "no tick {tick}");
+        }
+    }
+
+    #[test]
+    fn the_png_is_the_size_the_chart_says() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.png");
+        let chart = strip(vec![vec![1.0], vec![2.0]], None);
+        chart.save_png(&path).unwrap();
+        let img = image::open(&path).unwrap();
+        assert_eq!((img.width(), img.height()), chart.size());
     }
 }

@@ -5,9 +5,6 @@
 mod chart;
 mod markdown;
 mod plots;
-mod png;
-mod surface;
-mod svg;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -70,13 +67,8 @@ pub fn write_report(dir: &Path, suite: &str, rows: &[ResultRow]) -> anyhow::Resu
     let plots = plots::plots(rows);
     let plot_dir = RunDir::create(&dir.join("plots"))?;
     for p in &plots {
-        let (w, h) = p.chart.size();
-        let mut s = svg::SvgSurface::new(w, h);
-        p.chart.draw(&mut s);
-        plot_dir.write(&format!("{}.svg", p.name), s.finish().as_bytes())?;
-        let mut s = png::PngSurface::new(w, h);
-        p.chart.draw(&mut s);
-        s.finish()
+        plot_dir.write(&format!("{}.svg", p.name), p.chart.to_svg()?.as_bytes())?;
+        p.chart
             .save_png(&plot_dir.path(&format!("{}.png", p.name)))?;
     }
     out.write(
