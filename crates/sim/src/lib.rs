@@ -21,6 +21,7 @@ pub mod nav;
 mod params;
 mod plan_in_place;
 pub mod radio;
+pub mod robot;
 mod scenario;
 mod scenario_draw;
 mod seed;

@@ -1,6 +1,7 @@
 //! The messages of the world protocol (see the table in [`super`]).
 
 use mrbp_sim::nav::Recovery;
+use mrbp_sim::trial::EventKind;
 use serde::{Deserialize, Serialize};
 
 use super::DecodeError;
@@ -210,6 +211,41 @@ pub enum NetEvent {
         /// The robot it takes advice from, for a recruit.
         predecessor: Option<u32>,
     },
+}
+
+impl NetEvent {
+    /// A robot's event as the wire carries it; `None` for what only the world knows
+    /// (formation, kills, margins).
+    pub fn of(kind: EventKind) -> Option<Self> {
+        Some(match kind {
+            EventKind::Allocation { to } => NetEvent::Allocation(to),
+            EventKind::NeighbourUp { neighbour } => NetEvent::NeighbourUp(neighbour),
+            EventKind::NeighbourDown { neighbour } => NetEvent::NeighbourDown(neighbour),
+            EventKind::Arrived => NetEvent::Arrived,
+            EventKind::Unreachable => NetEvent::Unreachable,
+            EventKind::Stuck { recovery } => NetEvent::Stuck(recovery),
+            EventKind::GaveWay => NetEvent::GaveWay,
+            EventKind::Role { stage, predecessor } => NetEvent::Role { stage, predecessor },
+            EventKind::ChainFormed { .. }
+            | EventKind::ChainRecovered { .. }
+            | EventKind::Killed
+            | EventKind::ReducedMargin { .. } => return None,
+        })
+    }
+
+    /// The event as a run logs it.
+    pub fn kind(self) -> EventKind {
+        match self {
+            NetEvent::Allocation(to) => EventKind::Allocation { to },
+            NetEvent::NeighbourUp(neighbour) => EventKind::NeighbourUp { neighbour },
+            NetEvent::NeighbourDown(neighbour) => EventKind::NeighbourDown { neighbour },
+            NetEvent::Arrived => EventKind::Arrived,
+            NetEvent::Unreachable => EventKind::Unreachable,
+            NetEvent::Stuck(recovery) => EventKind::Stuck { recovery },
+            NetEvent::GaveWay => EventKind::GaveWay,
+            NetEvent::Role { stage, predecessor } => EventKind::Role { stage, predecessor },
+        }
+    }
 }
 
 /// A robot's running totals, as it reports them to the world.

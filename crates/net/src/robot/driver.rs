@@ -4,16 +4,14 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
-use mrbp_cos::{ChainOfSight, GridMap, LocationId, Point};
-use mrbp_node::{Destination, Event, Node, RobotId};
-use mrbp_sim::nav::{robots_seen, NavEvent, NavSpace, Navigator, RouteCache};
+use mrbp_cos::{ChainOfSight, GridMap, Point};
+use mrbp_node::{Destination, RobotId};
+use mrbp_sim::nav::{robots_seen, NavSpace, Navigator, RouteCache};
+use mrbp_sim::robot::{Robot, RobotEvent};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
-use super::{
-    observation, BlockedMemory, RadioMode, RobotConfig, RobotError, BLOCKED_HOLD_S, JOIN_TIMEOUT,
-    WORLD_SILENCE,
-};
+use super::{RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
 use crate::clock::{time_scale_ok, SimClock};
 use crate::cpu::own_cpu_seconds;
 use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
@@ -45,14 +43,14 @@ pub fn run_robot(
         addr: config.bind,
         source,
     })?;
-    let mut robot = Robot::new(scenario, model, config, socket)?;
+    let mut robot = RobotProcess::new(scenario, model, config, socket)?;
     robot.join()?;
     robot.run()?;
     Ok(robot.status())
 }
 
 /// One robot process's state.
-struct Robot {
+struct RobotProcess {
     config: RobotConfig,
     socket: UdpSocket,
     own: Option<SocketAddr>,
@@ -70,9 +68,6 @@ struct Robot {
     map: GridMap,
     radius_m: f64,
     sees_goal: bool,
-    next_observe_us: u64,
-    /// The locations its laser ruled out recently.
-    blocked: BlockedMemory,
     next_status_us: u64,
     /// When the last hello went out.
     last_hello: WallInstant,
@@ -82,7 +77,7 @@ struct Robot {
     shutdown: bool,
 }
 
-impl Robot {
+impl RobotProcess {
     fn new(
         scenario: &Scenario,
         model: Arc<ChainOfSight>,
@@ -116,8 +111,6 @@ impl Robot {
             map: scenario.map.clone(),
             radius_m: world.radius_m,
             sees_goal: false,
-            next_observe_us: 0,
-            blocked: BlockedMemory::new(BLOCKED_HOLD_S),
             next_status_us: 0,
             last_hello: WallInstant::now(),
             status: RobotStatus {
@@ -167,7 +160,8 @@ impl Robot {
                 self.hello();
             }
             let wait = match &mut self.phase {
-                Phase::Running { node, clock, .. } => node
+                Phase::Running { robot, clock, .. } => robot
+                    .node()
                     .poll_timeout()
                     .map_or(Duration::from_millis(50), |due| clock.wall_until(due)),
                 _ => Duration::from_millis(50),
@@ -281,34 +275,18 @@ impl Robot {
             self.to_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
             return;
         };
-        if time_us >= self.next_observe_us {
-            self.next_observe_us = time_us.saturating_add(OBSERVE_PERIOD_US);
-            let t = time_us as f64 * 1e-6;
-            let o = observation(
-                &self.model,
-                pose,
-                self.sees_goal,
-                &scan,
-                &mut self.blocked,
-                t,
-            );
-            if let Phase::Running { node, .. } = &mut self.phase {
-                node.observe(now, o);
+        if let Phase::Running { robot, .. } = &mut self.phase {
+            if robot.observation_due(now) {
+                robot.sense(now, pose, self.sees_goal, &scan);
+                self.drain();
             }
-            self.drain();
         }
         let t = time_us as f64 * 1e-6;
         let (cmd, event) = self
             .navigator
             .command_with_robots(t, pose, &scan, &self.seen);
         self.to_world(&ToWorld::Drive { v: cmd.v, w: cmd.w });
-        if let Some(e) = event {
-            let event = match e {
-                NavEvent::Arrived => NetEvent::Arrived,
-                NavEvent::Unreachable => NetEvent::Unreachable,
-                NavEvent::Stuck(recovery) => NetEvent::Stuck(recovery),
-                NavEvent::GaveWay => NetEvent::GaveWay,
-            };
+        if let Some(event) = event.and_then(|e| NetEvent::of(e.into())) {
             self.note(time_us, event);
         }
         if time_us >= self.next_status_us {
@@ -324,10 +302,11 @@ impl Robot {
             Phase::Welcomed { clock } => {
                 let id = RobotId(self.config.id);
                 let config = self.node_config.clone();
-                self.phase = match Node::new(id, config, self.model.clone(), now) {
-                    Ok(node) => Phase::Running {
+                let period_s = OBSERVE_PERIOD_US as f64 * 1e-6;
+                self.phase = match Robot::new(id, config, self.model.clone(), now, period_s) {
+                    Ok(robot) => Phase::Running {
                         clock,
-                        node: Box::new(node),
+                        robot: Box::new(robot),
                         last_sense_us: time_us,
                     },
                     Err(e) => {
@@ -339,12 +318,12 @@ impl Robot {
             }
             Phase::Running {
                 clock,
-                node,
+                robot,
                 last_sense_us,
             } => {
                 self.phase = Phase::Running {
                     clock,
-                    node,
+                    robot,
                     last_sense_us: last_sense_us.max(time_us),
                 }
             }
@@ -353,18 +332,19 @@ impl Robot {
     }
 
     fn mrbp_datagram(&mut self, from: Peer, bytes: &[u8]) {
-        let Phase::Running { node, clock, .. } = &mut self.phase else {
+        let Phase::Running { robot, clock, .. } = &mut self.phase else {
             return;
         };
-        node.handle_datagram(clock.now(), from, bytes);
+        robot.node_mut().handle_datagram(clock.now(), from, bytes);
         self.drain();
     }
 
     fn timers(&mut self) {
-        let Phase::Running { node, clock, .. } = &mut self.phase else {
+        let Phase::Running { robot, clock, .. } = &mut self.phase else {
             return;
         };
         let now = clock.now();
+        let node = robot.node_mut();
         if node.poll_timeout().is_some_and(|due| due <= now) {
             node.handle_timeout(now);
         }
@@ -373,18 +353,15 @@ impl Robot {
 
     /// Sends what the node transmits and acts on its events.
     fn drain(&mut self) {
-        let Phase::Running { node, clock, .. } = &mut self.phase else {
+        let Phase::Running { robot, clock, .. } = &mut self.phase else {
             return;
         };
         let now = clock.now();
         let mut out = Vec::new();
-        while let Some(t) = node.poll_transmit(now) {
+        while let Some(t) = robot.node_mut().poll_transmit(now) {
             out.push(t);
         }
-        let mut events = Vec::new();
-        while let Some(e) = node.poll_event() {
-            events.push(e);
-        }
+        let events: Vec<RobotEvent> = std::iter::from_fn(|| robot.poll_event()).collect();
         for t in out {
             let len = t.payload.len() as u32;
             match t.destination {
@@ -402,23 +379,18 @@ impl Robot {
         let time_us = now.as_micros();
         for e in events {
             match e {
-                Event::AllocationChanged { to, .. } => {
-                    let target = self.model.lattice().point(LocationId(to as u32));
+                RobotEvent::Target(target) => {
                     let route = self.routes.route(self.navigator.space(), target);
                     self.navigator.set_route(route, time_us as f64 * 1e-6);
                     self.status.allocation_changes += 1;
                     self.note(time_us, NetEvent::Allocation([target.x, target.y]));
                 }
-                Event::NeighbourUp(j) => self.note(time_us, NetEvent::NeighbourUp(j.0)),
-                Event::NeighbourDown(j) => self.note(time_us, NetEvent::NeighbourDown(j.0)),
-                Event::DegenerateUpdate => {}
-                Event::RoleChanged { to, .. } => self.note(
-                    time_us,
-                    NetEvent::Role {
-                        stage: to.stage(),
-                        predecessor: to.predecessor().map(|p| p.0),
-                    },
-                ),
+                RobotEvent::Log(kind) => {
+                    if let Some(event) = NetEvent::of(kind) {
+                        self.note(time_us, event);
+                    }
+                }
+                RobotEvent::Degenerate => {}
             }
         }
     }
@@ -462,8 +434,8 @@ impl Robot {
     /// The status now: the node's counters, this process's CPU time.
     fn status(&self) -> RobotStatus {
         let mut s = self.status.clone();
-        if let Phase::Running { node, .. } = &self.phase {
-            let c = node.counters();
+        if let Phase::Running { robot, .. } = &self.phase {
+            let c = robot.node().counters();
             s.beacons_sent = c.beacons_sent;
             s.advice_sent = c.advice_sent;
             s.shares_sent = c.shares_sent;
@@ -504,9 +476,9 @@ enum Phase {
     Running {
         /// The world's clock, anchored at every sensing.
         clock: SimClock,
-        /// The robot's MRBP node, built at the first sensing (boxed: the phases before
-        /// are small).
-        node: Box<Node<ChainOfSight, Peer>>,
+        /// The robot's MRBP node and observation builder, built at the first sensing
+        /// (boxed: the phases before are small).
+        robot: Box<Robot<Peer>>,
         /// Sim time of the last sensing accepted.
         last_sense_us: u64,
     },

@@ -1,9 +1,10 @@
 //! One robot as a process: its MRBP node and its navigation over a UDP socket, on the sim
 //! clock the world server gives.
 //!
-//! The robot says hello to the world until it is welcomed, builds its node at the first
-//! sensing, then answers every sensing with a velocity command from its navigator, hands its
-//! node an observation every 0.5 s sim, sends what the node transmits (through the world in
+//! The robot says hello to the world until it is welcomed, builds its
+//! [`Robot`](mrbp_sim::robot::Robot) (the node and observation builder the simulator runs
+//! too) at the first sensing, then answers every sensing with a velocity command from its
+//! navigator, hands its node an observation every 0.5 s sim, sends what the node transmits (through the world in
 //! relay mode, straight to the other robots' sockets in direct mode), and reports its
 //! counters. It exits when the world says the run is over, or when the world has been silent
 //! for [`WORLD_SILENCE`].
@@ -17,7 +18,6 @@ use mrbp_node::ConfigError;
 use thiserror::Error;
 
 pub use driver::run_robot;
-pub use mrbp_sim::sensing::{blocked_locations, observation, BlockedMemory, BLOCKED_HOLD_S};
 
 /// How long a robot waits for the world's welcome before it gives up.
 pub const JOIN_TIMEOUT: Duration = Duration::from_secs(60);

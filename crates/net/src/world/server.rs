@@ -6,7 +6,7 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, EventKind, Measurement};
+use mrbp_sim::trial::{Counts, Measurement};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -270,20 +270,10 @@ impl<'a> WorldServer<'a> {
     fn note(&mut self, i: usize, time_us: u64, event: NetEvent) {
         // A robot's clock may run a little ahead of the world's; never log the future.
         let t = time_us.min(self.world.time_us()) as f64 * 1e-6;
-        let what = match event {
-            NetEvent::Allocation([x, y]) => {
-                self.measurement.allocation(t, i, Point::new(x, y));
-                return;
-            }
-            NetEvent::NeighbourUp(j) => EventKind::NeighbourUp { neighbour: j },
-            NetEvent::NeighbourDown(j) => EventKind::NeighbourDown { neighbour: j },
-            NetEvent::Arrived => EventKind::Arrived,
-            NetEvent::Unreachable => EventKind::Unreachable,
-            NetEvent::Stuck(recovery) => EventKind::Stuck { recovery },
-            NetEvent::GaveWay => EventKind::GaveWay,
-            NetEvent::Role { stage, predecessor } => EventKind::Role { stage, predecessor },
-        };
-        self.measurement.log(t, Some(i), what);
+        match event {
+            NetEvent::Allocation([x, y]) => self.measurement.allocation(t, i, Point::new(x, y)),
+            event => self.measurement.log(t, Some(i), event.kind()),
+        }
     }
 
     fn kill(&mut self, i: usize) {

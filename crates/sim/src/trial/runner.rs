@@ -4,8 +4,8 @@
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
-use mrbp_cos::{AssignmentError, ChainOfSight, LocationId, Point};
-use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
+use mrbp_cos::{AssignmentError, ChainOfSight, Point};
+use mrbp_node::{ConfigError, Destination, Instant, RobotId};
 use thiserror::Error;
 
 use super::{Counts, EventKind, Measurement, Method, Records, RunReport};
@@ -13,8 +13,8 @@ use super::{Counts, EventKind, Measurement, Method, Records, RunReport};
 use crate::nav::Fleet;
 use crate::plan_in_place::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
+use crate::robot::{Robot, RobotEvent};
 use crate::seed::derive_seed;
-use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
 use crate::world::{World, WorldError};
 use crate::Scenario;
 
@@ -103,15 +103,12 @@ pub fn run_trial(
 /// A trial in progress.
 struct Trial<'a> {
     scenario: &'a Scenario,
-    model: &'a Arc<ChainOfSight>,
     options: &'a TrialOptions,
     world: World,
     fleet: Fleet,
     radio: Radio,
-    nodes: Vec<Node<ChainOfSight, u32>>,
-    next_observation_s: Vec<f64>,
-    /// Each robot's memory of the locations its laser ruled out.
-    blocked: Vec<BlockedMemory>,
+    /// Every robot's node and observation builder (none for a baseline).
+    robots: Vec<Robot<u32>>,
     messages: u64,
     counts: Counts,
     measurement: Measurement,
@@ -143,27 +140,21 @@ impl<'a> Trial<'a> {
         let t0 = Instant::ZERO;
         // A baseline runs no nodes: its robots drive to their assigned targets.
         let node_count = if baseline.is_some() { 0 } else { n };
-        let nodes = (0..node_count)
+        let robots = (0..node_count)
             .map(|i| {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
-                Node::new(
-                    RobotId(i as u32),
-                    params.node_config(seed),
-                    model.clone(),
-                    t0,
-                )
+                let config = params.node_config(seed);
+                let id = RobotId(i as u32);
+                Robot::new(id, config, model.clone(), t0, options.observe_period_s)
             })
             .collect::<Result<Vec<_>, _>>()?;
         let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
         let mut trial = Self {
             scenario,
-            model,
             options,
             fleet,
             radio,
-            nodes,
-            next_observation_s: vec![0.0; n],
-            blocked: vec![BlockedMemory::new(BLOCKED_HOLD_S); n],
+            robots,
             messages: 0,
             counts: Counts::default(),
             measurement,
@@ -196,22 +187,20 @@ impl<'a> Trial<'a> {
         let positions = self.world.positions();
         while let Some(d) = self.radio.poll(now.as_micros()) {
             if self.world.alive(d.to) {
-                self.nodes[d.to].handle_datagram(now, d.from as u32, &d.payload);
+                let node = self.robots[d.to].node_mut();
+                node.handle_datagram(now, d.from as u32, &d.payload);
             }
         }
-        for i in 0..self.nodes.len() {
+        for i in 0..self.robots.len() {
             if !self.world.alive(i) {
                 continue;
             }
-            if t >= self.next_observation_s[i] {
-                self.next_observation_s[i] = t + self.options.observe_period_s;
-                let observation = self.observation(i);
-                self.nodes[i].observe(now, observation);
+            self.sense(i, now);
+            let node = self.robots[i].node_mut();
+            if node.poll_timeout().is_some_and(|due| due <= now) {
+                node.handle_timeout(now);
             }
-            if self.nodes[i].poll_timeout().is_some_and(|due| due <= now) {
-                self.nodes[i].handle_timeout(now);
-            }
-            while let Some(transmit) = self.nodes[i].poll_transmit(now) {
+            while let Some(transmit) = self.robots[i].node_mut().poll_transmit(now) {
                 let to = match transmit.destination {
                     Destination::Broadcast => {
                         self.counts.beacons_sent += 1;
@@ -238,44 +227,37 @@ impl<'a> Trial<'a> {
             .after_step(&self.world, &fleet_step.world, self.messages);
     }
 
-    /// Robot `i`'s observation: where it is, whether it sees the goal, and the locations its
-    /// laser finds something standing on now (another robot, an obstacle not on the map).
-    fn observation(&mut self, i: usize) -> mrbp_cos::CosObservation {
-        let pose = self.world.pose(i);
-        let t = self.world.time();
-        let sees_goal = self.world.sees(i, self.scenario.goal);
-        let memory = &mut self.blocked[i];
-        // The navigator's latest scan (at most one laser period old); before the first one,
-        // a fresh scan.
-        match self.fleet.scan(i) {
-            Some(scan) => observation(self.model, pose, sees_goal, scan, memory, t),
-            None => observation(self.model, pose, sees_goal, &self.world.scan(i), memory, t),
+    /// Robot `i` senses at `now`: its pose, whether it sees the goal, and the navigator's
+    /// latest scan (at most one laser period old; before the first one, a fresh scan).
+    fn sense(&mut self, i: usize, now: Instant) {
+        if !self.robots[i].observation_due(now) {
+            return;
         }
+        let pose = self.world.pose(i);
+        let sees_goal = self.world.sees(i, self.scenario.goal);
+        let fresh;
+        let scan = match self.fleet.scan(i) {
+            Some(scan) => scan,
+            None => {
+                fresh = self.world.scan(i);
+                &fresh
+            }
+        };
+        self.robots[i].sense(now, pose, sees_goal, scan);
     }
 
     fn handle_node_events(&mut self, t: f64) {
-        for i in 0..self.nodes.len() {
-            while let Some(event) = self.nodes[i].poll_event() {
-                let what = match event {
-                    Event::AllocationChanged { to, .. } => {
+        for i in 0..self.robots.len() {
+            while let Some(event) = self.robots[i].poll_event() {
+                match event {
+                    RobotEvent::Target(target) => {
                         self.counts.allocation_changes += 1;
-                        let target = self.model.lattice().point(LocationId(to as u32));
                         self.fleet.set_target(i, Some(target), t);
                         self.measurement.allocation(t, i, target);
-                        continue;
                     }
-                    Event::DegenerateUpdate => {
-                        self.counts.degenerate_updates += 1;
-                        continue;
-                    }
-                    Event::NeighbourUp(j) => EventKind::NeighbourUp { neighbour: j.0 },
-                    Event::NeighbourDown(j) => EventKind::NeighbourDown { neighbour: j.0 },
-                    Event::RoleChanged { to, .. } => EventKind::Role {
-                        stage: to.stage(),
-                        predecessor: to.predecessor().map(|p| p.0),
-                    },
-                };
-                self.measurement.log(t, Some(i), what);
+                    RobotEvent::Degenerate => self.counts.degenerate_updates += 1,
+                    RobotEvent::Log(what) => self.measurement.log(t, Some(i), what),
+                }
             }
         }
     }
@@ -296,9 +278,9 @@ impl<'a> Trial<'a> {
         self.counts.datagrams_delivered = radio.delivered;
         self.counts.datagrams_dropped_by_radio = radio.dropped_total();
         self.counts.datagrams_dropped_by_nodes = self
-            .nodes
+            .robots
             .iter()
-            .map(|n| n.counters().dropped_total())
+            .map(|r| r.node().counters().dropped_total())
             .sum();
         let (report, records) = self.measurement.finish(
             self.scenario,
@@ -307,7 +289,10 @@ impl<'a> Trial<'a> {
             self.messages,
             self.counts,
         );
-        let belief = self.nodes.get(self.options.belief_robot).map(snapshot);
+        let belief = self
+            .robots
+            .get(self.options.belief_robot)
+            .map(|r| snapshot(r.node()));
         TrialOutcome {
             report,
             records,

@@ -1,0 +1,125 @@
+//! One robot's MRBP side as both drivers run it: its [`Node`], the observation it builds
+//! from its sensing ([`observation`]: its position, whether it sees the goal, what its laser
+//! rules out, remembered for [`BLOCKED_HOLD_S`]), handed to the node at most every observe
+//! period, and the node's events turned into what a driver acts on: a target in metres to
+//! drive to, and the events a run logs.
+//!
+//! The simulator's trial runner and a robot process over UDP each hold one `Robot` per robot
+//! and differ only in where datagrams, time and sensing come from.
+//!
+//! ```
+//! use std::path::Path;
+//! use std::sync::Arc;
+//! use mrbp_node::{Instant, RobotId};
+//! use mrbp_sim::robot::{Robot, RobotEvent};
+//! use mrbp_sim::world::World;
+//! use mrbp_sim::Scenario;
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper-1.toml");
+//! let scenario = Scenario::load(Path::new(path), None)?;
+//! let model = Arc::new(scenario.model(None)?);
+//! let world = World::new(scenario.map.clone(), scenario.mrbp.world_config(), &scenario.poses)?;
+//! let config = scenario.mrbp.node_config(7);
+//! let mut robot: Robot<u32> = Robot::new(RobotId(0), config, model, Instant::ZERO, 0.5)?;
+//! robot.sense(Instant::ZERO, world.pose(0), world.sees(0, scenario.goal), &world.scan(0));
+//! // Its first observation gives it an allocation: a target to drive to.
+//! let mut targets = std::iter::from_fn(|| robot.poll_event())
+//!     .filter(|e| matches!(e, RobotEvent::Target(_)));
+//! assert!(targets.next().is_some());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::sync::Arc;
+
+use mrbp_cos::{ChainOfSight, LocationId, Point};
+use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
+
+use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
+use crate::trial::EventKind;
+use crate::world::{LaserScan, Pose};
+
+/// One robot's node and observation builder.
+pub struct Robot<P: Copy + Eq + Ord> {
+    node: Node<ChainOfSight, P>,
+    model: Arc<ChainOfSight>,
+    blocked: BlockedMemory,
+    observe_period_us: u64,
+    next_observe_us: u64,
+}
+
+/// What the node's events mean to a driver.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RobotEvent {
+    /// The allocation moved: drive to this location.
+    Target(Point),
+    /// Something a run logs (a neighbour up or down, a new role).
+    Log(EventKind),
+    /// A belief or message fell back to uniform (counted, not logged).
+    Degenerate,
+}
+
+impl<P: Copy + Eq + Ord> Robot<P> {
+    /// Robot `id` with its node configured by `config`, started at `now`; it hands its node
+    /// an observation at most every `observe_period_s`.
+    pub fn new(
+        id: RobotId,
+        config: NodeConfig,
+        model: Arc<ChainOfSight>,
+        now: Instant,
+        observe_period_s: f64,
+    ) -> Result<Self, ConfigError> {
+        Ok(Self {
+            node: Node::new(id, config, model.clone(), now)?,
+            model,
+            blocked: BlockedMemory::new(BLOCKED_HOLD_S),
+            observe_period_us: (observe_period_s * 1e6).round() as u64,
+            next_observe_us: 0,
+        })
+    }
+
+    /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
+    /// node gets an observation when one is due.
+    pub fn sense(&mut self, now: Instant, pose: Pose, sees_goal: bool, scan: &LaserScan) {
+        let now_us = now.as_micros();
+        if now_us < self.next_observe_us {
+            return;
+        }
+        self.next_observe_us = now_us.saturating_add(self.observe_period_us);
+        let t = now_us as f64 * 1e-6;
+        let o = observation(&self.model, pose, sees_goal, scan, &mut self.blocked, t);
+        self.node.observe(now, o);
+    }
+
+    /// Whether an observation is due at `now` (a driver that builds a scan only for the node
+    /// asks first).
+    pub fn observation_due(&self, now: Instant) -> bool {
+        now.as_micros() >= self.next_observe_us
+    }
+
+    /// The next node event, as a driver acts on it.
+    pub fn poll_event(&mut self) -> Option<RobotEvent> {
+        let event = self.node.poll_event()?;
+        Some(match event {
+            Event::AllocationChanged { to, .. } => {
+                RobotEvent::Target(self.model.lattice().point(LocationId(to as u32)))
+            }
+            Event::NeighbourUp(j) => RobotEvent::Log(EventKind::NeighbourUp { neighbour: j.0 }),
+            Event::NeighbourDown(j) => RobotEvent::Log(EventKind::NeighbourDown { neighbour: j.0 }),
+            Event::RoleChanged { to, .. } => RobotEvent::Log(EventKind::Role {
+                stage: to.stage(),
+                predecessor: to.predecessor().map(|p| p.0),
+            }),
+            Event::DegenerateUpdate => RobotEvent::Degenerate,
+        })
+    }
+
+    /// The node, for its timers, datagrams and counters.
+    pub fn node(&self) -> &Node<ChainOfSight, P> {
+        &self.node
+    }
+
+    /// The node, to drive it.
+    pub fn node_mut(&mut self) -> &mut Node<ChainOfSight, P> {
+        &mut self.node
+    }
+}
