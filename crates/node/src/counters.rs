@@ -2,10 +2,12 @@
 
 use std::collections::BTreeMap;
 
+use serde::{Deserialize, Serialize};
+
 use crate::wire::{DecodeError, HeaderError, ReplayError, SparseError};
 
 /// Why a datagram was dropped (received) or not sent.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum DropReason {
     /// Shorter than a header (and tag).
     Truncated,
@@ -72,7 +74,8 @@ impl DropReason {
 }
 
 /// Running totals of one node.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Counters {
     /// Beacons sent.
     pub beacons_sent: u64,
@@ -103,7 +106,10 @@ impl Counters {
 
     /// Datagrams dropped for any reason.
     pub fn dropped_total(&self) -> u64 {
-        self.dropped.values().sum()
+        // Saturating: counters reported over a network are not trusted to be small.
+        self.dropped
+            .values()
+            .fold(0u64, |acc, &n| acc.saturating_add(n))
     }
 
     /// Every reason that dropped something, with its count, in a fixed order.

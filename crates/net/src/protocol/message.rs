@@ -1,5 +1,6 @@
 //! The messages of the world protocol (see the table in [`super`]).
 
+use mrbp_node::Counters;
 use mrbp_sim::nav::Recovery;
 use mrbp_sim::trial::EventKind;
 use serde::{Deserialize, Serialize};
@@ -253,24 +254,10 @@ impl NetEvent {
 pub struct RobotStatus {
     /// The robot's process id.
     pub pid: u32,
-    /// Beacons sent.
-    pub beacons_sent: u64,
-    /// Advice messages sent.
-    pub advice_sent: u64,
-    /// Messages sent that only shared the belief (the successor rule).
-    pub shares_sent: u64,
-    /// Beacons received and accepted.
-    pub beacons_received: u64,
-    /// Advice messages for this robot received and accepted.
-    pub advice_received: u64,
-    /// Shared beliefs without advice for this robot received and accepted.
-    pub shares_received: u64,
-    /// Beliefs or advice that fell back to uniform.
-    pub degenerate_updates: u64,
+    /// The node's counters: what it sent, received and dropped (zero before the node runs).
+    pub node: Counters,
     /// Allocation changes.
     pub allocation_changes: u64,
-    /// MRBP datagrams the node dropped, by reason (the reason's name), in a fixed order.
-    pub dropped: Vec<(String, u64)>,
     /// World-protocol datagrams that did not decode, or came from a stranger.
     pub bad_world_datagrams: u64,
     /// Size of a beacon datagram, bytes (0 before the first).

@@ -435,15 +435,7 @@ impl RobotProcess {
     fn status(&self) -> RobotStatus {
         let mut s = self.status.clone();
         if let Phase::Running { robot, .. } = &self.phase {
-            let c = robot.node().counters();
-            s.beacons_sent = c.beacons_sent;
-            s.advice_sent = c.advice_sent;
-            s.shares_sent = c.shares_sent;
-            s.beacons_received = c.beacons_received;
-            s.advice_received = c.advice_received;
-            s.shares_received = c.shares_received;
-            s.degenerate_updates = c.degenerate_updates;
-            s.dropped = c.drops().map(|(r, n)| (format!("{r:?}"), n)).collect();
+            s.node = robot.node().counters().clone();
         }
         s.cpu_s = own_cpu_seconds();
         s.wall_s = self.started.elapsed().as_secs_f64();

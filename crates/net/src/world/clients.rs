@@ -114,8 +114,8 @@ impl Clients {
     /// simulator counts as a message.
     pub fn messages(&self) -> u64 {
         self.statuses().flatten().fold(0, |acc: u64, s| {
-            acc.saturating_add(s.advice_sent)
-                .saturating_add(s.shares_sent)
+            acc.saturating_add(s.node.advice_sent)
+                .saturating_add(s.node.shares_sent)
         })
     }
 }
@@ -177,10 +177,9 @@ mod tests {
     fn forged_huge_message_counts_saturate() {
         let mut c = Clients::new(2);
         for i in 0..2 {
-            c.get_mut(i).status = Some(RobotStatus {
-                advice_sent: u64::MAX,
-                ..RobotStatus::default()
-            });
+            let mut status = RobotStatus::default();
+            status.node.advice_sent = u64::MAX;
+            c.get_mut(i).status = Some(status);
         }
         assert_eq!(c.messages(), u64::MAX);
     }

@@ -75,24 +75,24 @@ impl WorldOutcome {
 
 fn status_json(s: &RobotStatus) -> Value {
     let dropped: serde_json::Map<String, Value> = s
-        .dropped
-        .iter()
-        .map(|(r, n)| (r.clone(), Value::from(*n)))
+        .node
+        .drops()
+        .map(|(r, n)| (format!("{r:?}"), Value::from(n)))
         .collect();
     serde_json::json!({
-        "beacons_sent": s.beacons_sent,
-        "advice_sent": s.advice_sent,
-        "shares_sent": s.shares_sent,
-        "beacons_received": s.beacons_received,
-        "advice_received": s.advice_received,
-        "shares_received": s.shares_received,
+        "beacons_sent": s.node.beacons_sent,
+        "advice_sent": s.node.advice_sent,
+        "shares_sent": s.node.shares_sent,
+        "beacons_received": s.node.beacons_received,
+        "advice_received": s.node.advice_received,
+        "shares_received": s.node.shares_received,
         "allocation_changes": s.allocation_changes,
-        "degenerate_updates": s.degenerate_updates,
+        "degenerate_updates": s.node.degenerate_updates,
         "dropped": dropped,
         "bad_world_datagrams": s.bad_world_datagrams,
         "beacon_bytes": s.beacon_bytes,
         "advice_bytes_max": s.advice_bytes_max,
-        "advice_bytes_mean": if s.advice_sent > 0 { s.advice_bytes_total as f64 / s.advice_sent as f64 } else { 0.0 },
+        "advice_bytes_mean": if s.node.advice_sent > 0 { s.advice_bytes_total as f64 / s.node.advice_sent as f64 } else { 0.0 },
         "cpu_s": s.cpu_s,
         "wall_s": s.wall_s,
     })

@@ -381,8 +381,8 @@ impl<'a> WorldServer<'a> {
         } else {
             // Counters come from the robots: a forged one saturates, it does not overflow.
             counts.datagrams_delivered = reported.clone().fold(0u64, |acc, st| {
-                acc.saturating_add(st.beacons_received)
-                    .saturating_add(st.advice_received)
+                acc.saturating_add(st.node.beacons_received)
+                    .saturating_add(st.node.advice_received)
             });
         }
         self.stats.cpu_s = own_cpu_seconds();
@@ -405,18 +405,16 @@ impl<'a> WorldServer<'a> {
 /// Adds one robot's reported counters to the run's, saturating (a robot's word is not
 /// trusted to be small).
 fn add_status(counts: &mut Counts, st: &RobotStatus) {
-    counts.beacons_sent = counts.beacons_sent.saturating_add(st.beacons_sent);
+    counts.beacons_sent = counts.beacons_sent.saturating_add(st.node.beacons_sent);
     counts.degenerate_updates = counts
         .degenerate_updates
-        .saturating_add(st.degenerate_updates);
+        .saturating_add(st.node.degenerate_updates);
     counts.allocation_changes = counts
         .allocation_changes
         .saturating_add(st.allocation_changes);
-    let dropped = st
-        .dropped
-        .iter()
-        .fold(0u64, |acc, (_, n)| acc.saturating_add(*n));
-    counts.datagrams_dropped_by_nodes = counts.datagrams_dropped_by_nodes.saturating_add(dropped);
+    counts.datagrams_dropped_by_nodes = counts
+        .datagrams_dropped_by_nodes
+        .saturating_add(st.node.dropped_total());
 }
 
 #[cfg(test)]
@@ -425,11 +423,15 @@ mod tests {
 
     #[test]
     fn forged_huge_counters_saturate_instead_of_overflowing() {
+        let node = serde_json::from_value(serde_json::json!({
+            "beacons_sent": u64::MAX,
+            "degenerate_updates": u64::MAX,
+            "dropped": { "Truncated": u64::MAX, "BadTag": u64::MAX },
+        }))
+        .expect("counters as a robot could forge them");
         let st = RobotStatus {
-            beacons_sent: u64::MAX,
-            degenerate_updates: u64::MAX,
+            node,
             allocation_changes: u64::MAX,
-            dropped: vec![("A".into(), u64::MAX), ("B".into(), u64::MAX)],
             ..RobotStatus::default()
         };
         let mut counts = Counts::default();
