@@ -271,3 +271,50 @@ fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
         at(&net, "killed_at_s")
     );
 }
+
+/// Direct mode over real sockets applies the scenario's `[radio]` loss at the sender: a
+/// third of the copies are lost, as in a simulated run with the same radio, and the run
+/// still works.
+#[test]
+fn direct_mode_over_real_sockets_is_as_lossy_as_the_scenario_says() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().expect("temp dir");
+    let shipped = scenario("paper-3.toml");
+    let floor = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/floor.yaml");
+    let text = std::fs::read_to_string(&shipped)
+        .expect("the shipped scenario")
+        .replace("../maps/floor.yaml", floor.to_str().expect("utf-8"));
+    let lossy = dir.path().join("lossy.toml");
+    std::fs::write(&lossy, format!("{text}\n[radio]\nloss = 0.3\n")).expect("written");
+    let out = dir.path().join("out");
+    let args = [
+        "launch",
+        lossy.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--no-render",
+        "--radio",
+        "direct",
+        "--seed",
+        SEED,
+        "--time-scale",
+        "15",
+        "--duration",
+        "40",
+    ];
+    mrbp(&args, Duration::from_secs(180));
+    let run = read_json(&out.join("run.json"));
+    let counts = &run["counts"];
+    let lost = counts["datagrams_dropped_by_radio"]
+        .as_f64()
+        .expect("drops");
+    let delivered = counts["datagrams_delivered"].as_f64().expect("deliveries");
+    let share = lost / (lost + delivered);
+    assert!(
+        (0.2..0.4).contains(&share),
+        "{share:.3} of the copies lost ({lost} lost, {delivered} delivered): {counts}"
+    );
+    for r in run["robots"].as_array().expect("robots") {
+        assert!(r["net"]["radio_dropped"].as_u64().unwrap_or(0) > 0, "{r}");
+    }
+}

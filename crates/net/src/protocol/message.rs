@@ -258,6 +258,9 @@ pub struct RobotStatus {
     pub node: Counters,
     /// Allocation changes.
     pub allocation_changes: u64,
+    /// Direct mode: copies of its datagrams its sender-side medium lost (the scenario's
+    /// `[radio]` loss).
+    pub radio_dropped: u64,
     /// World-protocol datagrams that did not decode, or came from a stranger.
     pub bad_world_datagrams: u64,
     /// Size of a beacon datagram, bytes (0 before the first).

@@ -11,6 +11,7 @@ use mrbp_sim::robot::{Robot, RobotEvent};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
+use super::direct_radio::DirectRadio;
 use super::{RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
 use crate::clock::{time_scale_ok, SimClock};
 use crate::cpu::own_cpu_seconds;
@@ -53,13 +54,14 @@ pub fn run_robot(
 struct RobotProcess {
     config: RobotConfig,
     socket: UdpSocket,
-    own: Option<SocketAddr>,
     model: Arc<ChainOfSight>,
     navigator: Navigator,
     /// Routes by target, kept for when the allocation comes back to one (as the simulator's
     /// fleet keeps them).
     routes: RouteCache,
     node_config: mrbp_node::NodeConfig,
+    /// Direct mode's medium (the scenario's loss and latency, applied by the sender).
+    direct: Option<DirectRadio>,
     phase: Phase,
     scan: Option<LaserScan>,
     /// The other robots the latest scan shows, map frame (as the simulator's fleet sees them).
@@ -98,13 +100,26 @@ impl RobotProcess {
             ..params.node_config(seed)
         };
         node_config.validate()?;
+        let direct = match &config.radio {
+            RadioMode::Relay => None,
+            RadioMode::Direct { peers } => {
+                let seed = derive_seed(scenario.seed, "direct-radio", u64::from(config.id));
+                let me = config.id as usize;
+                Some(DirectRadio::new(
+                    scenario.radio.clone(),
+                    peers.clone(),
+                    me,
+                    seed,
+                )?)
+            }
+        };
         Ok(Self {
-            own: socket.local_addr().ok(),
             routes: RouteCache::new(nav.route_cache_bytes),
             navigator: Navigator::new(space, &world, nav),
             socket,
             model,
             node_config,
+            direct,
             phase: Phase::Joining,
             scan: None,
             seen: Vec::new(),
@@ -160,14 +175,19 @@ impl RobotProcess {
                 self.hello();
             }
             let wait = match &mut self.phase {
-                Phase::Running { robot, clock, .. } => robot
-                    .node()
-                    .poll_timeout()
-                    .map_or(Duration::from_millis(50), |due| clock.wall_until(due)),
+                Phase::Running { robot, clock, .. } => {
+                    let radio_due = self.direct.as_ref().and_then(DirectRadio::next_due_us);
+                    let due = robot.node().poll_timeout().map(|d| d.as_micros());
+                    let next = due.into_iter().chain(radio_due).min();
+                    next.map_or(Duration::from_millis(50), |us| {
+                        clock.wall_until(mrbp_node::Instant::from_micros(us))
+                    })
+                }
                 _ => Duration::from_millis(50),
             };
             self.receive(wait.min(Duration::from_millis(50)))?;
             self.timers();
+            self.deliver_due();
         }
         self.send_status();
         Ok(())
@@ -367,12 +387,12 @@ impl RobotProcess {
             match t.destination {
                 Destination::Broadcast => {
                     self.status.beacon_bytes = len;
-                    self.broadcast(t.payload);
+                    self.broadcast(now.as_micros(), t.payload);
                 }
                 Destination::Unicast(peer) => {
                     self.status.advice_bytes_max = self.status.advice_bytes_max.max(len);
                     self.status.advice_bytes_total += u64::from(len);
-                    self.unicast(peer, t.payload);
+                    self.unicast(now.as_micros(), peer, t.payload);
                 }
             }
         }
@@ -395,24 +415,45 @@ impl RobotProcess {
         }
     }
 
-    fn broadcast(&self, payload: Vec<u8>) {
-        match &self.config.radio {
-            RadioMode::Relay => self.to_world(&ToWorld::Radio { to: None, payload }),
-            RadioMode::Direct { peers } => {
-                for &p in peers.iter().filter(|&&p| Some(p) != self.own) {
-                    self.send_raw(p, &payload);
-                }
+    fn broadcast(&mut self, now_us: u64, payload: Vec<u8>) {
+        match &mut self.direct {
+            None => self.to_world(&ToWorld::Radio { to: None, payload }),
+            Some(direct) => {
+                direct.send(now_us, None, payload);
+                self.deliver_due();
             }
         }
     }
 
-    fn unicast(&self, peer: Peer, payload: Vec<u8>) {
-        match peer {
-            Peer::Robot(j) => self.to_world(&ToWorld::Radio {
+    fn unicast(&mut self, now_us: u64, peer: Peer, payload: Vec<u8>) {
+        match (peer, &mut self.direct) {
+            (Peer::Robot(j), _) => self.to_world(&ToWorld::Radio {
                 to: Some(j),
                 payload,
             }),
-            Peer::Socket(addr) => self.send_raw(addr, &payload),
+            (Peer::Socket(addr), Some(direct)) => {
+                if direct.send(now_us, Some(addr), payload.clone()) {
+                    self.deliver_due();
+                } else {
+                    // Not a robot of the team's list: no medium to model, straight out.
+                    self.send_raw(addr, &payload);
+                }
+            }
+            (Peer::Socket(addr), None) => self.send_raw(addr, &payload),
+        }
+    }
+
+    /// Direct mode: the copies the medium lets through that are due by now go out.
+    fn deliver_due(&mut self) {
+        let (Some(direct), Phase::Running { clock, .. }) = (&mut self.direct, &mut self.phase)
+        else {
+            return;
+        };
+        let now_us = clock.now().as_micros();
+        while let Some((to, payload)) = direct.poll(now_us) {
+            if let Err(e) = self.socket.send_to(&payload, to) {
+                tracing::debug!("send to {to} failed: {e}");
+            }
         }
     }
 
@@ -436,6 +477,9 @@ impl RobotProcess {
         let mut s = self.status.clone();
         if let Phase::Running { robot, .. } = &self.phase {
             s.node = robot.node().counters().clone();
+            if let Some(direct) = &self.direct {
+                s.radio_dropped = direct.counters().dropped_total();
+            }
         }
         s.cpu_s = own_cpu_seconds();
         s.wall_s = self.started.elapsed().as_secs_f64();

@@ -9,6 +9,7 @@
 //! counters. It exits when the world says the run is over, or when the world has been silent
 //! for [`WORLD_SILENCE`].
 
+mod direct_radio;
 mod driver;
 
 use std::net::SocketAddr;
@@ -32,6 +33,8 @@ pub enum RadioMode {
     Relay,
     /// Straight to the other robots: a broadcast is one copy to every address of `peers`
     /// (loopback has no broadcast), advice goes to the address a peer's datagrams came from.
+    /// The sender applies the scenario's `[radio]` loss, duplication, latency and
+    /// reordering (not its range: a sender does not know where its receivers are).
     Direct {
         /// Every robot's well-known address (this robot's own is skipped).
         peers: Vec<SocketAddr>,
@@ -78,6 +81,9 @@ pub enum RobotError {
     /// The node refused its configuration.
     #[error("node configuration: {0}")]
     Node(#[from] ConfigError),
+    /// The scenario's `[radio]` cannot drive direct mode's medium.
+    #[error("radio: {0}")]
+    Radio(#[from] mrbp_sim::radio::RadioError),
     /// The id is not one of the scenario's robots.
     #[error("robot id {id} is not in the scenario's team of {robots}")]
     NoSuchRobot {

@@ -89,6 +89,7 @@ fn status_json(s: &RobotStatus) -> Value {
         "allocation_changes": s.allocation_changes,
         "degenerate_updates": s.node.degenerate_updates,
         "dropped": dropped,
+        "radio_dropped": s.radio_dropped,
         "bad_world_datagrams": s.bad_world_datagrams,
         "beacon_bytes": s.beacon_bytes,
         "advice_bytes_max": s.advice_bytes_max,

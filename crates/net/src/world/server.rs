@@ -384,6 +384,9 @@ impl<'a> WorldServer<'a> {
                 acc.saturating_add(st.node.beacons_received)
                     .saturating_add(st.node.advice_received)
             });
+            counts.datagrams_dropped_by_radio = reported
+                .clone()
+                .fold(0u64, |acc, st| acc.saturating_add(st.radio_dropped));
         }
         self.stats.cpu_s = own_cpu_seconds();
         let (report, records) = self.measurement.finish(
