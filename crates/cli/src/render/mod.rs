@@ -1,6 +1,6 @@
 //! Pictures of the chain-of-sight task: PNG figures and the animated GIF of a run.
 //!
-//! A [`Canvas`] is a plain RGB raster painted with anti-aliased shapes and a built-in 5 x 7
+//! A `Canvas` (canvas.rs) is a plain RGB raster painted with anti-aliased shapes and a built-in 5 x 7
 //! font; a `MapView` (view.rs) places a `GridMap` on it (metres to pixels, y flipped). The figures the
 //! subcommands write are built by [`render_plan`], [`render_beliefs`] and [`render_run`]
 //! from plain data, and [`GifRecorder`] animates a run frame by frame.

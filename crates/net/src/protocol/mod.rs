@@ -16,7 +16,10 @@
 //! | robot -> world | [`ToWorld::Radio`] | relay mode, per MRBP datagram | broadcast or recipient id, the datagram |
 //! | world -> robot | [`ToRobot::Deliver`] | relay mode, when the radio delivers | sender id, the datagram |
 //! | world -> robot | [`ToRobot::Shutdown`] | end of the run | nothing |
-//! | launcher -> world | [`ToWorld::Kill`] | right after the launcher killed a robot process | robot id |
+//!
+//! No datagram orders a kill: the world decides the faults itself, by the simulator's rule,
+//! and says so on its standard output (`WorldLine::Killed`, [`crate::progress`]) for the
+//! launcher, which then kills the process.
 //!
 //! A datagram that does not decode exactly is dropped and counted by its receiver
 //! ([`DecodeError`]); nothing a peer sends can make either side panic.
