@@ -262,6 +262,22 @@ impl ChainOfSight {
             self.params.distance_floor,
         )
     }
+
+    /// [`observe`](Self::observe), reusing `previous`'s geodesic distances when the robot has
+    /// not moved since (the same position, bit for bit): a parked robot re-observes twice a
+    /// second, and the lattice Dijkstra is most of what an observation costs.
+    pub fn observe_after(
+        &self,
+        previous: Option<&CosObservation>,
+        position: Point,
+        sees_goal: bool,
+        blocked: Vec<LocationId>,
+    ) -> CosObservation {
+        match previous {
+            Some(p) if p.position() == position => p.with_sensing(sees_goal, blocked),
+            _ => self.observe(position, sees_goal, blocked),
+        }
+    }
 }
 
 impl AllocationModel for ChainOfSight {

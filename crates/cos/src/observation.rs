@@ -48,6 +48,19 @@ impl CosObservation {
         }
     }
 
+    /// The same position and distances with another goal sighting and blocked set.
+    pub fn with_sensing(&self, sees_goal: bool, mut blocked: Vec<LocationId>) -> CosObservation {
+        blocked.sort_unstable();
+        blocked.dedup();
+        CosObservation {
+            position: self.position,
+            sees_goal,
+            blocked,
+            distance: self.distance.clone(),
+            distance_factor: self.distance_factor.clone(),
+        }
+    }
+
     /// The robot's position.
     pub fn position(&self) -> Point {
         self.position

@@ -31,7 +31,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{ChainOfSight, LocationId, Point};
+use mrbp_cos::{ChainOfSight, CosObservation, LocationId, Point};
 use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
 
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
@@ -45,6 +45,9 @@ pub struct Robot<P: Copy + Eq + Ord> {
     blocked: BlockedMemory,
     observe_period_us: u64,
     next_observe_us: u64,
+    /// The last observation handed to the node, whose distances a robot that has not moved
+    /// reuses.
+    last: Option<CosObservation>,
 }
 
 /// What the node's events mean to a driver.
@@ -74,6 +77,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             blocked: BlockedMemory::new(BLOCKED_HOLD_S),
             observe_period_us: (observe_period_s * 1e6).round() as u64,
             next_observe_us: 0,
+            last: None,
         })
     }
 
@@ -86,7 +90,17 @@ impl<P: Copy + Eq + Ord> Robot<P> {
         }
         self.next_observe_us = now_us.saturating_add(self.observe_period_us);
         let t = now_us as f64 * 1e-6;
-        let o = observation(&self.model, pose, sees_goal, scan, &mut self.blocked, t);
+        let previous = self.last.as_ref();
+        let o = observation(
+            &self.model,
+            previous,
+            pose,
+            sees_goal,
+            scan,
+            &mut self.blocked,
+            t,
+        );
+        self.last = Some(o.clone());
         self.node.observe(now, o);
     }
 

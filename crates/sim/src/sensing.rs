@@ -27,9 +27,11 @@ pub const BLOCKED_HOLD_S: f64 = 3.0;
 
 /// The node's observation: where the robot is, whether it sees the goal, and the locations
 /// its laser finds occupied now or found occupied in the last [`BLOCKED_HOLD_S`] (`memory`,
-/// one per robot, at time `t_s`).
+/// one per robot, at time `t_s`). The geodesic distances of the `previous` observation are
+/// reused when the robot has not moved since.
 pub fn observation(
     model: &ChainOfSight,
+    previous: Option<&CosObservation>,
     pose: Pose,
     sees_goal: bool,
     scan: &LaserScan,
@@ -37,7 +39,7 @@ pub fn observation(
     t_s: f64,
 ) -> CosObservation {
     let blocked = memory.remember(t_s, blocked_locations(model, pose, scan));
-    model.observe(pose.position(), sees_goal, blocked)
+    model.observe_after(previous, pose.position(), sees_goal, blocked)
 }
 
 /// The locations one robot's laser ruled out recently. A robot beside a body sees a
