@@ -46,8 +46,8 @@ pub use distance_field::DistanceField;
 pub use floor::{floor, FLOOR_HEIGHT, FLOOR_RESOLUTION, FLOOR_WIDTH};
 pub use floorplan::{generate_floor, FloorKind, FloorSpec, FloorSpecError};
 pub use format::{
-    load_bitmap, load_map, load_movingai, load_ros, parse_movingai, save_ros, save_ros_as,
-    MapError, RosImage,
+    load_bitmap, load_map, load_movingai, load_ros, parse_movingai, parse_ros, save_ros,
+    save_ros_as, MapError, RosImage, MAX_IMAGE_SIDE,
 };
 pub use free_space::FreeSpace;
 pub use grid::{Cell, GridError, GridMap, Point, EIGHT_NEIGHBOURS};

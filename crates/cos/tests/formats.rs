@@ -157,3 +157,37 @@ fn unknown_extensions_are_refused() {
     let err = load_map(Path::new("x.txt")).unwrap_err();
     assert!(matches!(err, MapError::UnknownFormat { .. }));
 }
+
+#[test]
+fn an_image_that_claims_gigapixels_is_refused_before_it_is_allocated() {
+    // A PNG header claiming 100000 x 100000 pixels, and nothing after it.
+    let mut png = vec![0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+    let mut chunk = b"IHDR".to_vec();
+    chunk.extend_from_slice(&100_000u32.to_be_bytes());
+    chunk.extend_from_slice(&100_000u32.to_be_bytes());
+    chunk.extend_from_slice(&[8, 0, 0, 0, 0]);
+    png.extend_from_slice(&13u32.to_be_bytes());
+    png.extend_from_slice(&chunk);
+    png.extend_from_slice(&crc32(&chunk).to_be_bytes());
+    let yaml = "image: big.png\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    let err = mrbp_cos::parse_ros(std::path::Path::new("maps/big.yaml"), yaml, |_| Ok(png))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("big.png") && err.contains("limit"), "{err}");
+}
+
+/// The PNG chunk checksum (CRC-32, polynomial 0xEDB88320).
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}

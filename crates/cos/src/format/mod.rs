@@ -12,7 +12,7 @@ use std::path::Path;
 pub use bitmap::load_bitmap;
 pub use error::MapError;
 pub use movingai::{load_movingai, parse_movingai};
-pub use ros::load_ros;
+pub use ros::{load_ros, parse_ros, MAX_IMAGE_SIDE};
 pub use write::{save_ros, save_ros_as, RosImage};
 
 use crate::GridMap;

@@ -53,13 +53,28 @@ pub fn load_ros(path: &Path) -> Result<GridMap, MapError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let yaml: RosYaml = serde_yaml_ng::from_str(&text).map_err(|e| MapError::Yaml {
+    parse_ros(path, &text, |image| {
+        std::fs::read(image).map_err(|source| MapError::Io {
+            path: image.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// A ROS map from its YAML `text` (read from `path`, which errors name and the image path is
+/// relative to) and the image's bytes, which `read_image` gets for the image's path.
+pub fn parse_ros(
+    path: &Path,
+    text: &str,
+    read_image: impl FnOnce(&Path) -> Result<Vec<u8>, MapError>,
+) -> Result<GridMap, MapError> {
+    let yaml: RosYaml = serde_yaml_ng::from_str(text).map_err(|e| MapError::Yaml {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
     let (negate, mode) = check(&yaml, path)?;
     let image_path = resolve(path, &yaml.image);
-    let img = open_image(&image_path)?;
+    let img = decode_image(&image_path, &read_image(&image_path)?)?;
     let origin = Point::new(yaml.origin[0], yaml.origin[1]);
     let occupied = classify(&img, |v, alpha| {
         if alpha == 0 && mode != Mode::Raw {
@@ -163,10 +178,28 @@ pub(crate) fn open_image(path: &Path) -> Result<DynamicImage, MapError> {
         path: path.to_path_buf(),
         source,
     })?;
-    image::load_from_memory(&bytes).map_err(|e| MapError::Image {
+    decode_image(path, &bytes)
+}
+
+/// The largest map image side, pixels: 16384 x 16384 cells is 820 x 820 m at 5 cm.
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
+
+/// Decodes a map image, refusing one larger than [`MAX_IMAGE_SIDE`] on a side before it is
+/// allocated (a few bytes of header can claim gigapixels).
+pub(crate) fn decode_image(path: &Path, bytes: &[u8]) -> Result<DynamicImage, MapError> {
+    let image_error = |message: String| MapError::Image {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+        message,
+    };
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| image_error(e.to_string()))?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_IMAGE_SIDE);
+    limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    limits.max_alloc = Some(1 << 30);
+    reader.limits(limits);
+    reader.decode().map_err(|e| image_error(e.to_string()))
 }
 
 /// Occupancy of every cell, row-major from the bottom row (the image's last row), from a
