@@ -201,9 +201,17 @@ pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Norm
     // Summing in f64 keeps the result exact enough for vectors of 10^5 states and more.
     let sum: f64 = weights.iter().map(|&w| w as f64).sum();
     if sum > 0.0 && sum.is_finite() {
-        let inv = (1.0 / sum) as f32;
-        for w in weights.iter_mut() {
-            *w *= inv;
+        let inv = 1.0 / sum;
+        if inv <= f64::from(f32::MAX) {
+            let inv = inv as f32;
+            for w in weights.iter_mut() {
+                *w *= inv;
+            }
+        } else {
+            // A sum of subnormals: its inverse does not fit an f32 (the fuzzer found one).
+            for w in weights.iter_mut() {
+                *w = (f64::from(*w) * inv) as f32;
+            }
         }
         Normalisation::Normal
     } else {
@@ -231,6 +239,14 @@ fn fill_uniform(weights: &mut [f32], allowed: Option<&[bool]>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn subnormal_weights_normalise_to_a_distribution() {
+        let mut w = vec![1e-45f32, 2e-45, 0.0];
+        assert_eq!(normalise_in_place(&mut w, None), Normalisation::Normal);
+        assert!(w.iter().all(|p| p.is_finite()), "{w:?}");
+        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-3, "{w:?}");
+    }
 
     #[test]
     fn all_zero_weights_become_uniform_over_allowed_states_and_are_degenerate() {

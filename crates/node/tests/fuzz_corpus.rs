@@ -33,3 +33,28 @@ fn every_seed_of_the_decode_corpus_decodes_as_its_name_says() {
         );
     }
 }
+
+/// The signed target's corpus (datagram bodies the target signs): each, signed with the
+/// target's key, decodes or errs without a panic, and the `valid-*` seeds decode.
+#[test]
+fn every_body_of_the_signed_corpus_signed_decodes_or_errs() {
+    let key = mrbp_node::wire::TeamKey::new([5; 32]);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/decode_signed");
+    let mut valid = 0;
+    for entry in fs::read_dir(&dir).expect("the corpus is committed") {
+        let path = entry.expect("a readable directory entry").path();
+        let mut bytes = fs::read(&path).expect("a readable seed");
+        let tag = key.tag(&bytes);
+        bytes.extend_from_slice(&tag);
+        let result = decode(&bytes, Some(&key), 16);
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
+        if name.starts_with("valid-") {
+            assert!(result.is_ok(), "{name}: {result:?}");
+            valid += 1;
+        }
+    }
+    assert_eq!(valid, 3, "the three seeds");
+}

@@ -20,7 +20,7 @@ impl TeamKey {
     }
 
     /// The tag of `message`.
-    pub(crate) fn tag(&self, message: &[u8]) -> [u8; TAG_LEN] {
+    pub fn tag(&self, message: &[u8]) -> [u8; TAG_LEN] {
         let full = self.mac(message).finalize().into_bytes();
         let mut tag = [0u8; TAG_LEN];
         tag.copy_from_slice(&full[..TAG_LEN]);
