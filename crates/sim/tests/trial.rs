@@ -5,9 +5,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 use mrbp_sim::trial::{run_trial, TrialOptions, TrialOutcome};
-use mrbp_sim::world::clearance;
 use mrbp_sim::{Scenario, ScenarioSource};
 use sha2::{Digest, Sha256};
+
+#[path = "support/invariants.rs"]
+mod invariants;
 
 fn scenario(seed: u64, duration_s: f64) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
@@ -48,44 +50,8 @@ fn the_same_scenario_and_seed_give_byte_identical_run_json_and_poses_csv() {
 fn a_run_never_puts_a_robot_in_a_wall_or_on_another_robot_and_never_teleports() {
     let s = scenario(1, 60.0);
     let outcome = run(&s);
-    let radius = s.mrbp.robot_radius_m;
-    let top_speed = 0.5;
-    let mut last: Vec<Option<(f64, f64, f64)>> = vec![None; s.poses.len()];
-    let mut now: Vec<(f64, f64)> = Vec::new();
-    let mut now_t = f64::NAN;
-    let mut moved = 0.0;
-    for line in outcome.records.poses.as_csv().lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        let (t, robot, x, y) = (v[0], v[1] as usize, v[2], v[3]);
-        if t != now_t {
-            now.clear();
-            now_t = t;
-        }
-        // The log rounds to 0.1 mm: allow that much.
-        let c = clearance(&s.map, mrbp_cos::Point::new(x, y), radius);
-        assert!(
-            c >= radius - 2e-4,
-            "robot {robot} at t = {t}: {c} m from a wall"
-        );
-        for &(ox, oy) in &now {
-            let d = ((x - ox).powi(2) + (y - oy).powi(2)).sqrt();
-            assert!(
-                d >= 2.0 * radius - 2e-4,
-                "robots overlap at t = {t}: {d} m apart"
-            );
-        }
-        now.push((x, y));
-        if let Some((lt, lx, ly)) = last[robot] {
-            let step = ((x - lx).powi(2) + (y - ly).powi(2)).sqrt();
-            moved += step;
-            assert!(
-                step <= top_speed * (t - lt) + 2e-4,
-                "robot {robot} moved {step} m in {} s",
-                t - lt
-            );
-        }
-        last[robot] = Some((t, x, y));
-    }
+    let csv = outcome.records.poses.as_csv();
+    let moved = invariants::check_poses(&s.map, csv, s.mrbp.robot_radius_m, 0.5);
     assert!(
         moved > 1.0,
         "the robots drove ({moved} m): the checks saw motion"
