@@ -12,6 +12,7 @@ use std::io::{BufRead, BufReader};
 use std::net::{SocketAddr, UdpSocket};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
+use std::str::FromStr;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -50,12 +51,45 @@ pub struct LaunchArgs {
     /// Overrides the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Start a second process claiming a live robot's id, `ID@SECONDS` (sim time): the world
+    /// must refuse it (counted as `refused_hellos` in run.json) while the team works on.
+    /// Repeatable.
+    #[arg(long)]
+    pub impostor: Vec<Impostor>,
     /// The team key file, handed to every robot.
     #[arg(long)]
     pub key_file: Option<PathBuf>,
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
+}
+
+/// A process that claims robot `id`'s identity at sim time `at_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impostor {
+    /// The id it claims.
+    pub id: u32,
+    /// Sim seconds.
+    pub at_s: f64,
+}
+
+impl FromStr for Impostor {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (id, at) = s
+            .split_once('@')
+            .ok_or_else(|| format!("`{s}`: expected ID@SECONDS"))?;
+        let id = id
+            .parse()
+            .map_err(|_| format!("`{id}` is not a robot id"))?;
+        let at_s = at
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite() && *t >= 0.0)
+            .ok_or_else(|| format!("`{at}` is not a non-negative number of seconds"))?;
+        Ok(Impostor { id, at_s })
+    }
 }
 
 /// Wall time to wait for the world's first line (it builds or reads the model first).
@@ -78,41 +112,47 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let mut children = Children::new();
 
-    let mut world = world_command(&exe, &args, &cache);
-    world
-        .stdout(Stdio::piped())
-        .stderr(log_file(&dir, "world.log")?);
-    let w = children.adopt("world", world.spawn().context("cannot start the world")?);
-    let lines = read_lines(children.child_mut(w).stdout.take());
-    let world_addr = match lines.recv_timeout(WORLD_START) {
-        Ok(WorldLine::Listening { addr }) => addr,
-        _ => bail!(
-            "the world did not say where it listens; see {}",
-            dir.path("world.log").display()
-        ),
-    };
-
+    let (w, lines, world_addr) = start_world(&exe, &args, &cache, &dir, &mut children)?;
     let peers = match args.radio {
         RadioArg::Relay => Vec::new(),
         RadioArg::Direct => free_ports(n)?,
     };
-    let mut robots = Vec::with_capacity(n);
-    for id in 0..n {
-        let mut robot = robot_command(&exe, &args, &cache, id, world_addr, &peers);
-        robot
-            .stdout(Stdio::null())
-            .stderr(log_file(&dir, &format!("robot-{id}.log"))?);
-        let child = robot
-            .spawn()
-            .with_context(|| format!("cannot start robot {id}"))?;
-        robots.push(children.adopt(format!("robot {id}"), child));
+    if let Some(i) = args.impostor.iter().find(|i| i.id as usize >= n) {
+        bail!("--impostor {}@..: the team has robots 0 to {}", i.id, n - 1);
     }
+    let spawner = Spawner {
+        exe: &exe,
+        args: &args,
+        cache: &cache,
+        dir: &dir,
+        world: world_addr,
+        peers: &peers,
+    };
+    let robots = (0..n)
+        .map(|id| spawner.spawn(id as u32, "robot", &mut children))
+        .collect::<anyhow::Result<Vec<usize>>>()?;
     let pids: Vec<u32> = robots.iter().map(|&k| children.pid(k)).collect();
 
     let duration = args.duration.unwrap_or(scenario.duration_s);
     let deadline =
         Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
-    let success = watch(&lines, deadline, &mut children, &robots, &pids)?;
+    let mut impostors = args.impostor.clone();
+    let mut on_tick = |t: f64, children: &mut Children| -> anyhow::Result<()> {
+        for i in impostors.iter().filter(|i| i.at_s <= t) {
+            spawner.spawn(i.id, "impostor", children)?;
+            eprintln!("started an impostor of robot {} at {t:.1} s", i.id);
+        }
+        impostors.retain(|i| i.at_s > t);
+        Ok(())
+    };
+    let success = watch(
+        &lines,
+        deadline,
+        &mut children,
+        &robots,
+        &pids,
+        &mut on_tick,
+    )?;
     let world_status = children.wait_timeout(w, EXIT_GRACE + Duration::from_secs(30))?;
     for &k in &robots {
         children.wait_timeout(k, EXIT_GRACE)?;
@@ -132,11 +172,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
         radio_name(args.radio),
         args.out.display()
     );
-    Ok(if success {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(ExitCode::from(u8::from(!success)))
 }
 
 /// The world process's command line (its output and log are the caller's).
@@ -165,6 +201,56 @@ fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
         world.arg("--kill").arg(kill.to_string());
     }
     world
+}
+
+/// Starts the world process; returns its index in `children`, its progress lines and the
+/// address it listens on.
+fn start_world(
+    exe: &Path,
+    args: &LaunchArgs,
+    cache: &Path,
+    dir: &RunDir,
+    children: &mut Children,
+) -> anyhow::Result<(usize, mpsc::Receiver<WorldLine>, SocketAddr)> {
+    let mut world = world_command(exe, args, cache);
+    world
+        .stdout(Stdio::piped())
+        .stderr(log_file(dir, "world.log")?);
+    let w = children.adopt("world", world.spawn().context("cannot start the world")?);
+    let lines = read_lines(children.child_mut(w).stdout.take());
+    match lines.recv_timeout(WORLD_START) {
+        Ok(WorldLine::Listening { addr }) => Ok((w, lines, addr)),
+        _ => bail!(
+            "the world did not say where it listens; see {}",
+            dir.path("world.log").display()
+        ),
+    }
+}
+
+/// What starting a robot process takes.
+struct Spawner<'a> {
+    exe: &'a Path,
+    args: &'a LaunchArgs,
+    cache: &'a Path,
+    dir: &'a RunDir,
+    world: SocketAddr,
+    peers: &'a [SocketAddr],
+}
+
+impl Spawner<'_> {
+    /// Starts a process as robot `id` (`what`: `robot`, or `impostor` for a second one with
+    /// a live id), logging to `WHAT-ID.log`; returns its index in `children`.
+    fn spawn(&self, id: u32, what: &str, children: &mut Children) -> anyhow::Result<usize> {
+        let a = self.args;
+        let mut robot = robot_command(self.exe, a, self.cache, id as usize, self.world, self.peers);
+        robot
+            .stdout(Stdio::null())
+            .stderr(log_file(self.dir, &format!("{what}-{id}.log"))?);
+        let child = robot
+            .spawn()
+            .with_context(|| format!("cannot start {what} {id}"))?;
+        Ok(children.adopt(format!("{what} {id}"), child))
+    }
 }
 
 /// Robot `id`'s command line: the world at `world_addr`, and in direct mode its own port
@@ -202,16 +288,19 @@ fn robot_command(
 
 /// Follows the world's lines until it says the run finished (or the deadline passes, or it
 /// goes silent for good), killing the process of every robot the world says a fault
-/// killed. Returns whether the world reported a success.
+/// killed, and handing every progress tick to `on_tick`. Returns whether the world reported
+/// a success.
 fn watch(
     lines: &mpsc::Receiver<WorldLine>,
     deadline: Instant,
     children: &mut Children,
     robots: &[usize],
     pids: &[u32],
+    on_tick: &mut dyn FnMut(f64, &mut Children) -> anyhow::Result<()>,
 ) -> anyhow::Result<bool> {
     while Instant::now() < deadline {
         match lines.recv_timeout(Duration::from_millis(500)) {
+            Ok(WorldLine::Tick(tick)) => on_tick(tick.t, children)?,
             Ok(WorldLine::Killed { robot, t }) => {
                 if let Some(&k) = robots.get(robot as usize) {
                     children.kill(k)?;

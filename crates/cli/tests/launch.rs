@@ -272,9 +272,9 @@ fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
     );
 }
 
-/// Direct mode over real sockets applies the scenario's `[radio]` loss at the sender: a
-/// third of the copies are lost, as in a simulated run with the same radio, and the run
-/// still works.
+/// Direct mode over real sockets applies the scenario's `[radio]` loss at the sender: at
+/// 30% loss about that share of the copies is lost, as in a simulated run with the same
+/// radio, and the chain forms all the same.
 #[test]
 fn direct_mode_over_real_sockets_is_as_lossy_as_the_scenario_says() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -317,4 +317,37 @@ fn direct_mode_over_real_sockets_is_as_lossy_as_the_scenario_says() {
     for r in run["robots"].as_array().expect("robots") {
         assert!(r["net"]["radio_dropped"].as_u64().unwrap_or(0) > 0, "{r}");
     }
+    assert!(
+        run["chain_formed_at_s"].is_number(),
+        "no chain at 30% loss: {run:#}"
+    );
+}
+
+/// A second process claiming a live robot's id is refused by the world and counted, and the
+/// team it tried to join forms its chain all the same.
+#[test]
+fn an_impostor_with_a_live_id_is_refused_and_counted_and_the_team_works_on() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "paper-1.toml",
+        out.path(),
+        &[
+            "--seed",
+            SEED,
+            "--time-scale",
+            "15",
+            "--duration",
+            "60",
+            "--impostor",
+            "0@5",
+        ],
+    );
+    assert!(
+        run["net"]["refused_hellos"].as_u64().unwrap_or(0) >= 1,
+        "the impostor was not refused: {:#}",
+        run["net"]
+    );
+    assert!(run["chain_formed_at_s"].is_number(), "no chain: {run:#}");
+    assert!(out.path().join("impostor-0.log").exists());
 }

@@ -10,6 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
+use crate::world::clearance;
 use crate::MrbpParams;
 
 /// Starts tried before giving up.
@@ -167,6 +168,13 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
             }
             let seer = *chain.last().expect("a chain in range has a robot");
             let at = model.lattice().point(seer);
+            // Robot 0 stands there, written to the millimetre: the scenario's own check must
+            // accept that pose (a location of the inflated grid can lie a hair closer to a
+            // wall than a body's radius; the soak found one).
+            let at = Point::new((at.x * 1e3).round() / 1e3, (at.y * 1e3).round() / 1e3);
+            if clearance(map, at, radius) < radius {
+                continue;
+            }
             let lo = (*draw.team.start()).max(chain.len());
             let robots = rng.random_range(lo..=*draw.team.end());
             return Ok(DrawnScenario {

@@ -1,15 +1,15 @@
 //! A soak of the simulator: random scenarios on generated floors (offices and halls, random
 //! teams, radio loss and range, a kill), each run to its end with the physical invariants
 //! checked on every sample (`support/invariants.rs`) and the summary checked for sense. The
-//! seeds are fixed, chosen before looking at any outcome; a few run in every test run, many
-//! with `cargo test --release -p mrbp-sim --test soak -- --ignored`.
+//! seeds are fixed, chosen before looking at any outcome; six run in every test run, a
+//! thousand with `cargo test --release -p mrbp-sim --test soak -- --ignored`.
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use mrbp_cos::{generate_floor, FloorKind, FloorSpec};
-use mrbp_sim::trial::{run_trial, Method, TrialOptions};
+use mrbp_sim::trial::{run_trial, Method, TrialError, TrialOptions};
 use mrbp_sim::{
     derive_seed, draw_scenario, MrbpParams, ScenarioDraw, ScenarioFile, ScenarioSource,
 };
@@ -18,7 +18,8 @@ use mrbp_sim::{
 mod invariants;
 
 /// One random scenario from `seed`: its floor, team, radio and fault, run for `duration_s`.
-/// Returns the metres the robots drove, `None` when the floor holds no scenario to draw.
+/// Returns the metres the robots drove, `None` when the floor holds no scenario to draw or
+/// the baseline drawn cannot assign the team (both clean errors, counted by the caller).
 fn soak_one(seed: u64, duration_s: f64) -> Option<f64> {
     let pick = |what: &str, n: u64| derive_seed(seed, what, 0) % n;
     let kind = if pick("kind", 2) == 0 {
@@ -86,8 +87,15 @@ fn soak_one(seed: u64, duration_s: f64) -> Option<f64> {
         method,
         ..TrialOptions::default()
     };
-    let outcome = run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(()))
-        .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+    let outcome = match run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(())) {
+        Ok(outcome) => outcome,
+        // A baseline that cannot assign says so, as the harness records it: a clean error.
+        Err(TrialError::Assignment(e)) => {
+            eprintln!("seed {seed}: the baseline cannot assign ({e})");
+            return None;
+        }
+        Err(e) => panic!("seed {seed}: {e}"),
+    };
     let top_speed = scenario.mrbp.world_config().max_speed;
     let radius = scenario.mrbp.robot_radius_m;
     let moved = invariants::check_poses(
@@ -136,11 +144,13 @@ fn soak(seeds: impl Iterator<Item = u64>, duration_s: f64) {
 
 #[test]
 fn a_few_random_scenarios_keep_every_invariant() {
-    soak([11, 12, 13, 14, 15, 16].into_iter(), 60.0);
+    // 1053: the draw once put robot 0 a hair closer to a wall than its radius, and the
+    // scenario it wrote did not load.
+    soak([11, 12, 13, 14, 15, 16, 1053].into_iter(), 60.0);
 }
 
 #[test]
 #[ignore = "a long soak: run with --release -- --ignored"]
-fn many_random_scenarios_keep_every_invariant() {
-    soak(1000..1050, 120.0);
+fn a_thousand_random_scenarios_keep_every_invariant() {
+    soak(1000..2000, 60.0);
 }

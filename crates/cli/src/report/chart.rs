@@ -12,7 +12,7 @@ use std::sync::Once;
 
 use anyhow::Context as _;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
@@ -145,6 +145,33 @@ impl Chart {
             // At the band's top left: the legend takes the top right.
             chart.draw_series([Text::new(label.clone(), (0.02, *hi), style)])?;
         }
+        self.marks(&mut chart, y_lo)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FAMILY, 15))
+            .background_style(WHITE.mix(0.85))
+            .border_style(AXIS)
+            .draw()?;
+        // Category names under the axis, every other one a line lower so that long names
+        // do not run into each other.
+        let style =
+            TextStyle::from((FAMILY, 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        for (c, label) in self.categories.iter().enumerate() {
+            let (px, py) = chart.backend_coord(&(c as f64 + 0.5, y_lo));
+            let py = py + 8 + if c % 2 == 1 { 18 } else { 0 };
+            root.draw(&Text::new(label.clone(), (px, py), style.clone()))?;
+        }
+        Ok(())
+    }
+
+    /// Every series' marks: per category a bar with its value over it, or a dot per value and
+    /// the median as a black bar across; each series named for the legend.
+    fn marks<DB, CT>(&self, chart: &mut ChartContext<'_, DB, CT>, y_lo: f64) -> DrawResult<DB>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
         let slot = 1.0 - f64::from(GAP_W) / f64::from(self.series.len() as u32 * SLOT_W + GAP_W);
         let per_series = slot / self.series.len().max(1) as f64;
         let value_style = TextStyle::from((FAMILY, 13).into_font())
@@ -190,22 +217,6 @@ impl Chart {
             chart.draw_series(labels)?;
             chart.draw_series(dots)?;
             chart.draw_series(medians)?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FAMILY, 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(AXIS)
-            .draw()?;
-        // Category names under the axis, every other one a line lower so that long names
-        // do not run into each other.
-        let style =
-            TextStyle::from((FAMILY, 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
-        for (c, label) in self.categories.iter().enumerate() {
-            let (px, py) = chart.backend_coord(&(c as f64 + 0.5, y_lo));
-            let py = py + 8 + if c % 2 == 1 { 18 } else { 0 };
-            root.draw(&Text::new(label.clone(), (px, py), style.clone()))?;
         }
         Ok(())
     }
