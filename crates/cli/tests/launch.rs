@@ -274,7 +274,7 @@ fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
 
 /// Direct mode over real sockets applies the scenario's `[radio]` loss at the sender: at
 /// 30% loss about that share of the copies is lost, as in a simulated run with the same
-/// radio, and the chain forms all the same.
+/// radio, and the robots still talk and allocate.
 #[test]
 fn direct_mode_over_real_sockets_is_as_lossy_as_the_scenario_says() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
