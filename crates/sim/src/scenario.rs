@@ -399,7 +399,7 @@ fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, S
 
 /// Whether a robot's disc at `p` touches no occupied cell: the world's own test, so that a
 /// scenario that passes here is one the world accepts.
-fn body_fits(map: &GridMap, p: Point, radius: f64) -> bool {
+pub(crate) fn body_fits(map: &GridMap, p: Point, radius: f64) -> bool {
     clearance(map, p, radius) >= radius
 }
 

@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
-use crate::world::clearance;
+use crate::scenario::body_fits;
 use crate::MrbpParams;
 
 /// Starts tried before giving up.
@@ -110,19 +110,7 @@ pub enum DrawError {
 
 /// Draws a scenario on `map` (the same draw, map and seed give the same scenario).
 pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario, DrawError> {
-    let ranges = |reason| DrawError::Ranges {
-        chain: draw.chain_robots.clone(),
-        team: draw.team.clone(),
-        reason,
-    };
-    if draw.chain_robots.is_empty() || draw.team.is_empty() || *draw.chain_robots.start() == 0 {
-        return Err(ranges("a range is empty or allows a chain of none"));
-    }
-    if draw.team.end() < draw.chain_robots.start() {
-        return Err(ranges(
-            "the largest team is smaller than the smallest chain",
-        ));
-    }
+    check_ranges(draw)?;
     let mut rng = ChaCha8Rng::seed_from_u64(draw.seed);
     let radius = draw.params.robot_radius_m;
     let body = FreeSpace::inflate(map, radius);
@@ -172,7 +160,7 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
             // accept that pose (a location of the inflated grid can lie a hair closer to a
             // wall than a body's radius; the soak found one).
             let at = Point::new((at.x * 1e3).round() / 1e3, (at.y * 1e3).round() / 1e3);
-            if clearance(map, at, radius) < radius {
+            if !body_fits(map, at, radius) {
                 continue;
             }
             let lo = (*draw.team.start()).max(chain.len());
@@ -192,6 +180,24 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
         tried,
         chain: draw.chain_robots.clone(),
     })
+}
+
+/// Whether the chain and team ranges can make a scenario at all.
+fn check_ranges(draw: &ScenarioDraw) -> Result<(), DrawError> {
+    let ranges = |reason| DrawError::Ranges {
+        chain: draw.chain_robots.clone(),
+        team: draw.team.clone(),
+        reason,
+    };
+    if draw.chain_robots.is_empty() || draw.team.is_empty() || *draw.chain_robots.start() == 0 {
+        return Err(ranges("a range is empty or allows a chain of none"));
+    }
+    if draw.team.end() < draw.chain_robots.start() {
+        return Err(ranges(
+            "the largest team is smaller than the smallest chain",
+        ));
+    }
+    Ok(())
 }
 
 fn heading(from: Point, to: Point) -> f64 {
