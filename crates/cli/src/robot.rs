@@ -1,5 +1,7 @@
 //! `mrbp robot`: one robot as its own process: its MRBP node and navigation over UDP,
-//! connected to a world server. Its log (start, end, counters) goes to stderr.
+//! connected to a world server. Its log (start, end, counters) goes to stderr. A launcher
+//! may hand it a control token in `MRBP_CONTROL_TOKEN`: then it obeys only a shutdown that
+//! carries it.
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -7,6 +9,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context as _;
+use mrbp_net::protocol::ControlToken;
 use mrbp_net::read_team_key;
 use mrbp_net::robot::{run_robot, RadioMode, RobotConfig};
 use mrbp_sim::Scenario;
@@ -67,11 +70,8 @@ pub fn run(args: RobotArgs) -> anyhow::Result<ExitCode> {
             peers: args.peers.clone(),
         },
     };
-    let epoch = args.epoch.unwrap_or_else(|| {
-        std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_secs() as u32)
-    });
+    let epoch = args.epoch.unwrap_or_else(mrbp_net::epoch_now);
+    let control_token = ControlToken::from_env()?;
     eprintln!(
         "robot {} (pid {}): world {}, radio {:?}, key {}, epoch {epoch}",
         args.id,
@@ -87,6 +87,7 @@ pub fn run(args: RobotArgs) -> anyhow::Result<ExitCode> {
         radio,
         team_key,
         epoch,
+        control_token,
     };
     let status =
         run_robot(&scenario, model, config).with_context(|| format!("robot {}", args.id))?;

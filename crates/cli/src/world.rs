@@ -1,5 +1,7 @@
 //! `mrbp world`: the world server robot processes connect to (the role Gazebo plays in the
-//! paper). Progress goes to stdout as JSON lines; at the end it writes the run folder.
+//! paper). Progress goes to stdout as JSON lines; at the end it writes the run folder. A
+//! launcher may hand it a control token in `MRBP_CONTROL_TOKEN`, which it sends with the
+//! shutdown.
 
 use std::io::Write as _;
 use std::net::SocketAddr;
@@ -8,7 +10,9 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use mrbp_net::progress::WorldLine;
-use mrbp_net::world::{WorldConfig, WorldOutcome, WorldServer};
+use mrbp_net::protocol::ControlToken;
+use mrbp_net::read_team_key;
+use mrbp_net::world::{Freeze, WorldConfig, WorldOutcome, WorldServer};
 use mrbp_sim::{Fault, Scenario};
 
 use crate::run_dir::RunDir;
@@ -47,12 +51,28 @@ pub struct WorldArgs {
     /// scenario's faults. Each kill is announced on stdout for the robot's process.
     #[arg(long)]
     pub kill: Vec<Fault>,
+    /// Announce a freeze of a robot's process, `FAULT+SECONDS` (`2@30+5`, `cut-vertex@5+5`):
+    /// the victim is chosen as a kill's would be, and the launcher stops the process for
+    /// that long. Repeatable.
+    #[arg(long)]
+    pub freeze: Vec<Freeze>,
+    /// Announce a restart of a robot's process, given as a kill is (`2@30`,
+    /// `cut-vertex@5`): the launcher kills the process and starts it again. Repeatable.
+    #[arg(long)]
+    pub restart: Vec<Fault>,
     /// Where to write the run folder.
     #[arg(long, default_value = "runs/world")]
     pub out: PathBuf,
     /// Where `psi` is cached (default: beside the run folder).
     #[arg(long)]
     pub cache_dir: Option<PathBuf>,
+    /// The team key: 32 raw bytes or 64 hex digits. With it, every world datagram is tagged
+    /// and only tagged ones are taken (give the robots the same file).
+    #[arg(long)]
+    pub key_file: Option<PathBuf>,
+    /// The world's epoch (default: seconds since 1970).
+    #[arg(long)]
+    pub epoch: Option<u32>,
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
@@ -72,6 +92,11 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
         time_scale: args.time_scale,
         duration_s: args.duration,
         relay: args.radio == RadioArg::Relay,
+        team_key: args.key_file.as_deref().map(read_team_key).transpose()?,
+        epoch: args.epoch.unwrap_or_else(mrbp_net::epoch_now),
+        control_token: ControlToken::from_env()?,
+        freezes: args.freeze.clone(),
+        restarts: args.restart.clone(),
     };
     let server = WorldServer::bind(&scenario, model, config)?;
     let mut stdout = std::io::stdout();

@@ -76,6 +76,15 @@ impl SimClock {
     }
 }
 
+/// An epoch for a process starting now: seconds since 1970, so that a process started
+/// later (a restart) seals its datagrams in a newer epoch. Launchers that restart a process
+/// within the same second give epochs explicitly.
+pub fn epoch_now() -> u32 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| u32::try_from(d.as_secs()).unwrap_or(u32::MAX))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -26,6 +26,11 @@
 //!     time_scale: 10.0,
 //!     duration_s: Some(60.0),
 //!     relay: true,
+//!     team_key: None,
+//!     epoch: mrbp_net::epoch_now(),
+//!     control_token: None,
+//!     freezes: Vec::new(),
+//!     restarts: Vec::new(),
 //! };
 //! let server = WorldServer::bind(&scenario, model, config)?;
 //! println!("robots: connect to {}", server.local_addr()?);
@@ -45,7 +50,7 @@ pub mod robot;
 mod transient;
 pub mod world;
 
-pub use clock::{time_scale_ok, SimClock, MAX_TIME_SCALE, MIN_TIME_SCALE};
+pub use clock::{epoch_now, time_scale_ok, SimClock, MAX_TIME_SCALE, MIN_TIME_SCALE};
 pub use cpu::{cpu_seconds, own_cpu_seconds};
 pub use key::{read_team_key, KeyError};
 pub use peer::Peer;

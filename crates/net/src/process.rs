@@ -44,6 +44,32 @@ impl Children {
         child.wait()
     }
 
+    /// Stops child `k` (SIGSTOP), as a robot's computer freezes: it neither runs nor reads
+    /// its socket until [`resume`](Self::resume).
+    #[cfg(unix)]
+    pub fn pause(&mut self, k: usize) -> std::io::Result<()> {
+        self.signal(k, rustix::process::Signal::STOP)
+    }
+
+    /// Lets a stopped child `k` go on (SIGCONT).
+    #[cfg(unix)]
+    pub fn resume(&mut self, k: usize) -> std::io::Result<()> {
+        self.signal(k, rustix::process::Signal::CONT)
+    }
+
+    #[cfg(unix)]
+    fn signal(&mut self, k: usize, signal: rustix::process::Signal) -> std::io::Result<()> {
+        let child = &mut self.children[k].1;
+        if child.try_wait()?.is_some() {
+            return Ok(());
+        }
+        let pid = i32::try_from(child.id())
+            .ok()
+            .and_then(rustix::process::Pid::from_raw)
+            .ok_or_else(|| std::io::Error::other("a child with no valid process id"))?;
+        rustix::process::kill_process(pid, signal).map_err(std::io::Error::from)
+    }
+
     /// Waits up to `timeout` for child `k` to exit on its own; `None` if it has not.
     pub fn wait_timeout(
         &mut self,
@@ -85,6 +111,33 @@ impl Drop for Children {
 mod tests {
     use super::*;
     use std::process::Command;
+
+    /// The process state letter of `/proc/PID/stat` (`T`: stopped).
+    fn state(pid: u32) -> char {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+        stat.rsplit(')')
+            .next()
+            .and_then(|rest| rest.trim_start().chars().next())
+            .unwrap_or('?')
+    }
+
+    #[test]
+    fn a_paused_child_is_stopped_until_resumed() {
+        let mut set = Children::new();
+        let k = set.adopt("sleep", Command::new("sleep").arg("30").spawn().unwrap());
+        let pid = set.pid(k);
+        set.pause(k).unwrap();
+        std::thread::sleep(Duration::from_millis(50));
+        assert_eq!(state(pid), 'T');
+        set.resume(k).unwrap();
+        std::thread::sleep(Duration::from_millis(50));
+        assert_eq!(state(pid), 'S');
+        set.kill(k).unwrap();
+        assert!(
+            set.pause(k).is_ok(),
+            "signalling one already gone is no error"
+        );
+    }
 
     #[test]
     fn dropping_the_set_kills_and_reaps_a_running_child() {

@@ -29,6 +29,25 @@ pub enum WorldLine {
         /// Sim seconds.
         t: f64,
     },
+    /// A freeze is due: the launcher stops the robot's process (SIGSTOP) and lets it go on
+    /// (SIGCONT) `for_s` sim seconds later. The world does nothing to the body: it stands
+    /// still once its last command runs out.
+    Freeze {
+        /// The robot.
+        robot: u32,
+        /// Sim seconds.
+        t: f64,
+        /// How long, sim seconds.
+        for_s: f64,
+    },
+    /// A restart is due: the launcher kills the robot's process and starts it again, in a
+    /// newer epoch; its hello takes over the robot's id once the old one is silent.
+    Restart {
+        /// The robot.
+        robot: u32,
+        /// Sim seconds.
+        t: f64,
+    },
     /// The run is over and the summary computed.
     Finished {
         /// Whether the run succeeded (docs/model.md, section 9).

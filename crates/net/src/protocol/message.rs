@@ -5,7 +5,7 @@ use mrbp_sim::nav::Recovery;
 use mrbp_sim::trial::EventKind;
 use serde::{Deserialize, Serialize};
 
-use super::DecodeError;
+use super::{ControlToken, DecodeError, Rejections};
 use crate::clock::time_scale_ok;
 
 /// The most beams a scan may carry (a world scans 181).
@@ -79,7 +79,11 @@ pub enum ToRobot {
         payload: Vec<u8>,
     },
     /// The run is over: report a last status and exit.
-    Shutdown,
+    Shutdown {
+        /// The launcher's control token, when it gave one (a robot holding a token obeys
+        /// only a shutdown that carries it).
+        token: Option<ControlToken>,
+    },
 }
 
 impl ToWorld {
@@ -261,8 +265,8 @@ pub struct RobotStatus {
     /// Direct mode: copies of its datagrams its sender-side medium lost (the scenario's
     /// `[radio]` loss).
     pub radio_dropped: u64,
-    /// World-protocol datagrams that did not decode, or came from a stranger.
-    pub bad_world_datagrams: u64,
+    /// World-protocol datagrams refused, by reason.
+    pub world_rejected: Rejections,
     /// Size of a beacon datagram, bytes (0 before the first).
     pub beacon_bytes: u32,
     /// Largest advice datagram sent, bytes.

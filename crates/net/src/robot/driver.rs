@@ -5,6 +5,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, GridMap, Point};
+use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
 use mrbp_sim::nav::{robots_seen, NavSpace, Navigator, RouteCache};
 use mrbp_sim::robot::{Robot, RobotEvent};
@@ -15,7 +16,7 @@ use super::direct_radio::DirectRadio;
 use super::{RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
 use crate::clock::{time_scale_ok, SimClock};
 use crate::cpu::own_cpu_seconds;
-use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
+use crate::protocol::{Link, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
 use crate::transient::is_transient;
 use crate::Peer;
 
@@ -54,6 +55,9 @@ pub fn run_robot(
 struct RobotProcess {
     config: RobotConfig,
     socket: UdpSocket,
+    /// This end of the world link, and what the world sent last (its replay window).
+    link: Link,
+    world_window: Option<ReplayWindow>,
     model: Arc<ChainOfSight>,
     navigator: Navigator,
     /// Routes by target, kept for when the allocation comes back to one (as the simulator's
@@ -114,6 +118,8 @@ impl RobotProcess {
             }
         };
         Ok(Self {
+            link: Link::new(config.team_key.map(TeamKey::new), config.epoch),
+            world_window: None,
             routes: RouteCache::new(nav.route_cache_bytes),
             navigator: Navigator::new(space, &world, nav),
             socket,
@@ -161,13 +167,6 @@ impl RobotProcess {
     /// The run: until the world's shutdown.
     fn run(&mut self) -> Result<(), RobotError> {
         while !self.shutdown {
-            let silent = self.world_heard.elapsed();
-            if silent > WORLD_SILENCE {
-                return Err(RobotError::WorldSilent {
-                    world: self.config.world,
-                    silent,
-                });
-            }
             let waiting = matches!(self.phase, Phase::Welcomed { .. });
             if waiting && self.last_hello.elapsed() >= HELLO_PERIOD {
                 // Welcomed, but the run has not started: keep saying hello, so that the
@@ -188,6 +187,15 @@ impl RobotProcess {
             self.receive(wait.min(Duration::from_millis(50)))?;
             self.timers();
             self.deliver_due();
+            // Judged after a receive: a process that was stopped (SIGSTOP) and goes on finds
+            // the world's datagrams queued, and is not silent.
+            let silent = self.world_heard.elapsed();
+            if silent > WORLD_SILENCE {
+                return Err(RobotError::WorldSilent {
+                    world: self.config.world,
+                    silent,
+                });
+            }
         }
         self.send_status();
         Ok(())
@@ -223,14 +231,13 @@ impl RobotProcess {
     }
 
     fn handle_world(&mut self, bytes: &[u8]) {
-        let message = match decode::<ToRobot>(bytes).and_then(|m| m.check().map(|()| m)) {
-            Ok(m) => m.clamped(),
-            Err(e) => {
-                tracing::debug!("bad datagram from the world: {e}");
-                self.status.bad_world_datagrams += 1;
-                return;
-            }
+        let Some((seal, message)) = self.link.open::<ToRobot>(bytes) else {
+            return;
         };
+        if !self.link.admit(&mut self.world_window, seal) {
+            return;
+        }
+        let message = message.clamped();
         self.world_heard = WallInstant::now();
         match message {
             ToRobot::Welcome {
@@ -245,7 +252,7 @@ impl RobotProcess {
                     };
                 }
             }
-            ToRobot::Welcome { .. } => self.status.bad_world_datagrams += 1,
+            ToRobot::Welcome { .. } => self.link.refuse_malformed(),
             ToRobot::Sense {
                 time_us,
                 pose,
@@ -258,7 +265,11 @@ impl RobotProcess {
                 sees_goal,
             ),
             ToRobot::Deliver { from, payload } => self.mrbp_datagram(Peer::Robot(from), &payload),
-            ToRobot::Shutdown => self.shutdown = true,
+            ToRobot::Shutdown { token } => match (&self.config.control_token, token) {
+                (None, _) => self.shutdown = true,
+                (Some(mine), Some(given)) if mine.matches(&given) => self.shutdown = true,
+                (Some(_), _) => self.link.refuse_control(),
+            },
         }
     }
 
@@ -274,7 +285,7 @@ impl RobotProcess {
             return;
         }
         if !pose.is_finite() {
-            self.status.bad_world_datagrams += 1;
+            self.link.refuse_malformed();
             return;
         }
         let now = match &mut self.phase {
@@ -292,7 +303,7 @@ impl RobotProcess {
             self.sees_goal = sees_goal;
         }
         let Some(scan) = self.scan.clone() else {
-            self.to_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
+            self.tell_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
             return;
         };
         if let Phase::Running { robot, .. } = &mut self.phase {
@@ -305,7 +316,7 @@ impl RobotProcess {
         let (cmd, event) = self
             .navigator
             .command_with_robots(t, pose, &scan, &self.seen);
-        self.to_world(&ToWorld::Drive { v: cmd.v, w: cmd.w });
+        self.tell_world(&ToWorld::Drive { v: cmd.v, w: cmd.w });
         if let Some(event) = event.and_then(|e| NetEvent::of(e.into())) {
             self.note(time_us, event);
         }
@@ -417,7 +428,7 @@ impl RobotProcess {
 
     fn broadcast(&mut self, now_us: u64, payload: Vec<u8>) {
         match &mut self.direct {
-            None => self.to_world(&ToWorld::Radio { to: None, payload }),
+            None => self.tell_world(&ToWorld::Radio { to: None, payload }),
             Some(direct) => {
                 direct.send(now_us, None, payload);
                 self.deliver_due();
@@ -427,7 +438,7 @@ impl RobotProcess {
 
     fn unicast(&mut self, now_us: u64, peer: Peer, payload: Vec<u8>) {
         match (peer, &mut self.direct) {
-            (Peer::Robot(j), _) => self.to_world(&ToWorld::Radio {
+            (Peer::Robot(j), _) => self.tell_world(&ToWorld::Radio {
                 to: Some(j),
                 payload,
             }),
@@ -458,18 +469,18 @@ impl RobotProcess {
     }
 
     fn hello(&mut self) {
-        self.to_world(&ToWorld::Hello { id: self.config.id });
+        self.tell_world(&ToWorld::Hello { id: self.config.id });
         self.last_hello = WallInstant::now();
     }
 
-    fn note(&self, time_us: u64, event: NetEvent) {
-        self.to_world(&ToWorld::Note { time_us, event });
+    fn note(&mut self, time_us: u64, event: NetEvent) {
+        self.tell_world(&ToWorld::Note { time_us, event });
     }
 
     fn send_status(&mut self) {
         let s = self.status();
         self.status = s.clone();
-        self.to_world(&ToWorld::Status(s));
+        self.tell_world(&ToWorld::Status(s));
     }
 
     /// The status now: the node's counters, this process's CPU time.
@@ -481,13 +492,15 @@ impl RobotProcess {
                 s.radio_dropped = direct.counters().dropped_total();
             }
         }
+        s.world_rejected = self.link.rejected().clone();
         s.cpu_s = own_cpu_seconds();
         s.wall_s = self.started.elapsed().as_secs_f64();
         s
     }
 
-    fn to_world(&self, message: &ToWorld) {
-        self.send_raw(self.config.world, &encode(message));
+    fn tell_world(&mut self, message: &ToWorld) {
+        let bytes = self.link.seal(message);
+        self.send_raw(self.config.world, &bytes);
     }
 
     /// Sends one datagram; a failed send is a lost datagram, as on a radio.

@@ -16,6 +16,8 @@ use std::net::SocketAddr;
 use std::time::Duration;
 
 use mrbp_node::ConfigError;
+
+use crate::protocol::ControlToken;
 use thiserror::Error;
 
 pub use driver::run_robot;
@@ -55,8 +57,10 @@ pub struct RobotConfig {
     /// The team's key; `None` runs without authentication.
     pub team_key: Option<[u8; 32]>,
     /// This run's epoch (raise it on every restart, so peers do not take fresh sequence
-    /// numbers for replays).
+    /// numbers for replays, and the world tells this life from the last).
     pub epoch: u32,
+    /// The launcher's control token: when given, only a shutdown carrying it is obeyed.
+    pub control_token: Option<ControlToken>,
 }
 
 /// A robot process could not run.

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant as WallInstant};
 
+use mrbp_node::wire::ReplayWindow;
 use mrbp_sim::world::VelocityCommand;
 
 use crate::protocol::RobotStatus;
@@ -19,6 +20,17 @@ pub struct Client {
     pub command: Option<(VelocityCommand, u64)>,
     /// Its last status report.
     pub status: Option<RobotStatus>,
+    /// The epochs and sequence numbers accepted from it (its replay window).
+    pub window: Option<ReplayWindow>,
+}
+
+/// What an accepted hello was.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Joined {
+    /// The robot's first hello, or one more from its address.
+    Known,
+    /// A new life of the robot, from another address, took over from a silent one.
+    TakenOver,
 }
 
 /// Why a hello was refused.
@@ -28,6 +40,8 @@ pub enum Refused {
     Stranger,
     /// The robot was heard lately from another address.
     Taken,
+    /// From another address, but not in a newer epoch than the robot's: no new life.
+    OldLife,
 }
 
 /// Every robot's client, by id, and the reverse map from addresses.
@@ -46,33 +60,45 @@ impl Clients {
         }
     }
 
-    /// Robot `id` said hello from `addr`: that is its address from now on (a restarted
-    /// process takes over its id once its old address has been silent for `silence`).
-    /// Refused for an id outside the team, or one heard from another address within
-    /// `silence` (nobody takes over a live robot's stream).
+    /// Robot `id` said hello from `addr` in `epoch`: that is its address from now on. A
+    /// restarted process (another address, a newer epoch) takes over its id once the old
+    /// address has been silent for `silence`. Refused for an id outside the team, one heard
+    /// from another address within `silence` (nobody takes over a live robot's stream), or
+    /// another address in an epoch not newer than the robot's.
     pub fn hello(
         &mut self,
         id: u32,
         addr: SocketAddr,
+        epoch: u32,
         now: WallInstant,
         silence: Duration,
-    ) -> Result<(), Refused> {
+    ) -> Result<Joined, Refused> {
         let i = id as usize;
         let Some(client) = self.clients.get_mut(i) else {
             return Err(Refused::Stranger);
         };
-        let live = client
-            .heard
-            .is_some_and(|h| now.saturating_duration_since(h) <= silence);
-        if live && client.addr.is_some_and(|a| a != addr) {
-            return Err(Refused::Taken);
-        }
-        if let Some(old) = client.addr.replace(addr) {
-            self.by_addr.remove(&old);
-        }
+        let joined = match client.addr {
+            Some(a) if a != addr => {
+                let live = client
+                    .heard
+                    .is_some_and(|h| now.saturating_duration_since(h) <= silence);
+                if live {
+                    return Err(Refused::Taken);
+                }
+                if client.window.is_some_and(|w| epoch <= w.epoch()) {
+                    return Err(Refused::OldLife);
+                }
+                // A new life: its sequence numbers start again.
+                client.window = None;
+                self.by_addr.remove(&a);
+                Joined::TakenOver
+            }
+            _ => Joined::Known,
+        };
+        client.addr = Some(addr);
         self.by_addr.insert(addr, i);
         client.heard = Some(now);
-        Ok(())
+        Ok(joined)
     }
 
     /// Marks every joined robot heard at `now`: the run starts, and nobody's silence while
@@ -83,11 +109,9 @@ impl Clients {
         }
     }
 
-    /// The robot whose address `addr` is, marking it heard.
-    pub fn heard_from(&mut self, addr: SocketAddr, now: WallInstant) -> Option<usize> {
-        let i = *self.by_addr.get(&addr)?;
-        self.clients[i].heard = Some(now);
-        Some(i)
+    /// The robot whose address `addr` is.
+    pub fn at(&self, addr: SocketAddr) -> Option<usize> {
+        self.by_addr.get(&addr).copied()
     }
 
     /// Robot `i`'s entry. Panics if `i` is not a robot.
@@ -130,24 +154,38 @@ mod tests {
     fn a_live_robot_keeps_its_address_a_silent_one_can_be_taken_over() {
         let t0 = WallInstant::now();
         let mut c = Clients::new(2);
-        assert_eq!(c.hello(0, addr(4000), t0, SILENCE), Ok(()));
+        assert_eq!(c.hello(0, addr(4000), 10, t0, SILENCE), Ok(Joined::Known));
+        c.get_mut(0).window = Some(ReplayWindow::first(10, 0));
         assert_eq!(
-            c.hello(0, addr(4000), t0, SILENCE),
-            Ok(()),
+            c.hello(0, addr(4000), 10, t0, SILENCE),
+            Ok(Joined::Known),
             "again, same address"
         );
         assert_eq!(
-            c.hello(0, addr(5000), t0 + Duration::from_secs(1), SILENCE),
+            c.hello(0, addr(5000), 11, t0 + Duration::from_secs(1), SILENCE),
             Err(Refused::Taken)
         );
         assert_eq!(c.get(0).addr, Some(addr(4000)));
-        assert_eq!(c.heard_from(addr(4000), t0), Some(0));
-        assert_eq!(c.heard_from(addr(5000), t0), None);
-        assert_eq!(c.hello(2, addr(5000), t0, SILENCE), Err(Refused::Stranger));
+        assert_eq!(c.at(addr(4000)), Some(0));
+        assert_eq!(c.at(addr(5000)), None);
+        assert_eq!(
+            c.hello(2, addr(5000), 11, t0, SILENCE),
+            Err(Refused::Stranger)
+        );
         let later = t0 + Duration::from_secs(3);
-        assert_eq!(c.hello(0, addr(5000), later, SILENCE), Ok(()), "a restart");
-        assert_eq!(c.heard_from(addr(5000), later), Some(0));
-        assert_eq!(c.heard_from(addr(4000), later), None);
+        assert_eq!(
+            c.hello(0, addr(5000), 10, later, SILENCE),
+            Err(Refused::OldLife),
+            "silent, but the same life"
+        );
+        assert_eq!(
+            c.hello(0, addr(5000), 11, later, SILENCE),
+            Ok(Joined::TakenOver),
+            "a restart"
+        );
+        assert_eq!(c.get(0).window, None, "the new life's numbers start afresh");
+        assert_eq!(c.at(addr(5000)), Some(0));
+        assert_eq!(c.at(addr(4000)), None);
     }
 
     fn addr(port: u16) -> SocketAddr {
@@ -158,9 +196,9 @@ mod tests {
     fn the_start_of_the_run_resets_every_joined_robots_silence() {
         let t0 = WallInstant::now();
         let mut c = Clients::new(3);
-        assert!(c.hello(0, addr(4000), t0, SILENCE).is_ok());
+        assert!(c.hello(0, addr(4000), 1, t0, SILENCE).is_ok());
         assert!(c
-            .hello(1, addr(4001), t0 + Duration::from_millis(10), SILENCE)
+            .hello(1, addr(4001), 1, t0 + Duration::from_millis(10), SILENCE)
             .is_ok());
         let start = t0 + Duration::from_secs(5);
         c.heard_all(start);

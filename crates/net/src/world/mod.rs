@@ -10,6 +10,7 @@
 
 mod clients;
 mod outcome;
+mod process_fault;
 mod server;
 
 use std::net::SocketAddr;
@@ -19,13 +20,22 @@ use mrbp_sim::radio::RadioError;
 use mrbp_sim::world::WorldError;
 use thiserror::Error;
 
+#[cfg(doc)]
+use crate::progress::WorldLine;
+use crate::protocol::ControlToken;
+use mrbp_sim::Fault;
+
 pub use outcome::{ServerStats, WorldOutcome};
+pub use process_fault::{Freeze, ProcessFaultRecord, ProcessFaults};
 pub use server::WorldServer;
 
 /// How long the world waits for every robot's hello before it starts with those it has.
 pub const START_TIMEOUT: Duration = Duration::from_secs(60);
-/// A robot process not heard for this long (wall clock) is taken for dead: its body stops.
-pub const ROBOT_SILENCE: Duration = Duration::from_secs(2);
+/// A robot process not heard for this long (wall clock) may be replaced by a new life of it
+/// (a hello from another address in a newer epoch: a restart). A silent robot is not taken
+/// for dead: its body stands still once its last command has run out, and it goes on when
+/// it is heard again (a process that was stopped and continued).
+pub const ROBOT_SILENCE: Duration = Duration::from_secs(1);
 
 /// How the world server runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +49,16 @@ pub struct WorldConfig {
     /// Whether MRBP datagrams go through the world (`true`, relay mode) or straight between
     /// the robots (`false`, direct mode: the world only does physics).
     pub relay: bool,
+    /// The team key: with it, every world datagram is tagged, and only tagged ones are taken.
+    pub team_key: Option<[u8; 32]>,
+    /// The world's epoch (its datagrams' seal; raise it when the world restarts).
+    pub epoch: u32,
+    /// The launcher's control token, sent with the shutdown.
+    pub control_token: Option<ControlToken>,
+    /// Robot processes to stop for a while (announced as [`WorldLine::Freeze`]).
+    pub freezes: Vec<Freeze>,
+    /// Robot processes to kill and start again (announced as [`WorldLine::Restart`]).
+    pub restarts: Vec<Fault>,
 }
 
 /// The world server could not run.

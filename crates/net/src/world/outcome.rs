@@ -5,7 +5,8 @@ use mrbp_sim::trial::{Records, RunReport};
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::protocol::RobotStatus;
+use super::ProcessFaultRecord;
+use crate::protocol::{Rejections, RobotStatus};
 
 /// Everything a finished run produced.
 #[derive(Debug, Clone)]
@@ -35,19 +36,25 @@ pub struct ServerStats {
     pub late_steps: u64,
     /// Datagrams received.
     pub datagrams_received: u64,
-    /// Datagrams that did not decode.
-    pub bad_datagrams: u64,
+    /// Datagrams the world's end of the link refused, by reason.
+    pub rejected: Rejections,
     /// Well-formed datagrams from an address that had not said hello, or with an id outside
     /// the team.
     pub stranger_datagrams: u64,
-    /// Hellos for a robot heard lately from another address (a takeover refused).
+    /// Hellos for a robot heard lately from another address, or from another address in
+    /// the robot's own epoch (a takeover refused).
     pub refused_hellos: u64,
+    /// Hellos of a new life (another address, a newer epoch) that took over a silent
+    /// robot's id: restarted processes.
+    pub takeovers: u64,
     /// Radio datagrams in direct mode, or for a robot outside the team.
     pub misrouted_datagrams: u64,
     /// Datagrams the server sent.
     pub datagrams_sent: u64,
     /// Bytes of one sense message with a scan, the largest the server sends.
     pub sense_bytes: usize,
+    /// The process faults announced (freezes and restarts), in order.
+    pub process_faults: Vec<ProcessFaultRecord>,
 }
 
 impl WorldOutcome {
@@ -90,7 +97,7 @@ fn status_json(s: &RobotStatus) -> Value {
         "degenerate_updates": s.node.degenerate_updates,
         "dropped": dropped,
         "radio_dropped": s.radio_dropped,
-        "bad_world_datagrams": s.bad_world_datagrams,
+        "world_rejected": s.world_rejected,
         "beacon_bytes": s.beacon_bytes,
         "advice_bytes_max": s.advice_bytes_max,
         "advice_bytes_mean": if s.node.advice_sent > 0 { s.advice_bytes_total as f64 / s.node.advice_sent as f64 } else { 0.0 },

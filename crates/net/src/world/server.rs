@@ -5,19 +5,21 @@ use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cos::{ChainOfSight, Point};
+use mrbp_node::wire::TeamKey;
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, Measurement};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
-use super::clients::{Clients, Refused};
+use super::clients::{Clients, Joined, Refused};
+use super::ProcessFaults;
 use super::{
     ServerStats, WorldConfig, WorldOutcome, WorldServerError, ROBOT_SILENCE, START_TIMEOUT,
 };
 use crate::clock::time_scale_ok;
 use crate::cpu::own_cpu_seconds;
 use crate::progress::{Tick, WorldLine};
-use crate::protocol::{decode, encode, NetEvent, RobotStatus, ToRobot, ToWorld, MAX_DATAGRAM};
+use crate::protocol::{Link, NetEvent, RobotStatus, Seal, ToRobot, ToWorld, MAX_DATAGRAM};
 use crate::transient::is_transient;
 
 /// Sim microseconds a velocity command stays in force without a new one (a watchdog).
@@ -30,10 +32,13 @@ pub struct WorldServer<'a> {
     scenario: &'a Scenario,
     config: WorldConfig,
     socket: UdpSocket,
+    /// The world's end of the link to the robots.
+    link: Link,
     world: World,
     radio: Radio,
     clients: Clients,
     measurement: Measurement,
+    process_faults: ProcessFaults,
     stats: ServerStats,
     scan_period: u64,
 }
@@ -69,9 +74,11 @@ impl<'a> WorldServer<'a> {
         Ok(Self {
             scenario,
             socket,
+            link: Link::new(config.team_key.map(TeamKey::new), config.epoch),
             radio,
             clients: Clients::new(n),
             measurement: Measurement::new(scenario, model, &world, None),
+            process_faults: ProcessFaults::new(&config.freezes, &config.restarts),
             stats: ServerStats {
                 radio: if config.relay { "relay" } else { "direct" }.into(),
                 time_scale: config.time_scale,
@@ -115,12 +122,8 @@ impl<'a> WorldServer<'a> {
         let mut due = began;
         for k in 0..steps {
             self.receive_until(due)?;
-            for robot in self.step() {
-                let t = self.world.time();
-                line(&WorldLine::Killed {
-                    robot: robot as u32,
-                    t,
-                });
+            for fault in self.step() {
+                line(&fault);
             }
             if k % tick_every == 0 {
                 line(&WorldLine::Tick(self.tick()));
@@ -156,7 +159,8 @@ impl<'a> WorldServer<'a> {
         let until = WallInstant::now() + LAST_WORDS;
         while WallInstant::now() < until {
             for i in 0..self.world.len() {
-                self.send(i, &ToRobot::Shutdown);
+                let token = self.config.control_token;
+                self.send(i, &ToRobot::Shutdown { token });
             }
             self.receive_until(WallInstant::now() + Duration::from_millis(50))?;
         }
@@ -195,50 +199,56 @@ impl<'a> WorldServer<'a> {
     }
 
     fn datagram(&mut self, from: SocketAddr, bytes: &[u8]) {
-        let message = match decode::<ToWorld>(bytes).and_then(|m| m.check().map(|()| m)) {
-            Ok(m) => m,
-            Err(e) => {
-                tracing::debug!("bad datagram from {from}: {e}");
-                self.stats.bad_datagrams += 1;
-                return;
-            }
+        let Some((seal, message)) = self.link.open::<ToWorld>(bytes) else {
+            return;
         };
         let now = WallInstant::now();
         match message {
-            ToWorld::Hello { id } => {
-                let i = id as usize;
-                if i >= self.world.len() || !self.world.alive(i) {
-                    self.stats.stranger_datagrams += 1;
-                    return;
-                }
-                match self.clients.hello(id, from, now, ROBOT_SILENCE) {
-                    Ok(()) => {}
-                    Err(Refused::Stranger) => {
-                        self.stats.stranger_datagrams += 1;
-                        return;
-                    }
-                    Err(Refused::Taken) => {
-                        self.stats.refused_hellos += 1;
-                        return;
-                    }
-                }
-                let welcome = ToRobot::Welcome {
-                    id,
-                    time_us: self.world.time_us(),
-                    dt_us: (self.world.config().dt_s * 1e6).round() as u64,
-                    time_scale: self.config.time_scale,
-                    robots: self.world.len() as u32,
-                };
-                self.send(i, &welcome);
-            }
+            ToWorld::Hello { id } => self.hello(id, from, seal, now),
             message => {
-                let Some(i) = self.clients.heard_from(from, now) else {
+                let Some(i) = self.clients.at(from) else {
                     self.stats.stranger_datagrams += 1;
                     return;
                 };
+                if !self.link.admit(&mut self.clients.get_mut(i).window, seal) {
+                    return;
+                }
+                self.clients.get_mut(i).heard = Some(now);
                 self.handle_robot(i, message);
             }
         }
+    }
+
+    /// A hello: registers (or re-registers) the robot's address, and welcomes it.
+    fn hello(&mut self, id: u32, from: SocketAddr, seal: Seal, now: WallInstant) {
+        let i = id as usize;
+        if i >= self.world.len() || !self.world.alive(i) {
+            self.stats.stranger_datagrams += 1;
+            return;
+        }
+        match self.clients.hello(id, from, seal.epoch, now, ROBOT_SILENCE) {
+            Ok(Joined::Known) => {}
+            Ok(Joined::TakenOver) => self.stats.takeovers += 1,
+            Err(Refused::Stranger) => {
+                self.stats.stranger_datagrams += 1;
+                return;
+            }
+            Err(Refused::Taken | Refused::OldLife) => {
+                self.stats.refused_hellos += 1;
+                return;
+            }
+        }
+        if !self.link.admit(&mut self.clients.get_mut(i).window, seal) {
+            return;
+        }
+        let welcome = ToRobot::Welcome {
+            id,
+            time_us: self.world.time_us(),
+            dt_us: (self.world.config().dt_s * 1e6).round() as u64,
+            time_scale: self.config.time_scale,
+            robots: self.world.len() as u32,
+        };
+        self.send(i, &welcome);
     }
 
     fn handle_robot(&mut self, i: usize, message: ToWorld) {
@@ -298,12 +308,28 @@ impl<'a> WorldServer<'a> {
         }
     }
 
-    /// One step: the kills due, radio deliveries, silent robots, commands, physics, sensing,
-    /// measurements. Returns the robots the faults killed (their processes must die too).
-    fn step(&mut self) -> Vec<usize> {
-        let victims = self.measurement.kills_due(&self.world);
-        for &victim in &victims {
+    /// One step: the faults due, radio deliveries, commands (a robot silent for longer than
+    /// a command holds stands still), physics, sensing, measurements. Returns the faults'
+    /// lines: the robots killed (their processes must die too), and the process faults for
+    /// the launcher to carry out.
+    fn step(&mut self) -> Vec<WorldLine> {
+        let t = self.world.time();
+        let mut lines = Vec::new();
+        for victim in self.measurement.kills_due(&self.world) {
             self.kill(victim);
+            let robot = victim as u32;
+            lines.push(WorldLine::Killed { robot, t });
+        }
+        for f in self.process_faults.due(&self.world, &mut self.measurement) {
+            lines.push(match f.for_s {
+                Some(for_s) => WorldLine::Freeze {
+                    robot: f.robot,
+                    t,
+                    for_s,
+                },
+                None => WorldLine::Restart { robot: f.robot, t },
+            });
+            self.stats.process_faults.push(f);
         }
         let now_us = self.world.time_us();
         while let Some(d) = self.radio.poll(now_us) {
@@ -315,18 +341,10 @@ impl<'a> WorldServer<'a> {
                 },
             );
         }
-        let wall = WallInstant::now();
         let n = self.world.len();
         let mut commands = vec![VelocityCommand::STOP; n];
         for (i, cmd) in commands.iter_mut().enumerate() {
-            let c = self.clients.get(i);
-            if c.heard
-                .is_some_and(|h| wall.duration_since(h) > ROBOT_SILENCE)
-            {
-                self.kill(i);
-                continue;
-            }
-            if let Some((command, at)) = c.command {
+            if let Some((command, at)) = self.clients.get(i).command {
                 if now_us.saturating_sub(at) <= COMMAND_HOLD_US {
                     *cmd = command;
                 }
@@ -347,24 +365,27 @@ impl<'a> WorldServer<'a> {
                 sees_goal: scan_due && self.world.sees(i, self.scenario.goal),
                 scan,
             };
-            if scan_due && self.stats.sense_bytes == 0 {
-                self.stats.sense_bytes = encode(&sense).len();
+            let len = self.send(i, &sense);
+            if scan_due {
+                self.stats.sense_bytes = self.stats.sense_bytes.max(len);
             }
-            self.send(i, &sense);
         }
         let messages = self.clients.messages();
         self.measurement.after_step(&self.world, &report, messages);
-        victims
+        lines
     }
 
-    fn send(&mut self, i: usize, message: &ToRobot) {
+    /// Sends `message` to robot `i`, if it has said hello; returns the datagram's length.
+    fn send(&mut self, i: usize, message: &ToRobot) -> usize {
         let Some(addr) = self.clients.get(i).addr else {
-            return;
+            return 0;
         };
-        match self.socket.send_to(&encode(message), addr) {
+        let bytes = self.link.seal(message);
+        match self.socket.send_to(&bytes, addr) {
             Ok(_) => self.stats.datagrams_sent += 1,
             Err(e) => tracing::debug!("send to robot {i} at {addr} failed: {e}"),
         }
+        bytes.len()
     }
 
     fn finish(mut self) -> WorldOutcome {
@@ -389,6 +410,7 @@ impl<'a> WorldServer<'a> {
                 .fold(0u64, |acc, st| acc.saturating_add(st.radio_dropped));
         }
         self.stats.cpu_s = own_cpu_seconds();
+        self.stats.rejected = self.link.rejected().clone();
         let (report, records) = self.measurement.finish(
             self.scenario,
             &self.world,

@@ -28,7 +28,7 @@ impl TeamKey {
     }
 
     /// Whether `tag` is the tag of `message`, compared in constant time.
-    pub(crate) fn verify(&self, message: &[u8], tag: &[u8]) -> bool {
+    pub fn verify(&self, message: &[u8], tag: &[u8]) -> bool {
         self.mac(message).verify_truncated_left(tag).is_ok() && tag.len() == TAG_LEN
     }
 

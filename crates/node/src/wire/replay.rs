@@ -56,6 +56,11 @@ impl ReplayWindow {
         }
     }
 
+    /// The sender's latest epoch accepted.
+    pub fn epoch(&self) -> u32 {
+        self.epoch
+    }
+
     /// Whether `(epoch, sequence)` may be accepted; does not change the window.
     pub fn check(&self, epoch: u32, sequence: u64) -> Result<(), ReplayError> {
         if epoch < self.epoch {

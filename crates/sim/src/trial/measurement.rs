@@ -130,18 +130,24 @@ impl Measurement {
     pub fn kills_due(&mut self, world: &World) -> Vec<usize> {
         let mut victims = Vec::new();
         for victim in self.kills.take_due(world.time()) {
-            let chosen = match victim {
-                Victim::Robot(robot) => Some(robot),
-                Victim::CutVertex => self.cut_vertex(world),
-                Victim::ChainMember(k) => self.chain_member(world, k),
-            };
-            if let Some(v) = chosen.filter(|&v| v < world.len() && world.alive(v)) {
+            if let Some(v) = self.choose(world, victim) {
                 if !victims.contains(&v) {
                     victims.push(v);
                 }
             }
         }
         victims
+    }
+
+    /// The live robot `victim` names now, by the rule every fault uses (a kill, or a process
+    /// fault of a networked run); `None` when it names nobody alive.
+    pub fn choose(&mut self, world: &World, victim: Victim) -> Option<usize> {
+        let chosen = match victim {
+            Victim::Robot(robot) => Some(robot),
+            Victim::CutVertex => self.cut_vertex(world),
+            Victim::ChainMember(k) => self.chain_member(world, k),
+        };
+        chosen.filter(|&v| v < world.len() && world.alive(v))
     }
 
     /// Robot `robot` died at `t` (a fault, or silence in a network run). The first death

@@ -3,8 +3,11 @@
 //!
 //! It starts `mrbp world` and `mrbp robot` (this executable) as children, reads the world's
 //! progress lines, kills a robot's process (SIGKILL) when the world says a fault (`--kill`
-//! or the scenario's) killed it, and, when the world has written the run folder, adds each robot
-//! process's id to `run.json`. Every child is killed and reaped on the way out, whatever the
+//! or the scenario's) killed it, stops and continues it (`--freeze`) or kills and starts it
+//! again (`--restart`) when the world says such a fault is due, and, when the world has
+//! written the run folder, adds each robot process's id to `run.json`. It draws a control
+//! token for the run and hands it to its children in their environment: a robot obeys only
+//! a shutdown that carries it. Every child is killed and reaped on the way out, whatever the
 //! way (Ctrl-C reaches the children too: they share the terminal's process group).
 
 use std::fs::File;
@@ -18,12 +21,17 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context as _};
 use mrbp_net::progress::WorldLine;
+use mrbp_net::protocol::{ControlToken, CONTROL_TOKEN_ENV};
+use mrbp_net::world::Freeze;
 use mrbp_net::Children;
 use mrbp_sim::{Fault, Scenario};
+
+mod team;
 use serde_json::Value;
 
 use crate::run_dir::RunDir;
 use crate::world::RadioArg;
+use team::Team;
 
 /// Arguments of `mrbp launch`.
 #[derive(Debug, clap::Args)]
@@ -56,7 +64,18 @@ pub struct LaunchArgs {
     /// Repeatable.
     #[arg(long)]
     pub impostor: Vec<Impostor>,
-    /// The team key file, handed to every robot.
+    /// Stop a robot's process for a while and let it go on: `FAULT+SECONDS`, the fault as
+    /// for `--kill` (`2@30+5`, `cut-vertex@5+5`: 5 s after the chain first stands, the cut
+    /// vertex, for 5 sim seconds). The world picks the victim; the launcher sends SIGSTOP,
+    /// then SIGCONT. Repeatable.
+    #[arg(long)]
+    pub freeze: Vec<Freeze>,
+    /// Kill a robot's process and start it again, the fault as for `--kill`: the new life
+    /// seals in a newer epoch and takes over the robot's id once the old one is silent.
+    /// Repeatable.
+    #[arg(long)]
+    pub restart: Vec<Fault>,
+    /// The team key file, handed to the world and every robot.
     #[arg(long)]
     pub key_file: Option<PathBuf>,
     /// Skip the picture (run.png).
@@ -112,7 +131,11 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let mut children = Children::new();
 
-    let (w, lines, world_addr) = start_world(&exe, &args, &cache, &dir, &mut children)?;
+    let launch = Launch {
+        token: ControlToken(rand::random()),
+        epoch: mrbp_net::epoch_now(),
+    };
+    let (w, lines, world_addr) = start_world(&exe, &args, &launch, &cache, &dir, &mut children)?;
     let peers = match args.radio {
         RadioArg::Relay => Vec::new(),
         RadioArg::Direct => free_ports(n)?,
@@ -123,36 +146,19 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let spawner = Spawner {
         exe: &exe,
         args: &args,
+        launch: &launch,
         cache: &cache,
         dir: &dir,
         world: world_addr,
         peers: &peers,
     };
-    let robots = (0..n)
-        .map(|id| spawner.spawn(id as u32, "robot", &mut children))
-        .collect::<anyhow::Result<Vec<usize>>>()?;
-    let pids: Vec<u32> = robots.iter().map(|&k| children.pid(k)).collect();
+    let mut team = Team::start(&spawner, n, children)?;
 
     let duration = args.duration.unwrap_or(scenario.duration_s);
     let deadline =
         Instant::now() + WORLD_START + Duration::from_secs_f64(duration / args.time_scale);
-    let mut impostors = args.impostor.clone();
-    let mut on_tick = |t: f64, children: &mut Children| -> anyhow::Result<()> {
-        for i in impostors.iter().filter(|i| i.at_s <= t) {
-            spawner.spawn(i.id, "impostor", children)?;
-            eprintln!("started an impostor of robot {} at {t:.1} s", i.id);
-        }
-        impostors.retain(|i| i.at_s > t);
-        Ok(())
-    };
-    let success = watch(
-        &lines,
-        deadline,
-        &mut children,
-        &robots,
-        &pids,
-        &mut on_tick,
-    )?;
+    let success = team.watch(&lines, deadline)?;
+    let (mut children, robots, pids) = team.finish()?;
     let world_status = children.wait_timeout(w, EXIT_GRACE + Duration::from_secs(30))?;
     for &k in &robots {
         children.wait_timeout(k, EXIT_GRACE)?;
@@ -175,10 +181,20 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::from(u8::from(!success)))
 }
 
+/// What the launcher draws once per run and hands its children.
+struct Launch {
+    /// The control token (in the children's environment).
+    token: ControlToken,
+    /// The world's epoch and the robots' first; a restarted robot's life `k` seals in
+    /// `epoch + k`.
+    epoch: u32,
+}
+
 /// The world process's command line (its output and log are the caller's).
-fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
+fn world_command(exe: &Path, args: &LaunchArgs, launch: &Launch, cache: &Path) -> Command {
     let mut world = Command::new(exe);
     world
+        .env(CONTROL_TOKEN_ENV, launch.token.to_hex())
         .arg("world")
         .arg(&args.scenario)
         .args(["--listen", "127.0.0.1:0", "--radio", radio_name(args.radio)])
@@ -200,6 +216,16 @@ fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
     for kill in &args.kill {
         world.arg("--kill").arg(kill.to_string());
     }
+    for freeze in &args.freeze {
+        world.arg("--freeze").arg(freeze.to_string());
+    }
+    for restart in &args.restart {
+        world.arg("--restart").arg(restart.to_string());
+    }
+    if let Some(k) = &args.key_file {
+        world.arg("--key-file").arg(k);
+    }
+    world.arg("--epoch").arg(launch.epoch.to_string());
     world
 }
 
@@ -208,11 +234,12 @@ fn world_command(exe: &Path, args: &LaunchArgs, cache: &Path) -> Command {
 fn start_world(
     exe: &Path,
     args: &LaunchArgs,
+    launch: &Launch,
     cache: &Path,
     dir: &RunDir,
     children: &mut Children,
 ) -> anyhow::Result<(usize, mpsc::Receiver<WorldLine>, SocketAddr)> {
-    let mut world = world_command(exe, args, cache);
+    let mut world = world_command(exe, args, launch, cache);
     world
         .stdout(Stdio::piped())
         .stderr(log_file(dir, "world.log")?);
@@ -231,25 +258,46 @@ fn start_world(
 struct Spawner<'a> {
     exe: &'a Path,
     args: &'a LaunchArgs,
+    launch: &'a Launch,
     cache: &'a Path,
     dir: &'a RunDir,
     world: SocketAddr,
     peers: &'a [SocketAddr],
 }
 
+/// Who a process started as robot `id` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Life {
+    /// The robot's process in its `k`-th life (0: the first; a restart adds one).
+    Robot(u32),
+    /// A second process claiming a live robot's id: no token, its own epoch.
+    Impostor,
+}
+
 impl Spawner<'_> {
-    /// Starts a process as robot `id` (`what`: `robot`, or `impostor` for a second one with
-    /// a live id), logging to `WHAT-ID.log`; returns its index in `children`.
-    fn spawn(&self, id: u32, what: &str, children: &mut Children) -> anyhow::Result<usize> {
+    /// Starts a process as robot `id`, logging to `robot-ID.log` (`robot-ID-life-K.log`
+    /// after a restart, `impostor-ID.log`); returns its index in `children`.
+    fn spawn(&self, id: u32, life: Life, children: &mut Children) -> anyhow::Result<usize> {
         let a = self.args;
         let mut robot = robot_command(self.exe, a, self.cache, id as usize, self.world, self.peers);
+        let log = match life {
+            Life::Robot(0) => format!("robot-{id}.log"),
+            Life::Robot(k) => format!("robot-{id}-life-{k}.log"),
+            Life::Impostor => format!("impostor-{id}.log"),
+        };
+        if let Life::Robot(k) = life {
+            robot
+                .env(CONTROL_TOKEN_ENV, self.launch.token.to_hex())
+                .arg("--epoch")
+                .arg(self.launch.epoch.saturating_add(k).to_string());
+        }
         robot
             .stdout(Stdio::null())
-            .stderr(log_file(self.dir, &format!("{what}-{id}.log"))?);
+            .stderr(log_file(self.dir, &log)?);
         let child = robot
             .spawn()
-            .with_context(|| format!("cannot start {what} {id}"))?;
-        Ok(children.adopt(format!("{what} {id}"), child))
+            .with_context(|| format!("cannot start {}", log.trim_end_matches(".log")))?;
+        Ok(children.adopt(log.trim_end_matches(".log"), child))
     }
 }
 
@@ -284,38 +332,6 @@ fn robot_command(
         robot.arg("--peers").arg(list.join(","));
     }
     robot
-}
-
-/// Follows the world's lines until it says the run finished (or the deadline passes, or it
-/// goes silent for good), killing the process of every robot the world says a fault
-/// killed, and handing every progress tick to `on_tick`. Returns whether the world reported
-/// a success.
-fn watch(
-    lines: &mpsc::Receiver<WorldLine>,
-    deadline: Instant,
-    children: &mut Children,
-    robots: &[usize],
-    pids: &[u32],
-    on_tick: &mut dyn FnMut(f64, &mut Children) -> anyhow::Result<()>,
-) -> anyhow::Result<bool> {
-    while Instant::now() < deadline {
-        match lines.recv_timeout(Duration::from_millis(500)) {
-            Ok(WorldLine::Tick(tick)) => on_tick(tick.t, children)?,
-            Ok(WorldLine::Killed { robot, t }) => {
-                if let Some(&k) = robots.get(robot as usize) {
-                    children.kill(k)?;
-                    eprintln!(
-                        "killed robot {robot} (pid {}) at {t:.1} s",
-                        pids[robot as usize]
-                    );
-                }
-            }
-            Ok(WorldLine::Finished { success }) => return Ok(success),
-            Ok(_) | Err(mpsc::RecvTimeoutError::Timeout) => {}
-            Err(mpsc::RecvTimeoutError::Disconnected) => break,
-        }
-    }
-    Ok(false)
 }
 
 fn radio_name(r: RadioArg) -> &'static str {
