@@ -354,3 +354,95 @@ fn an_impostor_with_a_live_id_is_refused_and_counted_and_the_team_works_on() {
     assert!(run["chain_formed_at_s"].is_number(), "no chain: {run:#}");
     assert!(out.path().join("impostor-0.log").exists());
 }
+
+/// The events of `events.jsonl` named `event`, as (time, robot, the event's object).
+fn events(dir: &Path, event: &str) -> Vec<(f64, u64, Value)> {
+    let text = std::fs::read_to_string(dir.join("events.jsonl")).expect("events.jsonl");
+    text.lines()
+        .map(|l| serde_json::from_str::<Value>(l).expect("an event is JSON"))
+        .filter(|e| e["event"] == event)
+        .map(|e| {
+            let t = e["t"].as_f64().expect("a time");
+            let robot = e["robot"].as_u64().unwrap_or(u64::MAX);
+            (t, robot, e)
+        })
+        .collect()
+}
+
+/// The one process fault the world announced, as (robot, time).
+fn the_process_fault(run: &Value, what: &str) -> (u64, f64) {
+    let faults = run["net"]["process_faults"]
+        .as_array()
+        .expect("process faults");
+    assert_eq!(faults.len(), 1, "{faults:?}");
+    assert_eq!(faults[0]["what"], what);
+    let robot = faults[0]["robot"].as_u64().expect("a robot");
+    (robot, faults[0]["t"].as_f64().expect("a time"))
+}
+
+/// A cut vertex's process stopped (SIGSTOP) for 5 s: every neighbour drops it, it is heard
+/// again when it goes on (SIGCONT), and the chain stands at the end, within 30 s of the thaw.
+#[test]
+fn a_cut_vertex_frozen_for_5_s_is_dropped_then_heard_again_and_the_chain_stands() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let args = ["--seed", SEED, "--time-scale", "15", "--duration", "50"];
+    let mut args = args.to_vec();
+    args.extend(["--freeze", "cut-vertex@5+5"]);
+    let run = launch("paper-1.toml", out.path(), &args);
+    let (frozen, at) = the_process_fault(&run, "freeze");
+    let thaw = at + 5.0;
+    let team = run["robots"].as_array().expect("robots").len() as u64;
+    let dropped_by: std::collections::BTreeSet<u64> = events(out.path(), "neighbour_down")
+        .into_iter()
+        .filter(|(t, _, e)| *t >= at && *t <= thaw && e["neighbour"] == frozen)
+        .map(|(_, r, _)| r)
+        .collect();
+    assert_eq!(
+        dropped_by.len() as u64,
+        team - 1,
+        "robot {frozen} frozen at {at} s was dropped only by {dropped_by:?}"
+    );
+    let heard_again = events(out.path(), "neighbour_up")
+        .into_iter()
+        .any(|(t, _, e)| t >= thaw && e["neighbour"] == frozen);
+    assert!(heard_again, "robot {frozen} was not heard after {thaw} s");
+    assert!(run["chain_at_end"] == Value::Bool(true), "{run:#}");
+    assert!(50.0 - thaw <= 30.0, "the end is within 30 s of the thaw");
+}
+
+/// A cut vertex's process killed and started again: the new life (a newer epoch, another
+/// port) takes over the robot's id at the world, is heard by its neighbours, and the chain
+/// stands at the end.
+#[test]
+fn a_restarted_robot_process_takes_over_its_id_is_heard_again_and_the_chain_stands() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let args = ["--seed", SEED, "--time-scale", "15", "--duration", "50"];
+    let mut args = args.to_vec();
+    args.extend(["--restart", "cut-vertex@5"]);
+    let run = launch("paper-1.toml", out.path(), &args);
+    let (restarted, at) = the_process_fault(&run, "restart");
+    assert_eq!(run["net"]["takeovers"], 1, "{:#}", run["net"]);
+    let heard_by: std::collections::BTreeSet<u64> = events(out.path(), "neighbour_up")
+        .into_iter()
+        .filter(|(t, _, e)| *t > at && e["neighbour"] == restarted)
+        .map(|(_, r, _)| r)
+        .collect();
+    assert!(
+        !heard_by.is_empty(),
+        "nobody heard robot {restarted} after its restart at {at} s"
+    );
+    let entry = &run["robots"][restarted as usize];
+    let log = out.path().join(format!("robot-{restarted}-life-1.log"));
+    let text = std::fs::read_to_string(&log).expect("the new life's log");
+    assert!(
+        text.contains(&format!("(pid {})", entry["pid"])),
+        "run.json names the new life's process: {text}"
+    );
+    assert!(
+        entry["net"]["beacons_received"].as_u64().unwrap_or(0) > 0,
+        "{entry:#}"
+    );
+    assert!(run["chain_at_end"] == Value::Bool(true), "{run:#}");
+}
