@@ -33,6 +33,9 @@ pub struct SimArgs {
     /// Where to write the run folder.
     #[arg(long, default_value = "runs/sim")]
     pub out: PathBuf,
+    /// Sim seconds to run (default: the scenario's `duration_s`).
+    #[arg(long)]
+    pub duration: Option<f64>,
     /// Skip the pictures (run.png, run.gif, beliefs.png).
     #[arg(long)]
     pub no_render: bool,
@@ -69,6 +72,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         seed: None,
         kill: Vec::new(),
         out: args.out.clone(),
+        duration: None,
         no_render: false,
         method: Method::Mrbp,
     })?;
@@ -87,6 +91,12 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     if !args.kill.is_empty() {
         scenario.replace_faults(&args.kill)?;
     }
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            anyhow::bail!("--duration {d}: not a positive number of seconds");
+        }
+        scenario.duration_s = d;
+    }
     let dir = RunDir::create(&args.out)?;
     let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
     let options = TrialOptions {
@@ -95,11 +105,25 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         ..TrialOptions::default()
     };
     let bar = progress_bar(scenario.duration_s);
+    // The resident set after the first simulated minute, to tell growth from start-up.
+    let mut after_a_minute = None;
     let outcome = run_trial(&scenario, &model, &options, |t| {
         bar.set_position(t as u64);
+        if t >= 60.0 && after_a_minute.is_none() {
+            after_a_minute = mrbp_net::resident_set();
+        }
         ControlFlow::Continue(())
     })?;
     bar.finish_and_clear();
+    if let Some(end) = mrbp_net::resident_set() {
+        let mb = |b: u64| b as f64 / 1e6;
+        let minute = after_a_minute.map_or("-".into(), |m| format!("{:.1} MB", mb(m.now)));
+        eprintln!(
+            "resident set: {minute} after 60 s, {:.1} MB at the end, peak {:.1} MB",
+            mb(end.now),
+            mb(end.peak)
+        );
+    }
 
     let picture = !args.no_render;
     let report = &outcome.report;

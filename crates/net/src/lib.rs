@@ -13,6 +13,7 @@
 //! * [`progress`]: the world's JSON progress lines, which the launcher reads.
 //! * [`read_team_key`]: the team key file (32 bytes or 64 hex digits).
 //! * [`Children`]: child processes killed and reaped on drop, for launchers and tests.
+//! * [`own_cpu_seconds`], [`resident_set`]: what a process costs, from `/proc`.
 //!
 //! ```no_run
 //! use std::{path::Path, sync::Arc};
@@ -42,6 +43,7 @@
 mod clock;
 mod cpu;
 mod key;
+mod memory;
 mod peer;
 mod process;
 pub mod progress;
@@ -53,5 +55,6 @@ pub mod world;
 pub use clock::{epoch_now, time_scale_ok, SimClock, MAX_TIME_SCALE, MIN_TIME_SCALE};
 pub use cpu::{cpu_seconds, own_cpu_seconds};
 pub use key::{read_team_key, KeyError};
+pub use memory::{resident_set, ResidentSet};
 pub use peer::Peer;
 pub use process::Children;

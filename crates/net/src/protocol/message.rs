@@ -277,4 +277,8 @@ pub struct RobotStatus {
     pub cpu_s: Option<f64>,
     /// Wall seconds since the process started.
     pub wall_s: f64,
+    /// The process's resident set now, bytes (0 where unknown).
+    pub rss_bytes: u64,
+    /// The peak resident set so far, bytes (0 where unknown).
+    pub peak_rss_bytes: u64,
 }

@@ -494,6 +494,9 @@ impl RobotProcess {
         }
         s.world_rejected = self.link.rejected().clone();
         s.cpu_s = own_cpu_seconds();
+        if let Some(m) = crate::resident_set() {
+            (s.rss_bytes, s.peak_rss_bytes) = (m.now, m.peak);
+        }
         s.wall_s = self.started.elapsed().as_secs_f64();
         s
     }

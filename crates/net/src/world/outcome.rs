@@ -32,6 +32,10 @@ pub struct ServerStats {
     pub wall_s: f64,
     /// CPU seconds the server process used.
     pub cpu_s: Option<f64>,
+    /// The server's resident set at the end, bytes (0 where unknown).
+    pub rss_bytes: u64,
+    /// The server's peak resident set, bytes (0 where unknown).
+    pub peak_rss_bytes: u64,
     /// Steps that started more than one step period late.
     pub late_steps: u64,
     /// Datagrams received.
@@ -103,5 +107,7 @@ fn status_json(s: &RobotStatus) -> Value {
         "advice_bytes_mean": if s.node.advice_sent > 0 { s.advice_bytes_total as f64 / s.node.advice_sent as f64 } else { 0.0 },
         "cpu_s": s.cpu_s,
         "wall_s": s.wall_s,
+        "rss_bytes": s.rss_bytes,
+        "peak_rss_bytes": s.peak_rss_bytes,
     })
 }

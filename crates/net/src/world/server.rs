@@ -410,6 +410,9 @@ impl<'a> WorldServer<'a> {
                 .fold(0u64, |acc, st| acc.saturating_add(st.radio_dropped));
         }
         self.stats.cpu_s = own_cpu_seconds();
+        if let Some(m) = crate::resident_set() {
+            (self.stats.rss_bytes, self.stats.peak_rss_bytes) = (m.now, m.peak);
+        }
         self.stats.rejected = self.link.rejected().clone();
         let (report, records) = self.measurement.finish(
             self.scenario,
