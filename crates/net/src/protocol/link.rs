@@ -2,6 +2,8 @@
 //! under the team key when there is one) and opens what it receives, counting every
 //! datagram it refuses by the reason.
 
+use std::net::SocketAddr;
+
 use mrbp_node::wire::{ReplayError, ReplayWindow, TeamKey};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -88,19 +90,18 @@ impl Link {
 
     /// The seal and checked message of `bytes`, or `None` (counted) when it does not decode,
     /// fails the tag or makes no sense. Whether it is fresh is [`admit`](Self::admit)'s call.
-    pub fn open<T: WorldMessage>(&mut self, bytes: &[u8]) -> Option<(Seal, T)> {
-        match decode::<T>(bytes, self.key.as_ref()).and_then(|(s, m)| m.check().map(|()| (s, m))) {
-            Ok(opened) => Some(opened),
-            Err(DecodeError::BadTag) => {
-                self.rejected.bad_tag += 1;
-                None
-            }
-            Err(e) => {
-                tracing::debug!("world link: {e}");
-                self.rejected.malformed += 1;
-                None
+    /// `from` names the sender in the debug log.
+    pub fn open<T: WorldMessage>(&mut self, bytes: &[u8], from: SocketAddr) -> Option<(Seal, T)> {
+        let opened =
+            decode::<T>(bytes, self.key.as_ref()).and_then(|(s, m)| m.check().map(|()| (s, m)));
+        if let Err(e) = &opened {
+            tracing::debug!("bad datagram from {from}: {e}");
+            match e {
+                DecodeError::BadTag => self.rejected.bad_tag += 1,
+                _ => self.rejected.malformed += 1,
             }
         }
+        opened.ok()
     }
 
     /// Whether `seal` is fresh for the sender whose window is `window` (`None`: nothing
@@ -148,6 +149,11 @@ impl Link {
 mod tests {
     use super::*;
 
+    const FROM: SocketAddr = SocketAddr::V4(std::net::SocketAddrV4::new(
+        std::net::Ipv4Addr::LOCALHOST,
+        4000,
+    ));
+
     #[test]
     fn forged_replayed_and_old_epoch_datagrams_are_all_refused_and_counted() {
         let key = TeamKey::new([9; 32]);
@@ -161,22 +167,22 @@ mod tests {
         let old = robot_old.seal(&ToWorld::Hello { id: 0 });
         let first = robot.seal(&ToWorld::Hello { id: 0 });
         let second = robot.seal(&ToWorld::Drive { v: 0.1, w: 0.0 });
-        let (seal, _) = world.open::<ToWorld>(&first).expect("genuine");
+        let (seal, _) = world.open::<ToWorld>(&first, FROM).expect("genuine");
         assert!(world.admit(&mut window, seal));
-        let (seal, _) = world.open::<ToWorld>(&second).expect("genuine");
+        let (seal, _) = world.open::<ToWorld>(&second, FROM).expect("genuine");
         assert!(world.admit(&mut window, seal));
         for _ in 0..100 {
             let (seal, _) = world
-                .open::<ToWorld>(&second)
+                .open::<ToWorld>(&second, FROM)
                 .expect("a replay is well formed");
             assert!(!world.admit(&mut window, seal), "replayed");
-            let (seal, _) = world.open::<ToWorld>(&old).expect("well formed");
+            let (seal, _) = world.open::<ToWorld>(&old, FROM).expect("well formed");
             assert!(!world.admit(&mut window, seal), "older epoch");
             let forged = stranger.seal(&ToWorld::Hello { id: 0 });
-            assert!(world.open::<ToWorld>(&forged).is_none());
+            assert!(world.open::<ToWorld>(&forged, FROM).is_none());
             let bare = unsigned.seal(&ToWorld::Hello { id: 0 });
-            assert!(world.open::<ToWorld>(&bare).is_none());
-            assert!(world.open::<ToWorld>(b"MW junk").is_none());
+            assert!(world.open::<ToWorld>(&bare, FROM).is_none());
+            assert!(world.open::<ToWorld>(b"MW junk", FROM).is_none());
         }
         let r = world.rejected();
         assert_eq!(
@@ -185,7 +191,7 @@ mod tests {
             "an unsigned hello and junk, both shorter than a header and a tag, are malformed"
         );
         let (seal, _) = world
-            .open::<ToWorld>(&robot.seal(&ToWorld::Drive { v: 0.0, w: 0.0 }))
+            .open::<ToWorld>(&robot.seal(&ToWorld::Drive { v: 0.0, w: 0.0 }), FROM)
             .expect("genuine");
         assert!(world.admit(&mut window, seal), "fresh datagrams still pass");
     }
@@ -194,12 +200,12 @@ mod tests {
     fn without_a_key_malformed_and_out_of_range_messages_are_counted() {
         let mut world = Link::new(None, 1);
         let mut robot = Link::new(None, 1);
-        assert!(world.open::<ToWorld>(&[0; 40]).is_none());
+        assert!(world.open::<ToWorld>(&[0; 40], FROM).is_none());
         let bad = robot.seal(&ToWorld::Note {
             time_us: 0,
             event: super::super::NetEvent::Allocation([f64::NAN, 0.0]),
         });
-        assert!(world.open::<ToWorld>(&bad).is_none());
+        assert!(world.open::<ToWorld>(&bad, FROM).is_none());
         assert_eq!(world.rejected().malformed, 2);
         assert_eq!(world.rejected().total(), 2);
     }

@@ -231,7 +231,7 @@ impl RobotProcess {
     }
 
     fn handle_world(&mut self, bytes: &[u8]) {
-        let Some((seal, message)) = self.link.open::<ToRobot>(bytes) else {
+        let Some((seal, message)) = self.link.open::<ToRobot>(bytes, self.config.world) else {
             return;
         };
         if !self.link.admit(&mut self.world_window, seal) {

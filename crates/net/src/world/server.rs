@@ -199,7 +199,7 @@ impl<'a> WorldServer<'a> {
     }
 
     fn datagram(&mut self, from: SocketAddr, bytes: &[u8]) {
-        let Some((seal, message)) = self.link.open::<ToWorld>(bytes) else {
+        let Some((seal, message)) = self.link.open::<ToWorld>(bytes, from) else {
             return;
         };
         let now = WallInstant::now();
