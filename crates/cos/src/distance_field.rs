@@ -109,19 +109,26 @@ impl DistanceField {
 /// equal bit for bit to a binary-heap Dijkstra's.
 ///
 /// The grid is padded with one blocked cell on every side, so neighbours need no bounds
-/// checks and no division by the width.
+/// checks and no division by the width. A blocked cell's tentative distance is minus
+/// infinity, so that no relaxation improves it and one array says both what is free and how
+/// far it is (the source, seeded even when blocked, counts as free once seeded: a diagonal
+/// step past its corner is never shorter than the straight step out of it).
 fn dijkstra(free: &FreeSpace, cost: Option<&WallCost>, source: Cell, dist: &mut [f32]) {
     let (w, h) = (free.width(), free.height());
     let pw = w + 2;
-    let mut ok = vec![false; pw * (h + 2)];
+    let mut pd = vec![BLOCKED; pw * (h + 2)];
     for (y, row) in free.as_slice().chunks_exact(w).enumerate() {
         let at = (y + 1) * pw + 1;
-        ok[at..at + w].copy_from_slice(row);
+        for (d, &ok) in pd[at..at + w].iter_mut().zip(row) {
+            if ok {
+                *d = f32::INFINITY;
+            }
+        }
     }
     match cost {
-        None => search(&ok, pw, free.resolution() as f32, |_| 1.0, 4, source, dist),
+        None => search(&mut pd, pw, free.resolution() as f32, |_| 1.0, 4, source),
         Some(cost) => {
-            let mut per_metre = vec![1.0f32; ok.len()];
+            let mut per_metre = vec![1.0f32; pd.len()];
             for (y, row) in cost.as_slice().chunks_exact(w).enumerate() {
                 let at = (y + 1) * pw + 1;
                 per_metre[at..at + w].copy_from_slice(row);
@@ -129,35 +136,45 @@ fn dijkstra(free: &FreeSpace, cost: Option<&WallCost>, source: Cell, dist: &mut 
             let ring = (cost.max_multiplier() * std::f32::consts::SQRT_2).ceil() as usize + 3;
             let entering = |j: usize| per_metre[j];
             search(
-                &ok,
+                &mut pd,
                 pw,
                 free.resolution() as f32,
                 entering,
                 ring,
                 source,
-                dist,
             )
+        }
+    }
+    for (y, row) in dist.chunks_exact_mut(w).enumerate() {
+        let at = (y + 1) * pw + 1;
+        for (d, &p) in row.iter_mut().zip(&pd[at..at + w]) {
+            *d = if p == BLOCKED { f32::INFINITY } else { p };
         }
     }
 }
 
-/// The search itself over the padded grid `ok` (rows of `pw` cells), each step's length
-/// multiplied by `entering(j)` for the padded cell `j` it enters; `ring` buckets.
+/// The tentative distance of a blocked (or padding) cell.
+const BLOCKED: f32 = f32::NEG_INFINITY;
+
+/// The search itself over the padded grid `pd` (rows of `pw` cells: [`BLOCKED`], or
+/// infinity for a free cell not reached yet), each step's length multiplied by
+/// `entering(j)` for the padded cell `j` it enters; `ring` buckets. Leaves the distances in
+/// `pd`.
 fn search(
-    ok: &[bool],
+    pd: &mut [f32],
     pw: usize,
     resolution: f32,
     entering: impl Fn(usize) -> f32,
     ring_len: usize,
     source: Cell,
-    dist: &mut [f32],
 ) {
-    let w = pw - 2;
-    let mut pd = vec![f32::INFINITY; ok.len()];
     let straight = resolution;
     let diagonal = straight * std::f32::consts::SQRT_2;
     let per_bucket = 1.0 / straight;
-    let bucket = |d: f32| (d * per_bucket) as usize;
+    // A power of two, so that a bucket's slot is a mask, not a division.
+    let ring_len = ring_len.next_power_of_two();
+    let mask = ring_len - 1;
+    let slot_of = |d: f32| (d * per_bucket) as usize & mask;
     let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
     let s = (source.y as usize + 1) * pw + source.x as usize + 1;
     pd[s] = 0.0;
@@ -165,7 +182,7 @@ fn search(
     let mut live = 1usize;
     let mut current = 0usize;
     while live > 0 {
-        let slot = current % ring_len;
+        let slot = current & mask;
         while let Some(key) = ring[slot].pop() {
             live -= 1;
             let d = f32::from_bits((key >> 32) as u32);
@@ -173,45 +190,43 @@ fn search(
             if d > pd[i] {
                 continue;
             }
-            let mut relax = |j: usize, step: f32| {
+            let mut relax = |pd: &mut [f32], j: usize, step: f32| {
                 let nd = d + step * entering(j);
                 if nd < pd[j] {
                     pd[j] = nd;
-                    ring[bucket(nd) % ring_len].push(pack(nd, j));
+                    ring[slot_of(nd)].push(pack(nd, j));
                     live += 1;
                 }
             };
-            let (left, right, down, up) = (ok[i - 1], ok[i + 1], ok[i - pw], ok[i + pw]);
-            if left {
-                relax(i - 1, straight);
-            }
-            if right {
-                relax(i + 1, straight);
-            }
+            let free = |pd: &[f32], j: usize| pd[j] != BLOCKED;
+            let (left, right, down, up) = (
+                free(pd, i - 1),
+                free(pd, i + 1),
+                free(pd, i - pw),
+                free(pd, i + pw),
+            );
+            relax(pd, i - 1, straight);
+            relax(pd, i + 1, straight);
+            relax(pd, i - pw, straight);
+            relax(pd, i + pw, straight);
             if down {
-                relax(i - pw, straight);
-                if left && ok[i - pw - 1] {
-                    relax(i - pw - 1, diagonal);
+                if left {
+                    relax(pd, i - pw - 1, diagonal);
                 }
-                if right && ok[i - pw + 1] {
-                    relax(i - pw + 1, diagonal);
+                if right {
+                    relax(pd, i - pw + 1, diagonal);
                 }
             }
             if up {
-                relax(i + pw, straight);
-                if left && ok[i + pw - 1] {
-                    relax(i + pw - 1, diagonal);
+                if left {
+                    relax(pd, i + pw - 1, diagonal);
                 }
-                if right && ok[i + pw + 1] {
-                    relax(i + pw + 1, diagonal);
+                if right {
+                    relax(pd, i + pw + 1, diagonal);
                 }
             }
         }
         current += 1;
-    }
-    for (y, row) in dist.chunks_exact_mut(w).enumerate() {
-        let at = (y + 1) * pw + 1;
-        row.copy_from_slice(&pd[at..at + w]);
     }
 }
 
