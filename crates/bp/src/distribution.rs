@@ -41,9 +41,22 @@ pub enum DistributionError {
 ///
 /// The invariant is established by every constructor, so a `Distribution` handed to a
 /// function is always usable as is.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// A distribution may also know its *support*: the states outside which every probability
+/// is zero (one decoded from a sparse message does). Work that only touches the states
+/// with mass, such as occupancy from a neighbour's peaked belief, then costs the support,
+/// not the number of states. Equality compares the probabilities only.
+#[derive(Debug, Clone)]
 pub struct Distribution {
     p: Vec<f32>,
+    /// Ascending states outside which `p` is zero; `None`: not known.
+    support: Option<Box<[u32]>>,
+}
+
+impl PartialEq for Distribution {
+    fn eq(&self, other: &Self) -> bool {
+        self.p == other.p
+    }
 }
 
 impl Distribution {
@@ -55,6 +68,7 @@ impl Distribution {
         assert!(states > 0, "a distribution needs at least one state");
         Self {
             p: vec![1.0 / states as f32; states],
+            support: None,
         }
     }
 
@@ -62,7 +76,7 @@ impl Distribution {
     pub fn uniform_over(allowed: &[bool]) -> Self {
         let mut p = vec![0.0; allowed.len()];
         fill_uniform(&mut p, Some(allowed));
-        Self { p }
+        Self { p, support: None }
     }
 
     /// Normalises `weights` into a distribution. All-zero weights become uniform over the
@@ -90,7 +104,13 @@ impl Distribution {
             }
         }
         let how = normalise_in_place(&mut weights, allowed);
-        Ok((Self { p: weights }, how))
+        Ok((
+            Self {
+                p: weights,
+                support: None,
+            },
+            how,
+        ))
     }
 
     /// Wraps weights that the caller has already normalised with [`normalise_in_place`].
@@ -100,7 +120,28 @@ impl Distribution {
         debug_assert!(!p.is_empty());
         debug_assert!(p.iter().all(|w| w.is_finite() && *w >= 0.0));
         debug_assert!((p.iter().map(|&w| w as f64).sum::<f64>() - 1.0).abs() < 1e-3);
-        Self { p }
+        Self { p, support: None }
+    }
+
+    /// Wraps normalised weights that are zero outside `support` (ascending states below
+    /// `p.len()`), and keeps the support. Checked in debug builds only, as
+    /// [`from_normalised`](Self::from_normalised).
+    pub fn from_normalised_sparse(p: Vec<f32>, support: Vec<u32>) -> Self {
+        debug_assert!(support.windows(2).all(|w| w[0] < w[1]));
+        debug_assert!(support.last().is_none_or(|&s| (s as usize) < p.len()));
+        debug_assert!({
+            let mut inside = vec![false; p.len()];
+            support.iter().for_each(|&s| inside[s as usize] = true);
+            p.iter().zip(&inside).all(|(&w, &i)| i || w == 0.0)
+        });
+        let mut d = Self::from_normalised(p);
+        d.support = Some(support.into_boxed_slice());
+        d
+    }
+
+    /// The states outside which every probability is zero, ascending, when known.
+    pub fn support(&self) -> Option<&[u32]> {
+        self.support.as_deref()
     }
 
     /// Number of states.
@@ -186,6 +227,8 @@ impl Distribution {
     /// MRBP applies this to every received advice message so that two neighbours whose advice
     /// does not overlap cannot veto every state between them.
     pub fn mix_uniform(&mut self, eps: f32) {
+        // Every state gets mass: the support is all of them.
+        self.support = None;
         let floor = eps / self.p.len() as f32;
         for w in &mut self.p {
             *w = (1.0 - eps) * *w + floor;

@@ -147,29 +147,86 @@ impl CosObservation {
                 *o = 0.0;
             }
         }
+        // An upper bound of `out`'s largest entry: exact after a dense factor, and still an
+        // upper bound after a sparse one (factors are at most one).
+        let mut bound = f32::INFINITY;
+        let mut sparse_since_exact = false;
         for b in shared_beliefs {
             if b.len() != out.len() {
                 continue;
             }
-            let scale = match rule {
-                OccupancyRule::Belief => 1.0,
-                OccupancyRule::Claim => {
-                    let peak = b.as_slice().iter().copied().fold(0.0f32, f32::max);
-                    // A distribution has positive mass somewhere.
-                    1.0 / peak.max(f32::MIN_POSITIVE)
+            let p = b.as_slice();
+            match b.support().filter(|s| s.len() * SPARSE_BELOW < out.len()) {
+                Some(support) => {
+                    // Outside its support a belief's factor is exactly 1: only the support
+                    // is touched, and the result is the dense loop's bit for bit.
+                    let scale = match rule {
+                        OccupancyRule::Belief => 1.0,
+                        OccupancyRule::Claim => {
+                            let peak = support.iter().map(|&i| p[i as usize]).fold(0.0, f32::max);
+                            1.0 / peak.max(f32::MIN_POSITIVE)
+                        }
+                    };
+                    for &i in support {
+                        let i = i as usize;
+                        out[i] *= (1.0 - p[i] * scale).max(0.0);
+                    }
+                    sparse_since_exact = true;
+                    if bound < UNDERFLOW_GUARD {
+                        bound = rescale_if_tiny(out);
+                        sparse_since_exact = false;
+                    }
                 }
-            };
-            let mut max = 0.0f32;
-            for (o, &p) in out.iter_mut().zip(b.as_slice()) {
-                *o *= (1.0 - p * scale).max(0.0);
-                max = max.max(*o);
-            }
-            if max > 0.0 && max < 1e-20 {
-                let inv = 1.0 / max;
-                out.iter_mut().for_each(|o| *o *= inv);
+                None => {
+                    let scale = match rule {
+                        OccupancyRule::Belief => 1.0,
+                        OccupancyRule::Claim => {
+                            let peak = p.iter().copied().fold(0.0f32, f32::max);
+                            // A distribution has positive mass somewhere.
+                            1.0 / peak.max(f32::MIN_POSITIVE)
+                        }
+                    };
+                    let mut max = 0.0f32;
+                    for (o, &p) in out.iter_mut().zip(p) {
+                        *o *= (1.0 - p * scale).max(0.0);
+                        max = max.max(*o);
+                    }
+                    bound = max;
+                    sparse_since_exact = false;
+                    if max > 0.0 && max < UNDERFLOW_GUARD {
+                        bound = rescale(out, max);
+                    }
+                }
             }
         }
+        if sparse_since_exact {
+            rescale_if_tiny(out);
+        }
     }
+}
+
+/// A belief whose support is smaller than `1 / SPARSE_BELOW` of the states is applied over
+/// its support only.
+const SPARSE_BELOW: usize = 4;
+/// The occupancy product is rescaled when its largest entry falls below this.
+const UNDERFLOW_GUARD: f32 = 1e-20;
+
+/// Rescales `out` to a largest entry of one if that entry is positive and below
+/// [`UNDERFLOW_GUARD`]; returns the largest entry after.
+fn rescale_if_tiny(out: &mut [f32]) -> f32 {
+    let max = out.iter().copied().fold(0.0f32, f32::max);
+    if max > 0.0 && max < UNDERFLOW_GUARD {
+        rescale(out, max)
+    } else {
+        max
+    }
+}
+
+/// Divides `out` by its largest entry `max`; returns the new largest entry.
+fn rescale(out: &mut [f32], max: f32) -> f32 {
+    let inv = 1.0 / max;
+    out.iter_mut().for_each(|o| *o *= inv);
+    max * inv
 }
 
 /// `D(x) = eps + (1 - eps) (d_max - d) / (d_max - d_min)` over reachable locations, 0 for
@@ -221,6 +278,52 @@ mod tests {
         let mut out = vec![1.0; 3];
         obs.occupancy_into(OccupancyRule::Belief, &[&b, &b], &mut out);
         assert_eq!(out, vec![0.25, 0.25, 0.0]);
+    }
+
+    /// A peaked belief over `n` states around `centre`, with its support known or not.
+    fn peaked(n: usize, centre: usize, width: usize, sparse: bool) -> Distribution {
+        let mut w = vec![0.0f32; n];
+        let support: Vec<u32> = (centre.saturating_sub(width)..(centre + width).min(n))
+            .map(|i| i as u32)
+            .collect();
+        for &i in &support {
+            w[i as usize] = 1.0 / (1.0 + (i as f32 - centre as f32).abs());
+        }
+        let (d, _) = Distribution::from_weights(w, None).unwrap();
+        if sparse {
+            Distribution::from_normalised_sparse(d.into_vec(), support)
+        } else {
+            d
+        }
+    }
+
+    #[test]
+    fn sparse_beliefs_give_the_dense_occupancy_bit_for_bit_and_still_guard_underflow() {
+        let n = 400;
+        let obs = CosObservation::new(Point::default(), false, vec![], vec![1.0; n], 0.01);
+        for rule in [OccupancyRule::Belief, OccupancyRule::Claim] {
+            let dense: Vec<Distribution> =
+                (0..40).map(|k| peaked(n, 7 * k + 30, 12, false)).collect();
+            let sparse: Vec<Distribution> =
+                (0..40).map(|k| peaked(n, 7 * k + 30, 12, true)).collect();
+            assert!(sparse.iter().all(|d| d.support().is_some()));
+            let start: Vec<f32> = (0..n).map(|i| 0.01 + (i % 17) as f32 / 17.0).collect();
+            let (mut a, mut b) = (start.clone(), start.clone());
+            obs.occupancy_into(rule, &dense.iter().collect::<Vec<_>>(), &mut a);
+            obs.occupancy_into(rule, &sparse.iter().collect::<Vec<_>>(), &mut b);
+            assert_eq!(a, b, "{rule:?}");
+        }
+        // Every state claimed, again and again: the product would underflow without the
+        // rescale, and both paths keep a positive largest entry of one.
+        let everywhere: Vec<Distribution> = (0..200).map(|k| peaked(8, k % 8, 1, true)).collect();
+        let mut out = vec![1e-10f32; 8];
+        obs.occupancy_into(
+            OccupancyRule::Belief,
+            &everywhere.iter().collect::<Vec<_>>(),
+            &mut out,
+        );
+        let max = out.iter().copied().fold(0.0f32, f32::max);
+        assert!(max > 1e-20, "{out:?}");
     }
 
     #[test]
