@@ -1,5 +1,6 @@
 //! Whole runs: the 300 s trial of `scenarios/paper-1.toml` with rendering off (5 robots, MRBP
-//! nodes, radio, world and navigation), and 100 robots navigating a 2000 x 2000 map of rooms
+//! nodes, radio, world and navigation), paper-3 with a team of 40 (MRBP included, unlimited
+//! radio) for 60 simulated seconds, and 100 robots navigating a 2000 x 2000 map of rooms
 //! for 30 simulated seconds, planning included. The throughput criterion reports is simulated
 //! seconds per wall second ("elem/s").
 
@@ -38,6 +39,35 @@ fn paper_1(c: &mut Criterion) {
     group.finish();
 }
 
+fn forty_robots(c: &mut Criterion) {
+    const SIMULATED_S: f64 = 60.0;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let shipped = std::fs::read_to_string(root.join("scenarios/paper-3.toml"))
+        .expect("the shipped scenario");
+    let floor = root.join("maps/floor.yaml");
+    let text = shipped
+        .replace("../maps/floor.yaml", &floor.to_string_lossy())
+        .replace("robots = 5", "robots = 40")
+        .replace("duration_s = 300", &format!("duration_s = {SIMULATED_S}"));
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("paper-3-forty.toml");
+    std::fs::write(&path, text).expect("the scenario is written");
+    let scenario = Scenario::load(&path, None).expect("forty robots fit the floor");
+    let model = Arc::new(scenario.model(None).expect("a model"));
+    let options = TrialOptions {
+        frame_period_s: None,
+        ..TrialOptions::default()
+    };
+    let run = || {
+        run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(()))
+            .expect("the trial runs")
+    };
+    let mut group = c.benchmark_group("trial");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(SIMULATED_S as u64));
+    group.bench_function("paper-3 40 robots 60 s", |b| b.iter(run));
+    group.finish();
+}
+
 fn hundred_robots(c: &mut Criterion) {
     const SIMULATED_S: f64 = 30.0;
     let map = common::rooms(20, 5.0);
@@ -56,5 +86,5 @@ fn hundred_robots(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_1, hundred_robots);
+criterion_group!(benches, paper_1, forty_robots, hundred_robots);
 criterion_main!(benches);
