@@ -1,5 +1,5 @@
-//! One advice message on a sparse kernel, in nanoseconds per nonzero, against a plain dense
-//! matrix-vector product.
+//! One advice message on a sparse kernel, in nanoseconds per nonzero, on the f32 kernel and
+//! on the compact one (four bytes per nonzero), against a plain dense matrix-vector product.
 //!
 //! Kernels have `L` states and `k` nonzeros per row, with columns either clustered around
 //! the row's own index (as chain-of-sight's psi: a location advises locations near its
@@ -9,7 +9,7 @@
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use mrbp_bp::{advice, SparseKernel};
+use mrbp_bp::{advice, CompactKernel, SparseKernel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -66,10 +66,17 @@ fn sparse(c: &mut Criterion) {
                 &psi,
                 |b, psi| b.iter(|| advice(black_box(&h), psi, None)),
             );
+            let compact = CompactKernel::new(&psi);
+            group.bench_with_input(
+                BenchmarkId::new(format!("{layout} compact"), format!("L{states}_k{per_row}")),
+                &compact,
+                |b, psi| b.iter(|| advice(black_box(&h), psi, None)),
+            );
             println!(
-                "{layout} L={states} k={per_row}: {} nonzeros, {:.2} bytes per nonzero",
+                "{layout} L={states} k={per_row}: {} nonzeros, {:.2} bytes per nonzero (f32), {:.2} (compact)",
                 psi.nonzeros(),
-                psi.memory_bytes() as f64 / psi.nonzeros() as f64
+                psi.memory_bytes() as f64 / psi.nonzeros() as f64,
+                compact.memory_bytes() as f64 / compact.nonzeros() as f64
             );
         }
     }

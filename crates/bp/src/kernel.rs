@@ -2,6 +2,9 @@
 
 use thiserror::Error;
 
+use crate::compact_kernel::add_uniform_parts;
+use crate::Compatibility;
+
 /// A kernel row could not be stored.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum KernelError {
@@ -232,18 +235,21 @@ impl SparseKernel {
                 out,
             );
         }
-        // A row's uniform part spreads its share of the mass evenly over all columns.
-        let uniform_mass: f64 = self
-            .uniform
-            .iter()
-            .map(|&(row, w)| f64::from(h[row as usize]) * f64::from(w))
-            .sum();
-        if uniform_mass > 0.0 {
-            let share = (uniform_mass / self.columns as f64) as f32;
-            for o in out.iter_mut() {
-                *o += share;
-            }
-        }
+        add_uniform_parts(&self.uniform, self.columns, h, out);
+    }
+}
+
+impl Compatibility for SparseKernel {
+    fn rows(&self) -> usize {
+        SparseKernel::rows(self)
+    }
+
+    fn columns(&self) -> usize {
+        SparseKernel::columns(self)
+    }
+
+    fn accumulate_transposed(&self, h: &[f32], out: &mut [f32]) {
+        SparseKernel::accumulate_transposed(self, h, out)
     }
 }
 

@@ -40,6 +40,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod compact_kernel;
+mod compatibility;
 mod distribution;
 mod exact;
 mod kernel;
@@ -51,6 +53,8 @@ mod mrf;
 mod queue;
 mod uai;
 
+pub use compact_kernel::CompactKernel;
+pub use compatibility::Compatibility;
 pub use distribution::{normalise_in_place, Distribution, DistributionError, Normalisation};
 pub use exact::{exact_marginals, ExactError, EXACT_STATE_LIMIT};
 pub use kernel::{KernelError, SparseKernel};

@@ -1,6 +1,8 @@
 //! The sum-product updates of MRBP: the belief (paper Eq. 1) and the advice message (Eq. 2).
 
-use crate::{normalise_in_place, Distribution, Normalisation, SparseKernel};
+#[cfg(test)]
+use crate::SparseKernel;
+use crate::{normalise_in_place, Compatibility, Distribution, Normalisation};
 
 /// Multiplies `acc` by `factor` element by element and rescales so that the largest entry is
 /// one. Returns false when the product is zero everywhere.
@@ -84,9 +86,9 @@ pub fn cavity<'a>(
 /// The advice message `m(x_i) = Z sum_{x_j} h(x_j) psi(x_j, x_i)` (Eq. 2) from a cavity
 /// product `h` over the sender's states, normalised. A message that is zero everywhere
 /// becomes uniform over `allowed` and is reported as degenerate.
-pub fn advice(
+pub fn advice<K: Compatibility + ?Sized>(
     cavity: &[f32],
-    kernel: &SparseKernel,
+    kernel: &K,
     allowed: Option<&[bool]>,
 ) -> (Distribution, Normalisation) {
     let mut out = vec![0.0f32; kernel.columns()];

@@ -42,8 +42,8 @@ fn paper_1(c: &mut Criterion) {
 fn forty_robots(c: &mut Criterion) {
     const SIMULATED_S: f64 = 60.0;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let shipped = std::fs::read_to_string(root.join("scenarios/paper-3.toml"))
-        .expect("the shipped scenario");
+    let shipped =
+        std::fs::read_to_string(root.join("scenarios/paper-3.toml")).expect("the shipped scenario");
     let floor = root.join("maps/floor.yaml");
     let text = shipped
         .replace("../maps/floor.yaml", &floor.to_string_lossy())
