@@ -21,6 +21,23 @@ impl Point {
     pub fn distance(self, other: Point) -> f64 {
         (self.x - other.x).hypot(self.y - other.y)
     }
+
+    /// Whether `self.distance(other) <= r`, decided exactly as that comparison would be,
+    /// but from the squared distance unless it lies within rounding of `r * r` (a hypot is
+    /// several times dearer than a square).
+    pub fn within(self, other: Point, r: f64) -> bool {
+        let (dx, dy) = (self.x - other.x, self.y - other.y);
+        let (d2, r2) = (dx * dx + dy * dy, r * r);
+        // Both sides are within a few ulps of the true values: a relative band of 1e-12
+        // is far wider than their rounding, and outside it the answer is the same.
+        if d2 < r2 * (1.0 - 1e-12) {
+            true
+        } else if d2 > r2 * (1.0 + 1e-12) {
+            false
+        } else {
+            dx.hypot(dy) <= r
+        }
+    }
 }
 
 /// A cell of the grid: column `x` from the left, row `y` from the bottom.

@@ -7,6 +7,9 @@
 //! not test sight to every location in range: the candidates in range are sorted by distance
 //! to the start and tested in that order, and the first one seen is the target.
 
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
 use mrbp_bp::{KernelError, SparseKernel};
 use rayon::prelude::*;
 
@@ -153,7 +156,7 @@ fn row(
     let in_range: Vec<LocationId> = lattice
         .around(lattice.coarse_of(l), rings)
         .into_iter()
-        .filter(|&x| lattice.point(x).distance(p) <= range)
+        .filter(|&x| lattice.point(x).within(p, range))
         .collect();
     let mut entries = Vec::new();
     if sight.links_to_fixed(p, start) {
@@ -209,26 +212,53 @@ fn target_of(
         UNREACHED | 0 => 0,
         h => h - 1,
     };
-    let mut ranked: Vec<(u32, f32, f64, LocationId)> = in_range
+    // Candidates come off a heap in rank order until one links: usually one of the first
+    // few, so a full sort of every candidate would be wasted.
+    let mut ranked: BinaryHeap<Ranked> = in_range
         .iter()
         .filter(|&&x| hops(x) >= nearest_possible)
         .map(|&x| {
             let d = order.start_distance[x.index()];
-            (hops(x), d, lattice.point(x).distance(p), x)
+            Ranked(hops(x), d, lattice.point(x).distance(p), x)
         })
         .collect();
-    ranked.sort_by(|a, b| {
-        a.0.cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(b.2.total_cmp(&a.2))
-            .then(a.3.cmp(&b.3))
-    });
-    ranked
-        .iter()
-        .find(|&&(_, _, _, x)| sight.links(p, lattice.point(x)))
-        .map(|&(_, _, _, x)| x)
-        .unwrap_or_else(|| lattice.nearest(p).unwrap_or(LocationId(0)))
+    while let Some(Ranked(_, _, _, x)) = ranked.pop() {
+        if sight.links(p, lattice.point(x)) {
+            return x;
+        }
+    }
+    lattice.nearest(p).unwrap_or(LocationId(0))
 }
+
+/// A candidate target: hops from the start, geodesic distance to the start, distance from
+/// the row's location, id. The heap's greatest is the first in rank: fewer hops, then
+/// nearer the start, then farther from the location, then the lower id.
+struct Ranked(u32, f32, f64, LocationId);
+
+impl Ord for Ranked {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .0
+            .cmp(&self.0)
+            .then(other.1.total_cmp(&self.1))
+            .then(self.2.total_cmp(&other.2))
+            .then(other.3.cmp(&self.3))
+    }
+}
+
+impl PartialOrd for Ranked {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Ranked {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Ranked {}
 
 /// The Gaussian around a target point over the locations within 3 sigma that `p` sees.
 fn around_target(
@@ -245,9 +275,10 @@ fn around_target(
         .iter()
         .filter_map(|&x| {
             let q = lattice.point(x);
-            let d = q.distance(target);
-            (d <= cut && sight.links(p, q))
-                .then(|| (x.0, (-d * d / (2.0 * sigma * sigma)).exp() as f32))
+            (q.within(target, cut) && sight.links(p, q)).then(|| {
+                let d = q.distance(target);
+                (x.0, (-d * d / (2.0 * sigma * sigma)).exp() as f32)
+            })
         })
         .collect()
 }
