@@ -76,7 +76,7 @@ fn lattice_geodesic(c: &mut Criterion) {
 
 fn psi(c: &mut Criterion) {
     let params = CosParams::default();
-    let prep = |map: &GridMap, start: Point| {
+    let prep_with = |map: &GridMap, start: Point, params: &CosParams| {
         let free = FreeSpace::inflate(map, params.robot_radius_m);
         let lattice = Lattice::new(&free, params.spacing_m);
         let field = DistanceField::from_point(&free, start).expect("start on the map");
@@ -87,6 +87,7 @@ fn psi(c: &mut Criterion) {
         let _ = LatticeGraph::new(&lattice, &free);
         (lattice, d)
     };
+    let prep = |map: &GridMap, start: Point| prep_with(map, start, &params);
     let map = floor();
     let start = Point::new(2.0, 10.0);
     let (lattice, d) = prep(&map, start);
@@ -114,6 +115,16 @@ fn psi(c: &mut Criterion) {
     });
     group.bench_function("2000x2000, fewest links", |b| {
         b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &fewest))
+    });
+    // The same map on a lattice twice as fine: four times the locations.
+    let fine = CosParams {
+        spacing_m: params.spacing_m / 2.0,
+        ..params
+    };
+    let (lattice, d) = prep_with(&big, start, &fine);
+    eprintln!("2000x2000 at {} m: {} locations", fine.spacing_m, lattice.len());
+    group.bench_function("2000x2000 fine lattice", |b| {
+        b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &fine))
     });
     group.finish();
 }
