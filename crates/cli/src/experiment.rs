@@ -1,10 +1,13 @@
 //! `mrbp experiment`: every trial of a suite, in parallel, into one folder with a report.
 //!
 //! The folder holds `suite.toml` (a copy), `results.csv` (a row appended and flushed as each
-//! trial finishes), `trials/<id>/` (each trial's run folder), `summary.json`, `report.md`
-//! and `plots/`. Trial ids already in `results.csv` are skipped, so an interrupted suite
-//! resumes where it stopped. A trial that panics or overruns its wall-clock budget is a row
-//! saying so; the others go on.
+//! trial finishes, put in the suite's order at the end), `timings.csv` (each trial's wall
+//! time, which `results.csv` leaves out so that it depends on the seeds alone),
+//! `trials/<id>/` (each trial's run folder), `summary.json`, `report.md` and `plots/`.
+//! Trial ids already in `results.csv` are skipped, so an interrupted suite resumes where it
+//! stopped. A trial that panics or overruns its wall-clock budget is a row saying so; the
+//! others go on. `--shard K/N` runs every N-th trial (a machine of a cluster); `mrbp report
+//! DIR... --out DIR` merges the shards' folders into the report of the whole suite.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::{File, OpenOptions};
@@ -19,12 +22,14 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::ChainOfSight;
-use mrbp_sim::experiment::{csv, expand, ResultRow, Status, Suite, Summary, TrialSpec};
+use mrbp_sim::experiment::{
+    csv, expand, merge_rows, ResultRow, Shard, Status, Suite, Summary, TrialSpec,
+};
 use mrbp_sim::trial::{run_trial, TrialError, TrialOptions, TrialOutcome};
 use mrbp_sim::{Scenario, ScenarioSource};
 use rayon::prelude::*;
 
-use crate::report::{read_results, write_report, RESULTS, SUITE_COPY};
+use crate::report::{read_results, write_report, write_results, RESULTS, SUITE_COPY, TIMINGS};
 use crate::run_dir::RunDir;
 
 /// Arguments of `mrbp experiment`.
@@ -44,6 +49,10 @@ pub struct ExperimentArgs {
     /// Wall-clock seconds a trial may take before it is recorded as timed out.
     #[arg(long, default_value_t = 600.0)]
     pub trial_timeout_s: f64,
+    /// Run only shard K of N (`K/N`): the trials at positions K, K + N, ... of the suite's
+    /// order, for one machine of N. Merge the shards' folders with `mrbp report`.
+    #[arg(long, default_value_t = Shard::ALL)]
+    pub shard: Shard,
 }
 
 /// Runs `mrbp experiment`.
@@ -59,15 +68,25 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot read {}", args.suite.display()))?;
     dir.write(SUITE_COPY, &text)?;
 
-    let specs = expand(&suite);
+    let specs: Vec<TrialSpec> = expand(&suite)
+        .into_iter()
+        .enumerate()
+        .filter(|(position, _)| args.shard.takes(*position))
+        .map(|(_, spec)| spec)
+        .collect();
     let done: BTreeSet<String> = if dir.path(RESULTS).exists() {
         read_results(&out)?.into_iter().map(|r| r.id).collect()
     } else {
         BTreeSet::new()
     };
     let pending: Vec<&TrialSpec> = specs.iter().filter(|s| !done.contains(&s.id)).collect();
+    let shard = if args.shard == Shard::ALL {
+        String::new()
+    } else {
+        format!(" (shard {})", args.shard)
+    };
     eprintln!(
-        "{}: {} trials, {} already in {}, {} to run",
+        "{}{shard}: {} trials, {} already in {}, {} to run",
         suite.file.name,
         specs.len(),
         specs.len() - pending.len(),
@@ -82,7 +101,10 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         .num_threads(jobs)
         .build()
         .context("cannot start the worker threads")?;
-    let results = Mutex::new(open_results(&dir.path(RESULTS))?);
+    let results = Mutex::new(Appended {
+        results: open_appending(&dir.path(RESULTS), &csv::header())?,
+        timings: open_appending(&dir.path(TIMINGS), "id,wall_s\n")?,
+    });
     let cache = dir.cache_dir();
     let prepared = pool.install(|| prepare(&pending, &cache));
     let bar = progress(pending.len());
@@ -92,7 +114,10 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     if let Some(first) = failures.first() {
         anyhow::bail!("cannot append to {}: {first}", dir.path(RESULTS).display());
     }
-    let rows = read_results(&out)?;
+    // In the suite's order, whatever order the trials finished in.
+    let source = dir.path(RESULTS).display().to_string();
+    let rows = merge_rows(&expand(&suite), vec![(source, read_results(&out)?)])?;
+    write_results(&out, &rows)?;
     let summary = write_report(&out, &suite.file.name, &rows)?;
     let against_paper = against_paper(&summary);
     eprintln!(
@@ -109,7 +134,7 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
 fn run_all(
     prepared: &[(&TrialSpec, Prepared)],
     dir: &RunDir,
-    results: &Mutex<File>,
+    results: &Mutex<Appended>,
     bar: &ProgressBar,
     args: &ExperimentArgs,
     budget: Duration,
@@ -119,12 +144,15 @@ fn run_all(
         .filter_map(|(spec, ready)| {
             let row = run_one(spec, ready, dir, args.pictures, budget);
             let line = csv::line(&row);
+            let timing = format!("{},{:.3}\n", row.id, row.wall_s);
             let written = results
                 .lock()
                 .map_err(|_| anyhow::anyhow!("a writer of results.csv panicked"))
                 .and_then(|mut f| {
-                    f.write_all(line.as_bytes())?;
-                    f.flush()?;
+                    f.results.write_all(line.as_bytes())?;
+                    f.results.flush()?;
+                    f.timings.write_all(timing.as_bytes())?;
+                    f.timings.flush()?;
                     Ok(())
                 });
             bar.inc(1);
@@ -284,8 +312,14 @@ fn write_trial(
     Ok(())
 }
 
-/// `results.csv` opened for appending, with the header written if the file is new.
-fn open_results(path: &Path) -> anyhow::Result<File> {
+/// The files a finished trial appends to.
+struct Appended {
+    results: File,
+    timings: File,
+}
+
+/// A file opened for appending, with `header` written if the file is new.
+fn open_appending(path: &Path, header: &str) -> anyhow::Result<File> {
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
@@ -293,7 +327,7 @@ fn open_results(path: &Path) -> anyhow::Result<File> {
         .with_context(|| format!("cannot open {}", path.display()))?;
     let empty = file.metadata().map(|m| m.len() == 0).unwrap_or(true);
     if empty {
-        file.write_all(csv::header().as_bytes())
+        file.write_all(header.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(file)

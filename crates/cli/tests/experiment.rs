@@ -197,3 +197,62 @@ fn a_trial_over_its_wall_time_budget_is_recorded_as_timed_out_and_the_suite_goes
     }
     assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
 }
+
+/// The tiny suite run whole, and in two shards merged by `mrbp report`: the same
+/// results.csv, summary.json and report.md, byte for byte; the wall times go to
+/// timings.csv, one line per trial of the shard.
+#[test]
+fn two_shards_merged_give_the_whole_suite_s_results_and_report() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let suite = tiny_suite(dir.path());
+    let suite_s = suite.to_str().expect("a UTF-8 path");
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec!["experiment", suite_s, "--jobs", "2", "--out"];
+        args.push(out.to_str().expect("a UTF-8 path"));
+        args.extend_from_slice(extra);
+        let o = mrbp(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        out
+    };
+    let whole = run("whole", &[]);
+    let first = run("shard-1", &["--shard", "1/2"]);
+    let second = run("shard-2", &["--shard", "2/2"]);
+    for (shard, trials) in [(&first, 2), (&second, 2), (&whole, 4)] {
+        assert_eq!(read(&shard.join("results.csv")).lines().count(), 1 + trials);
+        let timings = read(&shard.join("timings.csv"));
+        assert_eq!(timings.lines().count(), 1 + trials, "{timings}");
+    }
+    let merged = dir.path().join("merged");
+    let o = mrbp(&[
+        "report",
+        first.to_str().expect("UTF-8"),
+        second.to_str().expect("UTF-8"),
+        "--out",
+        merged.to_str().expect("UTF-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in ["results.csv", "summary.json", "report.md", "suite.toml"] {
+        assert_eq!(
+            read(&merged.join(file)),
+            read(&whole.join(file)),
+            "{file} differs"
+        );
+    }
+    let o = mrbp(&[
+        "report",
+        first.to_str().expect("UTF-8"),
+        second.to_str().expect("UTF-8"),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("--out"),
+        "{}",
+        stderr(&o)
+    );
+    let bad = mrbp(&["experiment", suite_s, "--shard", "3/2"]);
+    assert!(
+        !bad.status.success() && stderr(&bad).contains("3/2"),
+        "{}",
+        stderr(&bad)
+    );
+}

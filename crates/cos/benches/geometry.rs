@@ -122,7 +122,11 @@ fn psi(c: &mut Criterion) {
         ..params
     };
     let (lattice, d) = prep_with(&big, start, &fine);
-    eprintln!("2000x2000 at {} m: {} locations", fine.spacing_m, lattice.len());
+    eprintln!(
+        "2000x2000 at {} m: {} locations",
+        fine.spacing_m,
+        lattice.len()
+    );
     group.bench_function("2000x2000 fine lattice", |b| {
         b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &fine))
     });

@@ -7,7 +7,7 @@ use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 30] = [
+pub const COLUMNS: [&str; 29] = [
     "id",
     "group",
     "method",
@@ -37,7 +37,6 @@ pub const COLUMNS: [&str; 30] = [
     "collisions",
     "robot_contacts",
     "longest_stuck_s",
-    "wall_s",
 ];
 
 /// The header line, with its newline.

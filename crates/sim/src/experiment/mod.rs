@@ -21,6 +21,7 @@
 
 pub mod csv;
 mod row;
+mod shard;
 mod spec;
 mod suite;
 mod summary;
@@ -30,6 +31,7 @@ use std::path::PathBuf;
 use thiserror::Error;
 
 pub use row::{ResultRow, Status};
+pub use shard::{merge_rows, MergeConflict, Shard};
 pub use spec::{expand, kill_label, value_label, TrialSpec, UNLIMITED};
 pub use suite::{GridFile, Suite, SuiteFault, SuiteFile};
 pub use summary::{Figures, GroupFigures, OursFigures, PaperFigures, Stats, Summary, PAPER};

@@ -1,6 +1,6 @@
 //! One row of `results.csv`: a trial's parameters and metrics, or why it has none.
 
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use super::spec::{kill_label, TrialSpec};
 use crate::trial::{Method, RunReport};
@@ -94,14 +94,11 @@ pub struct ResultRow {
     pub robot_contacts: Option<u64>,
     /// The longest time one robot went without progress, seconds.
     pub longest_stuck_s: Option<f64>,
-    /// Wall-clock seconds the trial took (written to the millisecond).
-    #[serde(serialize_with = "milliseconds")]
+    /// Wall-clock seconds the trial took. Not a column of `results.csv`, which holds only
+    /// what the seed decides (so that a suite run twice, or in shards, gives the same file):
+    /// the binary writes it to `timings.csv`; 0 in a row read back.
+    #[serde(skip)]
     pub wall_s: f64,
-}
-
-/// Seconds written with three decimals: a trial's wall time beyond that is noise.
-fn milliseconds<S: Serializer>(seconds: &f64, out: S) -> Result<S::Ok, S::Error> {
-    out.serialize_str(&format!("{seconds:.3}"))
 }
 
 impl ResultRow {
