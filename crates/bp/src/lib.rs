@@ -1,10 +1,11 @@
 //! # mrbp-bp: the inference core of Multi-Robot Belief Propagation
 //!
 //! Pure mathematics, no I/O but UAI text: normalised [`Distribution`]s over a finite state
-//! set, sparse compatibility kernels ([`SparseKernel`], compressed rows, never dense), the
-//! sum-product [`belief`] (paper Eq. 1) and [`advice`] message (Eq. 2) with the [`cavity`]
-//! product computed directly, and the [`AllocationModel`] trait through which a robot node
-//! sees an allocation problem.
+//! set, sparse compatibility kernels ([`SparseKernel`], compressed rows, never dense, the
+//! reference; [`CompactKernel`], four bytes per nonzero, within a tested bound of it; both
+//! [`Compatibility`]), the sum-product [`belief`] (paper Eq. 1) and [`advice`] message
+//! (Eq. 2) with the [`cavity`] product computed directly, and the [`AllocationModel`] trait
+//! through which a robot node sees an allocation problem.
 //!
 //! The same message functions drive loopy BP on pairwise Markov random fields
 //! ([`PairwiseMrf`], built with [`MrfBuilder`] or read from a UAI MARKOV file with

@@ -43,8 +43,6 @@ pub fn first_occupied(map: &GridMap, from: Point, dir: (f64, f64), max_len: f64)
     }
 }
 
-/// `g.floor() as i64`, without the library call that `floor` is on a baseline x86-64 target
-/// (no SSE4.1): the walk restarts after every jump of a laser beam, so this is hot.
 /// Where a ray from `from` starts, in cell units of `map`'s grid; `None` when the ray or its
 /// direction `dir` is not finite (such a ray hits at once).
 pub(super) fn grid_start(map: &GridMap, from: Point, dir: (f64, f64)) -> Option<(f64, f64)> {
@@ -57,6 +55,8 @@ pub(super) fn grid_start(map: &GridMap, from: Point, dir: (f64, f64)) -> Option<
     Some(((from.x - o.x) / h, (from.y - o.y) / h))
 }
 
+/// `g.floor() as i64`, without the library call that `floor` is on a baseline x86-64 target
+/// (no SSE4.1): the walk restarts after every jump of a laser beam, so this is hot.
 pub(super) fn cell_index(g: f64) -> i64 {
     let i = g as i64;
     if (i as f64) > g {
