@@ -41,8 +41,8 @@ impl RunDir {
 
     /// Writes the files every run folder has: the resolved `scenario.toml`, `run` as
     /// `run.json`, `poses.csv` and `events.jsonl` (one JSON object a line) from `records`,
-    /// and, with `picture`, `run.png`: the map, every robot's path, and the chain of the
-    /// positions at the end when one stands.
+    /// and, with `picture`, `run.png`: the map, every robot's path, the chain when it first
+    /// stood and at the end, and the times.
     pub fn write_run<R: serde::Serialize>(
         &self,
         scenario: &mrbp_sim::Scenario,
@@ -64,15 +64,16 @@ impl RunDir {
             return Ok(());
         }
         let alive: Vec<bool> = robots.iter().map(|r| r.alive).collect();
-        crate::render::render_run(
-            &scenario.map,
-            scenario.start,
-            scenario.goal,
-            &records.trajectories,
-            &alive,
-            records.final_chain.as_deref(),
-        )
-        .save_png(&self.path("run.png"))
+        let picture = crate::render::RunPicture {
+            start: scenario.start,
+            goal: scenario.goal,
+            trajectories: &records.trajectories,
+            alive: &alive,
+            end_chain: records.final_chain.as_deref(),
+            end_s: records.end_s,
+            formed: records.formed_chain.as_ref(),
+        };
+        crate::render::render_run(&scenario.map, &picture).save_png(&self.path("run.png"))
     }
 
     /// Where `psi` is cached between runs: `MRBP_CACHE_DIR` if set, else `.psi-cache` beside

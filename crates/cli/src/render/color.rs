@@ -22,6 +22,9 @@ impl Rgb {
     pub const CHAIN: Rgb = Rgb([20, 20, 20]);
     /// A robot that was shut down.
     pub const DEAD: Rgb = Rgb([150, 150, 150]);
+    /// The chain as it first stood, a wide band under the chain at the end: a pale yellow
+    /// that no robot of the palette has.
+    pub const FORMED: Rgb = Rgb([255, 214, 64]);
 
     /// A grey level: 0 is black, 255 is white.
     pub const fn grey(level: u8) -> Rgb {

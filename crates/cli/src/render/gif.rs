@@ -13,7 +13,7 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::MapFigure;
 use super::gif_palette::{Quantizer, TRANSPARENT};
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site};
+use super::markers::{chain_points, draw_chain, draw_robot, draw_site, label_robot};
 use super::style::Style;
 use super::view::MapView;
 
@@ -149,6 +149,7 @@ impl GifRecorder {
                 is_alive,
                 style,
             );
+            label_robot(&mut canvas, view.px(p), i, style);
         }
         let m = style.margin as i64;
         canvas.label(
@@ -271,6 +272,31 @@ mod tests {
             pictures.push(screen.clone());
         }
         (w, h, pictures)
+    }
+
+    #[test]
+    fn every_robot_is_labelled_with_its_number_beside_its_disc() {
+        let map = floor();
+        let delay = Duration::from_millis(100);
+        let gif = GifRecorder::new(&map, Point::new(2.0, 2.0), Point::new(60.0, 28.0), delay)
+            .expect("a recorder");
+        let at = Point::new(30.0, 16.0);
+        let (with, alone) = (
+            gif.paint(1.0, &[(at, 0.0)], &[true], None),
+            gif.paint(1.0, &[], &[], None),
+        );
+        let (x, y) = gif.view.px(at);
+        let r = gif.style.robot_r;
+        // Above and to the right of the disc: dark text on a white box.
+        let dark = |c: &Canvas| {
+            let (x0, y0) = ((x + r) as u32, (y - r) as u32 - 12);
+            (x0..x0 + 10)
+                .flat_map(|px| (y0..y0 + 12).map(move |py| (px, py)))
+                .filter(|&(px, py)| c.pixel(px, py) == Some(Rgb::CHAIN))
+                .count()
+        };
+        assert!(dark(&with) > 3, "no label beside the robot");
+        assert_eq!(dark(&alone), 0);
     }
 
     fn record(frames: usize) -> (Vec<u8>, Vec<Vec<u8>>) {

@@ -68,6 +68,14 @@ pub fn draw_chain(canvas: &mut Canvas, points: &[Px], style: &Style) {
     canvas.polyline(points, style.chain_w, Rgb::CHAIN);
 }
 
+/// Writes robot `index`'s number beside its disc at `at` (above and to the right), where a
+/// heading tick leaves no room inside it.
+pub fn label_robot(canvas: &mut Canvas, at: Px, index: usize, style: &Style) {
+    let x = (at.0 + style.robot_r).round() as i64;
+    let y = (at.1 - style.robot_r).round() as i64 - text_height(1) as i64;
+    canvas.label(x, y, &index.to_string(), 1, Rgb::CHAIN, Rgb::WHITE);
+}
+
 /// The chain's vertices: `start`, `positions[i]` for each robot index `i` of `chain` (indices
 /// without a position are skipped), then `goal`.
 pub fn chain_points(start: Point, goal: Point, chain: &[usize], positions: &[Point]) -> Vec<Point> {

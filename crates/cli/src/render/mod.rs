@@ -25,4 +25,4 @@ pub use beliefs::render_beliefs;
 pub use color::{robot_color, Rgb};
 pub use gif::GifRecorder;
 pub use plan_picture::render_plan;
-pub use run::render_run;
+pub use run::{render_run, RunPicture};

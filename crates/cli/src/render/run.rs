@@ -1,28 +1,41 @@
-//! `run.png`: the map, each robot's trajectory in its own colour, where it ended, and the
-//! final chain of sight.
+//! `run.png`: the map, each robot's trajectory in its own colour, where it ended, the chain
+//! of sight when it first stood (through the positions then) and at the end, and both times.
 
 use mrbp_cos::{GridMap, Point};
+use mrbp_sim::trial::ChainAt;
 
 use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::{MapFigure, PNG_MAX_HEIGHT, PNG_MAX_WIDTH};
 use super::legend::LegendItem;
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site};
+use super::markers::{chain_points, draw_chain, draw_robot, draw_site, label_robot};
 
-/// Draws a run: `trajectories[i]` is robot `i`'s path (oldest first), `alive[i]` whether it
-/// was alive at the end (missing entries count as alive); `chain` lists robot indices from
-/// start to goal and is drawn through the robots' final positions.
-pub fn render_run(
-    map: &GridMap,
-    start: Point,
-    goal: Point,
-    trajectories: &[Vec<Point>],
-    alive: &[bool],
-    chain: Option<&[usize]>,
-) -> Canvas {
+/// What the picture of a run shows.
+#[derive(Debug, Clone, Copy)]
+pub struct RunPicture<'a> {
+    /// The start.
+    pub start: Point,
+    /// The goal.
+    pub goal: Point,
+    /// `trajectories[i]` is robot `i`'s path, oldest first.
+    pub trajectories: &'a [Vec<Point>],
+    /// Whether each robot was alive at the end (missing entries count as alive).
+    pub alive: &'a [bool],
+    /// The chain at the end, robot indices from start to goal, drawn through the robots'
+    /// final positions.
+    pub end_chain: Option<&'a [usize]>,
+    /// When the run ended, simulated seconds.
+    pub end_s: f64,
+    /// The chain when it first stood, with the positions then.
+    pub formed: Option<&'a ChainAt>,
+}
+
+/// Draws the picture of a run on `map`.
+pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
     let mut fig = MapFigure::new(map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true);
     let (view, style) = (fig.view, fig.style);
-    for (i, path) in trajectories.iter().enumerate() {
+    let (start, goal) = (run.start, run.goal);
+    for (i, path) in run.trajectories.iter().enumerate() {
         let color = robot_color(i);
         let points: Vec<_> = path.iter().map(|&p| view.px(p)).collect();
         fig.canvas.polyline(&points, style.thin_w + 1.0, color);
@@ -31,11 +44,24 @@ pub fn render_run(
                 .ring(first, style.robot_r / 2.0, style.thin_w, color);
         }
     }
-    let finals: Vec<Point> = trajectories
+    if let Some(formed) = run.formed {
+        let points: Vec<_> = chain_points(start, goal, &formed.robots, &formed.positions)
+            .into_iter()
+            .map(|p| view.px(p))
+            .collect();
+        fig.canvas
+            .polyline(&points, style.chain_w + 2.0, Rgb::FORMED);
+        for p in &points[1..points.len() - 1] {
+            fig.canvas
+                .ring(*p, style.robot_r, style.thin_w + 1.0, Rgb::FORMED);
+        }
+    }
+    let finals: Vec<Point> = run
+        .trajectories
         .iter()
         .map(|path| path.last().copied().unwrap_or(start))
         .collect();
-    if let Some(chain) = chain {
+    if let Some(chain) = run.end_chain {
         let points: Vec<_> = chain_points(start, goal, chain, &finals)
             .into_iter()
             .map(|p| view.px(p))
@@ -44,32 +70,50 @@ pub fn render_run(
     }
     draw_site(&mut fig.canvas, view.px(start), Rgb::START, "S", &style);
     draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
-    for (i, path) in trajectories.iter().enumerate() {
+    for (i, path) in run.trajectories.iter().enumerate() {
         if let Some(&last) = path.last() {
-            let is_alive = alive.get(i).copied().unwrap_or(true);
-            let color = robot_color(i);
+            let is_alive = run.alive.get(i).copied().unwrap_or(true);
+            let at = view.px(last);
             draw_robot(
                 &mut fig.canvas,
-                view.px(last),
+                at,
                 None,
                 i,
-                color,
+                robot_color(i),
                 is_alive,
                 &style,
             );
+            if style.robot_r < 6.0 {
+                // Too small to hold its number: written beside it.
+                label_robot(&mut fig.canvas, at, i, &style);
+            }
         }
     }
+    let m = style.margin as i64;
+    fig.canvas.label(
+        m + 6,
+        m + 6,
+        &format!("t = {:.1} s", run.end_s),
+        style.font,
+        Rgb::BLACK,
+        Rgb::WHITE,
+    );
     let mut items = vec![
         LegendItem::Site(Rgb::START, "S", "start".into()),
         LegendItem::Site(Rgb::GOAL, "G", "goal".into()),
-        LegendItem::Line(robot_color(0), style.thin_w + 1.0, "trajectory".into()),
+        LegendItem::Line(robot_color(0), style.thin_w + 1.0, "path".into()),
         LegendItem::Robot(robot_color(0), "final pose".into()),
     ];
-    if alive.iter().any(|a| !a) {
+    if run.alive.iter().any(|a| !a) {
         items.push(LegendItem::Robot(Rgb::DEAD, "shut down".into()));
     }
-    if chain.is_some() {
-        items.push(LegendItem::Line(Rgb::CHAIN, style.chain_w, "chain".into()));
+    if let Some(formed) = run.formed {
+        let what = format!("chain {:.1} s", formed.t_s);
+        items.push(LegendItem::Line(Rgb::FORMED, style.chain_w + 4.0, what));
+    }
+    if run.end_chain.is_some() {
+        let what = format!("chain {:.1} s", run.end_s);
+        items.push(LegendItem::Line(Rgb::CHAIN, style.chain_w, what));
     }
     fig.legend(&items);
     fig.into_canvas()
@@ -79,16 +123,27 @@ pub fn render_run(
 mod tests {
     use super::*;
 
+    fn map() -> GridMap {
+        GridMap::new(100, 50, 0.2, Point::default(), vec![false; 5000]).expect("a valid grid")
+    }
+
     #[test]
     fn trajectories_are_drawn_in_their_robots_colours_and_dead_robots_in_grey() {
-        let map =
-            GridMap::new(100, 50, 0.2, Point::default(), vec![false; 5000]).expect("a valid grid");
-        let (start, goal) = (Point::new(1.0, 1.0), Point::new(19.0, 9.0));
+        let map = map();
         let paths = vec![
             vec![Point::new(2.0, 5.0), Point::new(10.0, 5.0)],
             vec![Point::new(2.0, 8.0), Point::new(16.0, 8.0)],
         ];
-        let canvas = render_run(&map, start, goal, &paths, &[true, false], None);
+        let run = RunPicture {
+            start: Point::new(1.0, 1.0),
+            goal: Point::new(19.0, 9.0),
+            trajectories: &paths,
+            alive: &[true, false],
+            end_chain: None,
+            end_s: 300.0,
+            formed: None,
+        };
+        let canvas = render_run(&map, &run);
         let view = MapFigure::new(&map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true).view;
         let at = |p: Point| {
             let (x, y) = view.px(p);
@@ -98,5 +153,48 @@ mod tests {
         assert_eq!(at(Point::new(6.0, 8.0)), Some(robot_color(1)));
         let (x, y) = view.px(Point::new(16.0, 8.0));
         assert_eq!(canvas.pixel(x as u32 + 3, y as u32 - 6), Some(Rgb::DEAD));
+    }
+
+    #[test]
+    fn the_chain_at_formation_is_drawn_through_the_positions_then_and_the_time_is_written() {
+        let map = map();
+        // Robot 0 stood at (10, 2) when the chain formed and ends at (10, 8).
+        let paths = vec![vec![Point::new(10.0, 2.0), Point::new(10.0, 8.0)]];
+        let formed = ChainAt {
+            t_s: 12.5,
+            robots: vec![0],
+            positions: vec![Point::new(10.0, 2.0)],
+        };
+        let (start, goal) = (Point::new(2.0, 2.0), Point::new(18.0, 2.0));
+        let picture = |formed| {
+            render_run(
+                &map,
+                &RunPicture {
+                    start,
+                    goal,
+                    trajectories: &paths,
+                    alive: &[true],
+                    end_chain: Some(&[0]),
+                    end_s: 60.0,
+                    formed,
+                },
+            )
+        };
+        let (with, without) = (picture(Some(&formed)), picture(None));
+        let view = MapFigure::new(&map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true).view;
+        // On the formed chain's first edge, from the start to robot 0's place then.
+        let (x, y) = view.px(Point::new(6.0, 2.0));
+        assert_eq!(with.pixel(x as u32, y as u32), Some(Rgb::FORMED));
+        assert_ne!(without.pixel(x as u32, y as u32), Some(Rgb::FORMED));
+        // The time label in the top left corner differs from the map's background.
+        let m = view_margin(&with);
+        assert!((0..40).any(|dx| with.pixel(m + 8 + dx, m + 10) == Some(Rgb::BLACK)));
+    }
+
+    /// The picture's margin, from its style.
+    fn view_margin(_canvas: &Canvas) -> u32 {
+        MapFigure::new(&map(), PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true)
+            .style
+            .margin
     }
 }

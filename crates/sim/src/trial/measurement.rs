@@ -13,8 +13,8 @@ use std::sync::Arc;
 use mrbp_cos::{chain, ChainOfSight, Point};
 
 use super::{
-    cut_vertex_victim, ChainWatch, Counts, EventKind, Frame, KillSchedule, PoseLog, RunEvent,
-    RunMeasures, RunReport, StuckSpells, Victim,
+    cut_vertex_victim, ChainAt, ChainWatch, Counts, EventKind, Frame, KillSchedule, PoseLog,
+    RunEvent, RunMeasures, RunReport, StuckSpells, Victim,
 };
 use crate::world::{StepReport, World};
 use crate::Scenario;
@@ -49,6 +49,7 @@ pub struct Measurement {
     events: Vec<RunEvent>,
     frames: Vec<Frame>,
     trajectories: Vec<Vec<Point>>,
+    formed_chain: Option<ChainAt>,
 }
 
 /// What a finished run leaves for its folder besides the summary.
@@ -64,6 +65,11 @@ pub struct Records {
     pub trajectories: Vec<Vec<Point>>,
     /// The chain of the live robots' positions at the end (robot ids, start to goal).
     pub final_chain: Option<Vec<usize>>,
+    /// The chain when it first stood for the hold time, with the positions then (as seen
+    /// at the end of the hold).
+    pub formed_chain: Option<ChainAt>,
+    /// The simulated time the run ended, seconds.
+    pub end_s: f64,
 }
 
 impl Measurement {
@@ -101,6 +107,7 @@ impl Measurement {
             events: Vec::new(),
             frames: Vec::new(),
             trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
+            formed_chain: None,
         }
     }
 
@@ -195,6 +202,11 @@ impl Measurement {
         if let Some(f) = self.watch.sample(t, messages, chain.as_deref()).cloned() {
             let chain = ids(&f.robots);
             self.log(f.at_s, None, EventKind::ChainFormed { chain });
+            self.formed_chain = Some(ChainAt {
+                t_s: f.at_s,
+                positions: (0..world.len()).map(|i| world.pose(i).position()).collect(),
+                robots: f.robots,
+            });
             self.kills.chain_formed(t);
         }
         if let Some(recovery) = &mut self.recovery {
@@ -268,6 +280,8 @@ impl Measurement {
             frames: self.frames,
             trajectories: self.trajectories,
             final_chain,
+            formed_chain: self.formed_chain,
+            end_s: world.time(),
         };
         (report, records)
     }

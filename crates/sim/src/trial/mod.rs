@@ -26,7 +26,7 @@ pub use chain_watch::{ChainWatch, Formation, HOLD_S};
 pub use kills::{KillSchedule, Victim};
 pub use measurement::{Measurement, Records, SAMPLE_PERIOD_S};
 pub use method::{BaselinePlan, Method, UnknownMethod};
-pub use record::{EventKind, Frame, PoseLog, RunEvent};
+pub use record::{ChainAt, EventKind, Frame, PoseLog, RunEvent};
 pub use report::{Counts, RobotReport, RunMeasures, RunReport};
 pub use victim::cut_vertex_victim;
 

@@ -122,6 +122,17 @@ impl From<NavEvent> for EventKind {
     }
 }
 
+/// A chain of sight as it stood at one moment, for the picture of the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainAt {
+    /// Simulated time, seconds.
+    pub t_s: f64,
+    /// The chain's robots from start to goal.
+    pub robots: Vec<usize>,
+    /// Every robot's position then.
+    pub positions: Vec<Point>,
+}
+
 /// One frame of the run's animation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
