@@ -145,11 +145,17 @@ mod tests {
         }
     }
 
+    /// A row as it reads back: everything but the wall time, which is not a column.
+    fn read_back(r: ResultRow) -> ResultRow {
+        ResultRow { wall_s: 0.0, ..r }
+    }
+
     #[test]
     fn a_row_round_trips_through_its_line_with_quotes_and_commas() {
         let r = sample();
         let text = format!("{}{}", header(), line(&r));
-        assert_eq!(parse("r.csv", &text).expect("parses"), vec![r]);
+        assert!(!text.contains("1.5"), "the wall time is written: {text}");
+        assert_eq!(parse("r.csv", &text).expect("parses"), vec![read_back(r)]);
     }
 
     #[test]
@@ -159,7 +165,10 @@ mod tests {
             ..sample()
         };
         let text = format!("{}{}{}", header(), line(&r), line(&sample()));
-        assert_eq!(parse("r.csv", &text).expect("parses"), vec![r, sample()]);
+        assert_eq!(
+            parse("r.csv", &text).expect("parses"),
+            vec![read_back(r), read_back(sample())]
+        );
     }
 
     #[test]
