@@ -14,6 +14,7 @@ mod fig4;
 mod infer;
 mod launch;
 mod map;
+mod mcap_log;
 mod plan;
 mod render;
 mod report;

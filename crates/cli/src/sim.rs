@@ -39,6 +39,10 @@ pub struct SimArgs {
     /// Skip the pictures (run.png, run.gif, beliefs.png).
     #[arg(long)]
     pub no_render: bool,
+    /// Also write `run.mcap`: the map, the robots, their allocations and the events, for
+    /// Foxglove or Lichtblick.
+    #[arg(long)]
+    pub mcap: bool,
     /// Who allocates the robots: `mrbp`, or a centralised baseline (`optimal`, `greedy`),
     /// to watch a trial of an experiment played out by the method it ran.
     #[arg(long, default_value = "mrbp")]
@@ -74,6 +78,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         out: args.out.clone(),
         duration: None,
         no_render: false,
+        mcap: false,
         method: Method::Mrbp,
     })?;
     eprintln!(
@@ -128,6 +133,9 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     let picture = !args.no_render;
     let report = &outcome.report;
     dir.write_run(&scenario, report, &report.robots, &outcome.records, picture)?;
+    if args.mcap {
+        crate::mcap_log::write_mcap(&dir.path("run.mcap"), &scenario, &outcome.records)?;
+    }
     if picture {
         render(&scenario, &model, &outcome, &dir)?;
     }
