@@ -340,8 +340,10 @@ fn an_impostor_with_a_live_id_is_refused_and_counted_and_the_team_works_on() {
             SEED,
             "--time-scale",
             "15",
+            // Twice the time the chain takes on a quiet machine: one CI run of 60 s saw
+            // none form while the impostor's process was starting.
             "--duration",
-            "60",
+            "120",
             "--impostor",
             "0@5",
         ],
@@ -351,6 +353,7 @@ fn an_impostor_with_a_live_id_is_refused_and_counted_and_the_team_works_on() {
         "the impostor was not refused: {:#}",
         run["net"]
     );
+    assert_eq!(run["net"]["takeovers"], 0, "{:#}", run["net"]);
     assert!(run["chain_formed_at_s"].is_number(), "no chain: {run:#}");
     assert!(out.path().join("impostor-0.log").exists());
 }
