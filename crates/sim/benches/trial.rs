@@ -16,31 +16,32 @@ use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Arc;
 
-fn paper_1(c: &mut Criterion) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
-    let scenario = Scenario::load(&path, None).expect("the shipped scenario loads");
-    let model = Arc::new(
-        scenario
-            .model(None)
-            .expect("the shipped scenario has a model"),
-    );
+/// Benchmarks whole MRBP trials of `scenario` (rendering off) as `trial/NAME`, in simulated
+/// seconds per wall second.
+fn bench_trial(c: &mut Criterion, name: &str, scenario: &Scenario) {
+    let model = Arc::new(scenario.model(None).expect("the scenario has a model"));
     let options = TrialOptions {
         frame_period_s: None,
         ..TrialOptions::default()
     };
     let run = || {
-        run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(()))
+        run_trial(scenario, &model, &options, |_| ControlFlow::Continue(()))
             .expect("the trial runs")
     };
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
     group.throughput(Throughput::Elements(scenario.duration_s.round() as u64));
-    group.bench_function("paper-1 300 s no render", |b| b.iter(run));
+    group.bench_function(name, |b| b.iter(run));
     group.finish();
 }
 
+fn paper_1(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-1.toml");
+    let scenario = Scenario::load(&path, None).expect("the shipped scenario loads");
+    bench_trial(c, "paper-1 300 s no render", &scenario);
+}
+
 fn forty_robots(c: &mut Criterion) {
-    const SIMULATED_S: f64 = 60.0;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let shipped =
         std::fs::read_to_string(root.join("scenarios/paper-3.toml")).expect("the shipped scenario");
@@ -48,24 +49,11 @@ fn forty_robots(c: &mut Criterion) {
     let text = shipped
         .replace("../maps/floor.yaml", &floor.to_string_lossy())
         .replace("robots = 5", "robots = 40")
-        .replace("duration_s = 300", &format!("duration_s = {SIMULATED_S}"));
+        .replace("duration_s = 300", "duration_s = 60");
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("paper-3-forty.toml");
     std::fs::write(&path, text).expect("the scenario is written");
     let scenario = Scenario::load(&path, None).expect("forty robots fit the floor");
-    let model = Arc::new(scenario.model(None).expect("a model"));
-    let options = TrialOptions {
-        frame_period_s: None,
-        ..TrialOptions::default()
-    };
-    let run = || {
-        run_trial(&scenario, &model, &options, |_| ControlFlow::Continue(()))
-            .expect("the trial runs")
-    };
-    let mut group = c.benchmark_group("trial");
-    group.sample_size(10);
-    group.throughput(Throughput::Elements(SIMULATED_S as u64));
-    group.bench_function("paper-3 40 robots 60 s", |b| b.iter(run));
-    group.finish();
+    bench_trial(c, "paper-3 40 robots 60 s", &scenario);
 }
 
 fn hundred_robots(c: &mut Criterion) {

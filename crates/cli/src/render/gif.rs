@@ -13,7 +13,7 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::MapFigure;
 use super::gif_palette::{Quantizer, TRANSPARENT};
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site, label_robot};
+use super::markers::{chain_points, draw_chain, draw_robot, draw_site, draw_time, label_robot};
 use super::style::Style;
 use super::view::MapView;
 
@@ -151,15 +151,7 @@ impl GifRecorder {
             );
             label_robot(&mut canvas, view.px(p), i, style);
         }
-        let m = style.margin as i64;
-        canvas.label(
-            m + 6,
-            m + 6,
-            &time_stamp(t_s),
-            style.font,
-            Rgb::BLACK,
-            Rgb::WHITE,
-        );
+        draw_time(&mut canvas, t_s, style);
         canvas
     }
 }
@@ -226,14 +218,6 @@ fn indexed(
 }
 
 /// The time stamp shown on a frame.
-fn time_stamp(t_s: f64) -> String {
-    if t_s.is_finite() {
-        format!("t = {t_s:.1} s")
-    } else {
-        "t = ?".to_string()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -68,6 +68,17 @@ pub fn draw_chain(canvas: &mut Canvas, points: &[Px], style: &Style) {
     canvas.polyline(points, style.chain_w, Rgb::CHAIN);
 }
 
+/// Writes the simulated time `t_s` in the picture's top left corner.
+pub fn draw_time(canvas: &mut Canvas, t_s: f64, style: &Style) {
+    let m = style.margin as i64;
+    let text = if t_s.is_finite() {
+        format!("t = {t_s:.1} s")
+    } else {
+        "t = ?".to_string()
+    };
+    canvas.label(m + 6, m + 6, &text, style.font, Rgb::BLACK, Rgb::WHITE);
+}
+
 /// Writes robot `index`'s number beside its disc at `at` (above and to the right), where a
 /// heading tick leaves no room inside it.
 pub fn label_robot(canvas: &mut Canvas, at: Px, index: usize, style: &Style) {

@@ -8,7 +8,9 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::{MapFigure, PNG_MAX_HEIGHT, PNG_MAX_WIDTH};
 use super::legend::LegendItem;
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site, label_robot};
+use super::markers::{chain_points, draw_chain, draw_robot, draw_site, draw_time, label_robot};
+use super::shapes::Px;
+use super::style::Style;
 
 /// What the picture of a run shows.
 #[derive(Debug, Clone, Copy)]
@@ -34,70 +36,61 @@ pub struct RunPicture<'a> {
 pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
     let mut fig = MapFigure::new(map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true);
     let (view, style) = (fig.view, fig.style);
-    let (start, goal) = (run.start, run.goal);
+    let canvas = &mut fig.canvas;
     for (i, path) in run.trajectories.iter().enumerate() {
         let color = robot_color(i);
         let points: Vec<_> = path.iter().map(|&p| view.px(p)).collect();
-        fig.canvas.polyline(&points, style.thin_w + 1.0, color);
+        canvas.polyline(&points, style.thin_w + 1.0, color);
         if let Some(&first) = points.first() {
-            fig.canvas
-                .ring(first, style.robot_r / 2.0, style.thin_w, color);
+            canvas.ring(first, style.robot_r / 2.0, style.thin_w, color);
         }
     }
-    if let Some(formed) = run.formed {
-        let points: Vec<_> = chain_points(start, goal, &formed.robots, &formed.positions)
+    let chain_px = |chain: &[usize], positions: &[Point]| -> Vec<Px> {
+        chain_points(run.start, run.goal, chain, positions)
             .into_iter()
             .map(|p| view.px(p))
-            .collect();
-        fig.canvas
-            .polyline(&points, style.chain_w + 2.0, Rgb::FORMED);
+            .collect()
+    };
+    if let Some(formed) = run.formed {
+        let points = chain_px(&formed.robots, &formed.positions);
+        canvas.polyline(&points, formed_width(&style), Rgb::FORMED);
         for p in &points[1..points.len() - 1] {
-            fig.canvas
-                .ring(*p, style.robot_r, style.thin_w + 1.0, Rgb::FORMED);
+            canvas.ring(*p, style.robot_r, style.thin_w + 1.0, Rgb::FORMED);
         }
     }
     let finals: Vec<Point> = run
         .trajectories
         .iter()
-        .map(|path| path.last().copied().unwrap_or(start))
+        .map(|path| path.last().copied().unwrap_or(run.start))
         .collect();
     if let Some(chain) = run.end_chain {
-        let points: Vec<_> = chain_points(start, goal, chain, &finals)
-            .into_iter()
-            .map(|p| view.px(p))
-            .collect();
-        draw_chain(&mut fig.canvas, &points, &style);
+        draw_chain(canvas, &chain_px(chain, &finals), &style);
     }
-    draw_site(&mut fig.canvas, view.px(start), Rgb::START, "S", &style);
-    draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+    draw_site(canvas, view.px(run.start), Rgb::START, "S", &style);
+    draw_site(canvas, view.px(run.goal), Rgb::GOAL, "G", &style);
     for (i, path) in run.trajectories.iter().enumerate() {
         if let Some(&last) = path.last() {
             let is_alive = run.alive.get(i).copied().unwrap_or(true);
             let at = view.px(last);
-            draw_robot(
-                &mut fig.canvas,
-                at,
-                None,
-                i,
-                robot_color(i),
-                is_alive,
-                &style,
-            );
+            draw_robot(canvas, at, None, i, robot_color(i), is_alive, &style);
             if style.robot_r < 6.0 {
                 // Too small to hold its number: written beside it.
-                label_robot(&mut fig.canvas, at, i, &style);
+                label_robot(canvas, at, i, &style);
             }
         }
     }
-    let m = style.margin as i64;
-    fig.canvas.label(
-        m + 6,
-        m + 6,
-        &format!("t = {:.1} s", run.end_s),
-        style.font,
-        Rgb::BLACK,
-        Rgb::WHITE,
-    );
+    draw_time(canvas, run.end_s, &style);
+    fig.legend(&legend(run, &style));
+    fig.into_canvas()
+}
+
+/// The width of the band of the chain when it first stood, under the chain at the end.
+fn formed_width(style: &Style) -> f64 {
+    style.chain_w + 2.0
+}
+
+/// The legend of a run's picture: what it draws, with the chains' times.
+fn legend(run: &RunPicture<'_>, style: &Style) -> Vec<LegendItem> {
     let mut items = vec![
         LegendItem::Site(Rgb::START, "S", "start".into()),
         LegendItem::Site(Rgb::GOAL, "G", "goal".into()),
@@ -109,14 +102,13 @@ pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
     }
     if let Some(formed) = run.formed {
         let what = format!("chain {:.1} s", formed.t_s);
-        items.push(LegendItem::Line(Rgb::FORMED, style.chain_w + 4.0, what));
+        items.push(LegendItem::Line(Rgb::FORMED, formed_width(style), what));
     }
     if run.end_chain.is_some() {
         let what = format!("chain {:.1} s", run.end_s);
         items.push(LegendItem::Line(Rgb::CHAIN, style.chain_w, what));
     }
-    fig.legend(&items);
-    fig.into_canvas()
+    items
 }
 
 #[cfg(test)]
