@@ -152,42 +152,14 @@ fn malformed_forged_and_replayed_datagrams_at_a_robot_and_the_world_are_counted_
     let status = ToWorld::Status(RobotStatus::default());
     for round in 0..3u64 {
         attacker.send_to(&[0xA5; 10], world_addr).expect("sent");
-        let forged = seal_world(
-            &status,
-            Seal {
-                epoch: 9,
-                sequence: 1,
-            },
-            Some(&TeamKey::new([0x11; 32])),
-        );
-        attacker.send_to(&forged, world_addr).expect("sent");
-        let bare = seal_world(
-            &status,
-            Seal {
-                epoch: 9,
-                sequence: 1,
-            },
-            None,
-        );
-        attacker.send_to(&bare, world_addr).expect("sent");
-        let stranger = seal_world(
-            &status,
-            Seal {
-                epoch: 9,
-                sequence: 1,
-            },
-            Some(&world_key),
-        );
-        attacker.send_to(&stranger, world_addr).expect("sent");
-        let claim = seal_world(
-            &ToWorld::Hello { id: 0 },
-            Seal {
-                epoch: u32::MAX,
-                sequence: 1,
-            },
-            Some(&world_key),
-        );
-        attacker.send_to(&claim, world_addr).expect("sent");
+        let from_attacker = |m: &ToWorld, epoch: u32, key: Option<&TeamKey>| {
+            let bytes = seal_world(m, Seal { epoch, sequence: 1 }, key);
+            attacker.send_to(&bytes, world_addr).expect("sent");
+        };
+        from_attacker(&status, 9, Some(&TeamKey::new([0x11; 32]))); // forged: another key
+        from_attacker(&status, 9, None); // forged: no key
+        from_attacker(&status, 9, Some(&world_key)); // a stranger with the key
+        from_attacker(&ToWorld::Hello { id: 0 }, u32::MAX, Some(&world_key)); // a live id
         as_robot_4(&status, 9, 1 + round);
         as_robot_4(&status, 9, 1 + round);
         as_robot_4(&status, 8, 100);
