@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod base64;
 mod experiment;
 mod fig4;
 mod infer;
@@ -22,6 +23,7 @@ mod robot;
 mod run_dir;
 mod scenario;
 mod sim;
+mod view;
 mod world;
 
 /// Multi-Robot Belief Propagation.
@@ -54,6 +56,8 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Rebuilds an experiment's summary.json, report.md and plots from its results.csv.
     Report(report::ReportArgs),
+    /// Serves a web page that replays a run folder: robots, chain, beliefs, a timeline.
+    View(view::ViewArgs),
     /// Maps: `mrbp map generate` writes a realistic floor drawn from a seed.
     Map(map::MapArgs),
     /// Scenarios: `mrbp scenario draw` places start, goal and team on a map.
@@ -85,6 +89,7 @@ fn main() -> ExitCode {
         Command::Launch(args) => launch::run(args),
         Command::Experiment(args) => experiment::run(args),
         Command::Report(args) => report::run(args),
+        Command::View(args) => view::run(args),
         Command::Map(args) => map::run(args),
         Command::Scenario(args) => scenario::run(args),
     };

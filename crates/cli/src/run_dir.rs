@@ -4,6 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use mrbp_sim::trial::BeliefFrame;
+use serde_json::{json, Value};
+
+use crate::base64::base64;
 
 /// An output folder that exists.
 #[derive(Debug, Clone)]
@@ -40,7 +44,8 @@ impl RunDir {
     }
 
     /// Writes the files every run folder has: the resolved `scenario.toml`, `run` as
-    /// `run.json`, `poses.csv` and `events.jsonl` (one JSON object a line) from `records`,
+    /// `run.json`, `poses.csv`, `events.jsonl` (one JSON object a line) and `chain.csv` (each
+    /// change of the chain of the positions) from `records`,
     /// and, with `picture`, `run.png`: the map, every robot's path, the chain when it first
     /// stood and at the end, and the times.
     pub fn write_run<R: serde::Serialize>(
@@ -60,6 +65,8 @@ impl RunDir {
             lines.push('\n');
         }
         self.write("events.jsonl", lines.as_bytes())?;
+        let chains = mrbp_sim::trial::ChainChange::csv(&records.chain_changes);
+        self.write("chain.csv", chains.as_bytes())?;
         if !picture {
             return Ok(());
         }
@@ -76,6 +83,26 @@ impl RunDir {
         crate::render::render_run(&scenario.map, &picture).save_png(&self.path("run.png"))
     }
 
+    /// Writes what the viewer shows of the robots' minds: `locations.csv` (`index,x,y`, the
+    /// lattice) and `beliefs.jsonl`, one [`belief_json`] line per sample.
+    pub fn write_beliefs(
+        &self,
+        lattice: &mrbp_cos::Lattice,
+        beliefs: &[BeliefFrame],
+    ) -> anyhow::Result<()> {
+        let mut csv = String::from("index,x,y\n");
+        for (i, p) in lattice.points().iter().enumerate() {
+            csv.push_str(&format!("{i},{:.4},{:.4}\n", p.x, p.y));
+        }
+        self.write("locations.csv", csv.as_bytes())?;
+        let mut lines = String::new();
+        for frame in beliefs {
+            lines.push_str(&belief_json(frame).to_string());
+            lines.push('\n');
+        }
+        self.write("beliefs.jsonl", lines.as_bytes())
+    }
+
     /// Where `psi` is cached between runs: `MRBP_CACHE_DIR` if set, else `.psi-cache` beside
     /// the output folder, so that every run under `runs/` shares one cache.
     pub fn cache_dir(&self) -> PathBuf {
@@ -88,4 +115,22 @@ impl RunDir {
                 .join(".psi-cache"),
         }
     }
+}
+
+/// One line of `beliefs.jsonl`: `t`, `robot`, and `belief`, `evidence` and each neighbour's
+/// `advice` (an object by neighbour id) as base64 of one byte per location, in the order of
+/// `locations.csv`, scaled so that each one's peak is 255.
+pub fn belief_json(frame: &BeliefFrame) -> Value {
+    let advice: serde_json::Map<String, Value> = frame
+        .advice
+        .iter()
+        .map(|(j, heat)| (j.to_string(), Value::from(base64(heat.as_bytes()))))
+        .collect();
+    json!({
+        "t": frame.t,
+        "robot": frame.robot,
+        "belief": base64(frame.belief.as_bytes()),
+        "evidence": base64(frame.evidence.as_bytes()),
+        "advice": advice,
+    })
 }

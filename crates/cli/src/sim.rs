@@ -1,6 +1,7 @@
 //! `mrbp sim` and `mrbp demo`: a scenario played out in the simulated world.
 
 use std::io::IsTerminal;
+use std::net::SocketAddr;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,12 +11,18 @@ use std::time::Duration;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::Point;
-use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome};
+use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome, SAMPLE_PERIOD_S};
 use mrbp_sim::{Fault, Scenario};
 
 use crate::fig4::save_beliefs;
 use crate::render::GifRecorder;
 use crate::run_dir::RunDir;
+use crate::view::LiveView;
+
+/// Simulated seconds between two frames of run.gif.
+const GIF_PERIOD_S: f64 = 1.0;
+/// Simulated seconds between two samples of the robots' beliefs (beliefs.jsonl).
+const BELIEF_PERIOD_S: f64 = 1.0;
 
 /// Arguments of `mrbp sim`.
 #[derive(Debug, clap::Args)]
@@ -47,6 +54,16 @@ pub struct SimArgs {
     /// to watch a trial of an experiment played out by the method it ran.
     #[arg(long, default_value = "mrbp")]
     pub method: Method,
+    /// Serve the live view while the run goes (see `mrbp view`), and go on serving the
+    /// finished run until stopped.
+    #[arg(long)]
+    pub view: bool,
+    /// Where the live view listens; port 0 picks a free one.
+    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
+    pub view_address: SocketAddr,
+    /// Simulated seconds per wall-clock second (1 is real time); as fast as it can without.
+    #[arg(long)]
+    pub speed: Option<f64>,
 }
 
 /// Arguments of `mrbp demo`.
@@ -80,6 +97,9 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         no_render: false,
         mcap: false,
         method: Method::Mrbp,
+        view: false,
+        view_address: crate::view::DEFAULT_ADDRESS.parse()?,
+        speed: None,
     })?;
     eprintln!(
         "pictures: {} (the run), {} (animated), {} (robot 0's belief, as the paper's Fig. 4)",
@@ -102,20 +122,56 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         }
         scenario.duration_s = d;
     }
+    if let Some(speed) = args.speed {
+        if !(speed.is_finite() && speed > 0.0) {
+            anyhow::bail!("--speed {speed}: not a positive number of simulated seconds per second");
+        }
+    }
     let dir = RunDir::create(&args.out)?;
     let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
+    let picture = !args.no_render;
+    // The live view shows every sample; the GIF takes one frame a second of them.
+    let frame_period_s = if args.view {
+        Some(SAMPLE_PERIOD_S)
+    } else {
+        picture.then_some(GIF_PERIOD_S)
+    };
     let options = TrialOptions {
-        frame_period_s: (!args.no_render).then_some(1.0),
+        frame_period_s,
+        belief_period_s: (picture || args.view).then_some(BELIEF_PERIOD_S),
         method: args.method,
         ..TrialOptions::default()
+    };
+    let mut live = if args.view {
+        let title = format!("{} seed {} (live)", args.scenario.display(), scenario.seed);
+        let points = model.lattice().points();
+        Some(LiveView::start(
+            args.view_address,
+            &scenario,
+            &title,
+            points,
+        )?)
+    } else {
+        None
     };
     let bar = progress_bar(scenario.duration_s);
     // The resident set after the first simulated minute, to tell growth from start-up.
     let mut after_a_minute = None;
-    let outcome = run_trial(&scenario, &model, &options, |t| {
+    let started = std::time::Instant::now();
+    let outcome = run_trial(&scenario, &model, &options, |progress| {
+        let t = progress.t;
         bar.set_position(t as u64);
         if t >= 60.0 && after_a_minute.is_none() {
             after_a_minute = mrbp_net::resident_set();
+        }
+        if let Some(live) = &mut live {
+            live.update(progress);
+        }
+        if let Some(speed) = args.speed {
+            let due = Duration::from_secs_f64(t / speed);
+            if let Some(wait) = due.checked_sub(started.elapsed()) {
+                std::thread::sleep(wait);
+            }
         }
         ControlFlow::Continue(())
     })?;
@@ -130,14 +186,17 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         );
     }
 
-    let picture = !args.no_render;
     let report = &outcome.report;
     dir.write_run(&scenario, report, &report.robots, &outcome.records, picture)?;
+    if options.belief_period_s.is_some() {
+        dir.write_beliefs(model.lattice(), &outcome.beliefs)?;
+    }
     if args.mcap {
         crate::mcap_log::write_mcap(&dir.path("run.mcap"), &scenario, &outcome.records)?;
     }
     if picture {
-        render(&scenario, &model, &outcome, &dir)?;
+        let gif_every = frame_period_s.map_or(1, |p| (GIF_PERIOD_S / p).round().max(1.0) as usize);
+        render(&scenario, &model, &outcome, &dir, gif_every)?;
     }
 
     let r = &outcome.report;
@@ -162,6 +221,13 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         if r.chain_at_end { "yes" } else { "no" },
         args.out.display(),
     );
+    if let Some(live) = live {
+        live.end();
+        eprintln!("the viewer goes on serving the finished run; stop it with Ctrl-C");
+        loop {
+            std::thread::park();
+        }
+    }
     Ok(if r.success {
         ExitCode::SUCCESS
     } else {
@@ -175,6 +241,7 @@ fn render(
     model: &mrbp_cos::ChainOfSight,
     outcome: &TrialOutcome,
     dir: &RunDir,
+    gif_every: usize,
 ) -> anyhow::Result<()> {
     let mut gif = GifRecorder::new(
         &scenario.map,
@@ -182,7 +249,7 @@ fn render(
         scenario.goal,
         Duration::from_millis(100),
     )?;
-    for frame in &outcome.records.frames {
+    for frame in outcome.records.frames.iter().step_by(gif_every) {
         gif.add_frame(frame.t, &frame.poses, &frame.alive, frame.chain.as_deref())
             .context("cannot draw the animation")?;
     }

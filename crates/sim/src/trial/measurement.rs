@@ -13,8 +13,8 @@ use std::sync::Arc;
 use mrbp_cos::{chain, ChainOfSight, Point};
 
 use super::{
-    cut_vertex_victim, ChainAt, ChainWatch, Counts, EventKind, Frame, KillSchedule, PoseLog,
-    RunEvent, RunMeasures, RunReport, StuckSpells, Victim,
+    cut_vertex_victim, ChainAt, ChainChange, ChainWatch, Counts, EventKind, Frame, KillSchedule,
+    PoseLog, RunEvent, RunMeasures, RunReport, StuckSpells, Victim,
 };
 use crate::world::{StepReport, World};
 use crate::Scenario;
@@ -48,6 +48,7 @@ pub struct Measurement {
     poses: PoseLog,
     events: Vec<RunEvent>,
     frames: Vec<Frame>,
+    chain_changes: Vec<ChainChange>,
     trajectories: Vec<Vec<Point>>,
     formed_chain: Option<ChainAt>,
 }
@@ -61,6 +62,8 @@ pub struct Records {
     pub events: Vec<RunEvent>,
     /// Animation frames.
     pub frames: Vec<Frame>,
+    /// Every change of the chain of the positions, at the sample rate (`chain.csv`).
+    pub chain_changes: Vec<ChainChange>,
     /// Every robot's path, for the picture of the run.
     pub trajectories: Vec<Vec<Point>>,
     /// The chain of the live robots' positions at the end (robot ids, start to goal).
@@ -106,6 +109,7 @@ impl Measurement {
             poses: PoseLog::new(),
             events: Vec::new(),
             frames: Vec::new(),
+            chain_changes: Vec::new(),
             trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
             formed_chain: None,
         }
@@ -192,6 +196,13 @@ impl Measurement {
     fn sample(&mut self, world: &World, messages: u64) {
         let t = world.time();
         let chain = self.position_chain(world);
+        let last = self.chain_changes.last().and_then(|c| c.robots.as_ref());
+        if last != chain.as_ref() {
+            self.chain_changes.push(ChainChange {
+                t,
+                robots: chain.clone(),
+            });
+        }
         for i in 0..world.len() {
             let pose = world.pose(i);
             self.poses.push(t, i, pose);
@@ -228,6 +239,16 @@ impl Measurement {
                 chain,
             });
         }
+    }
+
+    /// The animation frames so far.
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The events so far, in time order.
+    pub fn events(&self) -> &[RunEvent] {
+        &self.events
     }
 
     /// The chain at the last sample (robot ids, start to goal).
@@ -278,6 +299,7 @@ impl Measurement {
             poses: self.poses,
             events: self.events,
             frames: self.frames,
+            chain_changes: self.chain_changes,
             trajectories: self.trajectories,
             final_chain,
             formed_chain: self.formed_chain,

@@ -12,6 +12,7 @@
 //! timers and transmissions; allocation events to navigation; navigation and physics; the
 //! chain check and the records.
 
+mod belief_log;
 mod chain_watch;
 mod kills;
 mod measurement;
@@ -22,13 +23,14 @@ mod runner;
 mod stuck_spells;
 mod victim;
 
+pub use belief_log::{BeliefFrame, Heat};
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
 pub use kills::{KillSchedule, Victim};
 pub use measurement::{Measurement, Records, SAMPLE_PERIOD_S};
 pub use method::{BaselinePlan, Method, UnknownMethod};
-pub use record::{ChainAt, EventKind, Frame, PoseLog, RunEvent};
+pub use record::{ChainAt, ChainChange, EventKind, Frame, PoseLog, RunEvent};
 pub use report::{Counts, RobotReport, RunMeasures, RunReport};
 pub use victim::cut_vertex_victim;
 
-pub use runner::{run_trial, TrialError, TrialOptions, TrialOutcome};
+pub use runner::{run_trial, Progress, TrialError, TrialOptions, TrialOutcome};
 pub use stuck_spells::StuckSpells;

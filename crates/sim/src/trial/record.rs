@@ -133,6 +133,34 @@ pub struct ChainAt {
     pub positions: Vec<Point>,
 }
 
+/// The chain of the positions changed at a sample: `chain.csv` has one row each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainChange {
+    /// Simulated time, seconds.
+    pub t: f64,
+    /// The chain from then on, robot indices from start to goal; `None` when none stands.
+    pub robots: Option<Vec<usize>>,
+}
+
+impl ChainChange {
+    /// `chain.csv`: a header, then `t,robots` with the robots separated by spaces (empty
+    /// when no chain stands).
+    pub fn csv(changes: &[ChainChange]) -> String {
+        let mut csv = "t,robots\n".to_owned();
+        for change in changes {
+            let robots: Vec<String> = change
+                .robots
+                .iter()
+                .flatten()
+                .map(usize::to_string)
+                .collect();
+            // Writing to a String cannot fail.
+            let _ = writeln!(csv, "{:.2},{}", change.t, robots.join(" "));
+        }
+        csv
+    }
+}
+
 /// One frame of the run's animation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {

@@ -8,7 +8,10 @@ use mrbp_cos::{AssignmentError, ChainOfSight, Point};
 use mrbp_node::{ConfigError, Destination, Instant, RobotId};
 use thiserror::Error;
 
-use super::{Counts, EventKind, Measurement, Method, Records, RunReport};
+use super::{
+    BeliefFrame, Counts, EventKind, Frame, Measurement, Method, Records, RunEvent, RunReport,
+    SAMPLE_PERIOD_S,
+};
 
 use crate::nav::Fleet;
 use crate::plan_in_place::{snapshot, BeliefSnapshot};
@@ -51,6 +54,9 @@ pub struct TrialOptions {
     pub frame_period_s: Option<f64>,
     /// The robot whose belief is kept at the end (the paper's Fig. 4).
     pub belief_robot: usize,
+    /// Seconds between two samples of every live robot's beliefs (`beliefs.jsonl`, for the
+    /// viewer); `None` records none.
+    pub belief_period_s: Option<f64>,
     /// Who allocates the robots: MRBP, or a centralised baseline (no nodes run then).
     pub method: Method,
 }
@@ -61,6 +67,7 @@ impl Default for TrialOptions {
             observe_period_s: 0.5,
             frame_period_s: Some(1.0),
             belief_robot: 0,
+            belief_period_s: None,
             method: Method::Mrbp,
         }
     }
@@ -75,23 +82,41 @@ pub struct TrialOutcome {
     pub records: Records,
     /// The chosen robot's belief at the end.
     pub belief: Option<BeliefSnapshot>,
+    /// Every live robot's beliefs at the belief period.
+    pub beliefs: Vec<BeliefFrame>,
 }
 
-/// Runs a scenario to its time limit. `progress` is called with the simulated time about
-/// once per simulated second; when it breaks, the trial stops there
+/// A trial so far, as the progress callback of [`run_trial`] sees it: a live view reads the
+/// records that are new since its last call.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress<'a> {
+    /// Simulated time, seconds.
+    pub t: f64,
+    /// The animation frames so far.
+    pub frames: &'a [Frame],
+    /// The events so far.
+    pub events: &'a [RunEvent],
+    /// The belief samples so far.
+    pub beliefs: &'a [BeliefFrame],
+}
+
+/// Runs a scenario to its time limit. `progress` is called with the trial so far at every
+/// sample ([`SAMPLE_PERIOD_S`] of simulated time) and after the last step; when it breaks, the trial stops there
 /// ([`TrialError::Stopped`]).
 pub fn run_trial(
     scenario: &Scenario,
     model: &Arc<ChainOfSight>,
     options: &TrialOptions,
-    mut progress: impl FnMut(f64) -> ControlFlow<()>,
+    mut progress: impl FnMut(&Progress<'_>) -> ControlFlow<()>,
 ) -> Result<TrialOutcome, TrialError> {
     let mut trial = Trial::new(scenario, model, options)?;
-    let steps = (scenario.duration_s / trial.world.config().dt_s).round() as u64;
-    let per_second = (1.0 / trial.world.config().dt_s).round().max(1.0) as u64;
+    let dt = trial.world.config().dt_s;
+    let steps = (scenario.duration_s / dt).round() as u64;
+    let per_sample = (SAMPLE_PERIOD_S / dt).round().max(1.0) as u64;
     for k in 0..steps {
         trial.step();
-        if k % per_second == 0 && progress(trial.world.time()).is_break() {
+        let last = k + 1 == steps;
+        if (k % per_sample == 0 || last) && progress(&trial.progress()).is_break() {
             return Err(TrialError::Stopped {
                 at_s: trial.world.time(),
             });
@@ -112,6 +137,9 @@ struct Trial<'a> {
     messages: u64,
     counts: Counts,
     measurement: Measurement,
+    /// Steps between two belief samples, when they are recorded.
+    belief_every: Option<u64>,
+    beliefs: Vec<BeliefFrame>,
 }
 
 impl<'a> Trial<'a> {
@@ -149,7 +177,13 @@ impl<'a> Trial<'a> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
+        let dt = world.config().dt_s;
+        let belief_every = options
+            .belief_period_s
+            .map(|period| (period / dt).round().max(1.0) as u64);
         let mut trial = Self {
+            belief_every,
+            beliefs: Vec::new(),
             scenario,
             options,
             fleet,
@@ -218,6 +252,7 @@ impl<'a> Trial<'a> {
             }
         }
         self.handle_node_events(t);
+        self.sample_beliefs(t);
 
         let fleet_step = self.fleet.step(&mut self.world);
         for (i, e) in fleet_step.events {
@@ -262,6 +297,29 @@ impl<'a> Trial<'a> {
         }
     }
 
+    /// Every live robot's beliefs, when a sample is due.
+    fn sample_beliefs(&mut self, t: f64) {
+        let steps = self.world.steps();
+        if self.belief_every.is_none_or(|every| steps % every != 0) {
+            return;
+        }
+        for (i, robot) in self.robots.iter().enumerate() {
+            if self.world.alive(i) {
+                self.beliefs
+                    .push(BeliefFrame::new(t, &snapshot(robot.node())));
+            }
+        }
+    }
+
+    fn progress(&self) -> Progress<'_> {
+        Progress {
+            t: self.world.time(),
+            frames: self.measurement.frames(),
+            events: self.measurement.events(),
+            beliefs: &self.beliefs,
+        }
+    }
+
     /// Kills due at `t`: the body stops, the radio falls silent, the navigator lets go.
     fn apply_kills(&mut self, t: f64) {
         for victim in self.measurement.kills_due(&self.world) {
@@ -297,6 +355,7 @@ impl<'a> Trial<'a> {
             report,
             records,
             belief,
+            beliefs: self.beliefs,
         }
     }
 }

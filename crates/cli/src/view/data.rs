@@ -1,0 +1,293 @@
+//! The one JSON document the page draws from (`/data`): the scene (map, start, goal, ranges,
+//! lattice, colours) and the run's frames, events and belief samples. A replay reads them
+//! from a run folder; a live view sends the scene first and the rest in chunks of the same
+//! shape as they happen.
+
+use std::path::Path;
+
+use anyhow::{bail, Context};
+use mrbp_cos::Point;
+use mrbp_sim::trial::Frame;
+use mrbp_sim::Scenario;
+use serde_json::{json, Map, Value};
+
+use crate::base64::base64;
+use crate::render::robot_color;
+
+/// The scene of a run: everything the page draws that does not change with time, and empty
+/// `frames`, `events` and `beliefs` for the run to fill.
+pub fn scene(
+    scenario: &Scenario,
+    title: &str,
+    locations: &[Point],
+    live: bool,
+) -> Map<String, Value> {
+    let map = &scenario.map;
+    let cells: Vec<u8> = map.cells().iter().map(|&o| u8::from(o)).collect();
+    let o = map.origin();
+    let colors: Vec<String> = (0..scenario.poses.len())
+        .map(|i| {
+            let [r, g, b] = robot_color(i).0;
+            format!("#{r:02x}{g:02x}{b:02x}")
+        })
+        .collect();
+    let value = json!({
+        "title": title,
+        "live": live,
+        "map": {
+            "width": map.width(), "height": map.height(), "resolution": map.resolution(),
+            "origin": [o.x, o.y], "occupied": base64(&cells),
+        },
+        "start": [scenario.start.x, scenario.start.y],
+        "goal": [scenario.goal.x, scenario.goal.y],
+        "sight_range_m": scenario.mrbp.sight_range,
+        "radio_range_m": scenario.radio.range_m,
+        "duration_s": scenario.duration_s,
+        "robots": scenario.poses.len(),
+        "colors": colors,
+        "locations": locations.iter().map(|p| [round(p.x), round(p.y)]).collect::<Vec<_>>(),
+        "frames": [], "events": [], "beliefs": [],
+    });
+    match value {
+        Value::Object(map) => map,
+        _ => unreachable!("json! of an object literal is an object"),
+    }
+}
+
+/// One frame: `t`, every robot's `[x, y, theta]`, which are `alive`, and the `chain` of the
+/// positions (robot ids, start to goal) or null.
+pub fn frame(t: f64, poses: &[[f64; 3]], alive: &[bool], chain: Option<&[usize]>) -> Value {
+    let poses: Vec<[f64; 3]> = poses
+        .iter()
+        .map(|p| [round(p[0]), round(p[1]), round(p[2])])
+        .collect();
+    json!({ "t": round(t), "poses": poses, "alive": alive, "chain": chain })
+}
+
+/// A simulator's animation frame as [`frame`].
+pub fn sim_frame(f: &Frame) -> Value {
+    let poses: Vec<[f64; 3]> = f.poses.iter().map(|(p, th)| [p.x, p.y, *th]).collect();
+    frame(f.t, &poses, &f.alive, f.chain.as_deref())
+}
+
+/// To the precision of `poses.csv`: a tenth of a millimetre is finer than any sensor here,
+/// and the document stays small.
+fn round(v: f64) -> f64 {
+    (v * 1e4).round() / 1e4
+}
+
+/// The whole document of a finished run folder: its `scenario.toml` (whose map must still
+/// be where it was), `poses.csv`, `events.jsonl`, and when present `chain.csv`,
+/// `locations.csv` and `beliefs.jsonl`.
+pub fn replay(dir: &Path) -> anyhow::Result<Value> {
+    let scenario_path = dir.join("scenario.toml");
+    if !scenario_path.exists() {
+        bail!(
+            "{} is not a run folder: it has no scenario.toml",
+            dir.display()
+        );
+    }
+    let scenario = Scenario::load(&scenario_path, None)
+        .with_context(|| format!("cannot read the run's scenario {}", scenario_path.display()))?;
+    let title = title_of(dir, &scenario);
+    let locations = match read_optional(&dir.join("locations.csv"))? {
+        Some(text) => parse_locations(&text, &dir.join("locations.csv"))?,
+        None => Vec::new(),
+    };
+    let mut doc = scene(&scenario, &title, &locations, false);
+    let events = read_json_lines(&dir.join("events.jsonl"), true)?;
+    let chains = match read_optional(&dir.join("chain.csv"))? {
+        Some(text) => parse_chains(&text, &dir.join("chain.csv"))?,
+        None => Vec::new(),
+    };
+    let poses_path = dir.join("poses.csv");
+    let poses = std::fs::read_to_string(&poses_path)
+        .with_context(|| format!("cannot read {}", poses_path.display()))?;
+    let frames = parse_frames(&poses, &poses_path, scenario.poses.len(), &events, &chains)?;
+    if let Some(last) = frames.last() {
+        doc.insert("duration_s".into(), last["t"].clone());
+    }
+    doc.insert("frames".into(), Value::Array(frames));
+    doc.insert("events".into(), Value::Array(events));
+    let beliefs = read_json_lines(&dir.join("beliefs.jsonl"), false)?;
+    doc.insert("beliefs".into(), Value::Array(beliefs));
+    Ok(Value::Object(doc))
+}
+
+/// "paper-3.toml, seed 0: success" from run.json, or the folder's name.
+fn title_of(dir: &Path, scenario: &Scenario) -> String {
+    let run: Option<Value> = std::fs::read_to_string(dir.join("run.json"))
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    match run {
+        Some(run) => format!(
+            "{}, seed {}, {}: {}",
+            run["scenario"].as_str().unwrap_or("run"),
+            scenario.seed,
+            run["method"].as_str().unwrap_or("mrbp"),
+            if run["success"] == true {
+                "success"
+            } else {
+                "failure"
+            }
+        ),
+        None => dir.display().to_string(),
+    }
+}
+
+fn read_optional(path: &Path) -> anyhow::Result<Option<String>> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok(Some(text)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e).with_context(|| format!("cannot read {}", path.display())),
+    }
+}
+
+/// Every line of a JSON-lines file as a value; a missing file is an error only if `required`.
+fn read_json_lines(path: &Path, required: bool) -> anyhow::Result<Vec<Value>> {
+    let text = match read_optional(path)? {
+        Some(text) => text,
+        None if required => bail!("the run folder has no {}", path.display()),
+        None => return Ok(Vec::new()),
+    };
+    text.lines()
+        .enumerate()
+        .filter(|(_, line)| !line.trim().is_empty())
+        .map(|(i, line)| {
+            serde_json::from_str(line)
+                .with_context(|| format!("{}, line {}: not JSON", path.display(), i + 1))
+        })
+        .collect()
+}
+
+/// The CSV rows after the header, split by commas, each with its line number.
+fn rows<'a>(
+    text: &'a str,
+    path: &'a Path,
+    header: &'a str,
+) -> anyhow::Result<impl Iterator<Item = (usize, Vec<&'a str>)> + 'a> {
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, first)) if first.trim() == header => {}
+        _ => bail!("{}, line 1: the header is not `{header}`", path.display()),
+    }
+    Ok(lines
+        .filter(|(_, line)| !line.trim().is_empty())
+        .map(|(i, line)| (i + 1, line.split(',').collect())))
+}
+
+fn number(field: &str, path: &Path, line: usize, what: &str) -> anyhow::Result<f64> {
+    field
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .with_context(|| {
+            format!(
+                "{}, line {line}: {what} `{field}` is not a number",
+                path.display()
+            )
+        })
+}
+
+fn parse_locations(text: &str, path: &Path) -> anyhow::Result<Vec<Point>> {
+    rows(text, path, "index,x,y")?
+        .map(|(line, f)| {
+            if f.len() != 3 {
+                bail!("{}, line {line}: expected index,x,y", path.display());
+            }
+            Ok(Point::new(
+                number(f[1], path, line, "x")?,
+                number(f[2], path, line, "y")?,
+            ))
+        })
+        .collect()
+}
+
+/// `(t, chain)` rows of chain.csv.
+fn parse_chains(text: &str, path: &Path) -> anyhow::Result<Vec<(f64, Option<Vec<usize>>)>> {
+    rows(text, path, "t,robots")?
+        .map(|(line, f)| {
+            if f.len() != 2 {
+                bail!("{}, line {line}: expected t,robots", path.display());
+            }
+            let t = number(f[0], path, line, "t")?;
+            let robots: Result<Vec<usize>, _> = f[1].split_whitespace().map(str::parse).collect();
+            let robots = robots.with_context(|| {
+                format!(
+                    "{}, line {line}: robots `{}` are not ids",
+                    path.display(),
+                    f[1]
+                )
+            })?;
+            Ok((t, (!robots.is_empty()).then_some(robots)))
+        })
+        .collect()
+}
+
+/// poses.csv's rows grouped by time into frames, each robot alive until its `killed` event,
+/// the chain the last change of chain.csv at or before the frame.
+fn parse_frames(
+    text: &str,
+    path: &Path,
+    robots: usize,
+    events: &[Value],
+    chains: &[(f64, Option<Vec<usize>>)],
+) -> anyhow::Result<Vec<Value>> {
+    let killed_at: Vec<f64> = (0..robots)
+        .map(|i| {
+            events
+                .iter()
+                .filter(|e| e["event"] == "killed" && e["robot"] == i)
+                .filter_map(|e| e["t"].as_f64())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    let mut frames = Vec::new();
+    let mut poses = vec![[f64::NAN; 3]; robots];
+    let mut current: Option<f64> = None;
+    let mut next_chain = 0;
+    let mut chain: Option<&[usize]> = None;
+    let mut flush = |t: f64, poses: &[[f64; 3]], frames: &mut Vec<Value>| {
+        while next_chain < chains.len() && chains[next_chain].0 <= t + 1e-9 {
+            chain = chains[next_chain].1.as_deref();
+            next_chain += 1;
+        }
+        let alive: Vec<bool> = killed_at.iter().map(|&k| t < k).collect();
+        frames.push(frame(t, poses, &alive, chain));
+    };
+    for (line, f) in rows(text, path, "t,robot,x,y,theta")? {
+        if f.len() != 5 {
+            bail!(
+                "{}, line {line}: expected t,robot,x,y,theta",
+                path.display()
+            );
+        }
+        let t = number(f[0], path, line, "t")?;
+        let robot: usize = f[1]
+            .trim()
+            .parse()
+            .ok()
+            .filter(|&r| r < robots)
+            .with_context(|| {
+                format!(
+                    "{}, line {line}: robot `{}` is not one of the scenario's {robots}",
+                    path.display(),
+                    f[1]
+                )
+            })?;
+        if current.is_some_and(|c| c != t) {
+            flush(current.unwrap_or(t), &poses, &mut frames);
+        }
+        current = Some(t);
+        poses[robot] = [
+            number(f[2], path, line, "x")?,
+            number(f[3], path, line, "y")?,
+            number(f[4], path, line, "theta")?,
+        ];
+    }
+    if let Some(t) = current {
+        flush(t, &poses, &mut frames);
+    }
+    Ok(frames)
+}
