@@ -46,8 +46,8 @@ pub struct SimArgs {
     /// Skip the pictures (run.png, run.gif, beliefs.png).
     #[arg(long)]
     pub no_render: bool,
-    /// Also write `run.mcap`: the map, the robots, their allocations and the events, for
-    /// Foxglove or Lichtblick.
+    /// Also write `run.mcap`: the map, the robots, their allocations, the events and every
+    /// robot's beliefs, for Foxglove or Lichtblick.
     #[arg(long)]
     pub mcap: bool,
     /// Who allocates the robots: `mrbp`, or a centralised baseline (`optimal`, `greedy`),
@@ -138,7 +138,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     };
     let options = TrialOptions {
         frame_period_s,
-        belief_period_s: (picture || args.view).then_some(BELIEF_PERIOD_S),
+        belief_period_s: (picture || args.view || args.mcap).then_some(BELIEF_PERIOD_S),
         method: args.method,
         ..TrialOptions::default()
     };
@@ -192,7 +192,13 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         dir.write_beliefs(model.lattice(), &outcome.beliefs)?;
     }
     if args.mcap {
-        crate::mcap_log::write_mcap(&dir.path("run.mcap"), &scenario, &outcome.records)?;
+        let beliefs = (model.lattice(), outcome.beliefs.as_slice());
+        crate::mcap_log::write_mcap(
+            &dir.path("run.mcap"),
+            &scenario,
+            &outcome.records,
+            Some(beliefs),
+        )?;
     }
     if picture {
         let gif_every = frame_period_s.map_or(1, |p| (GIF_PERIOD_S / p).round().max(1.0) as usize);

@@ -13,9 +13,11 @@ use mrbp_net::progress::WorldLine;
 use mrbp_net::protocol::ControlToken;
 use mrbp_net::read_team_key;
 use mrbp_net::world::{Freeze, WorldConfig, WorldOutcome, WorldServer};
+use mrbp_sim::trial::SAMPLE_PERIOD_S;
 use mrbp_sim::{Fault, Scenario};
 
 use crate::run_dir::RunDir;
+use crate::view::LiveView;
 
 /// How MRBP datagrams travel, as spelled on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -76,6 +78,16 @@ pub struct WorldArgs {
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
+    /// Also write `run.mcap` (as `mrbp sim --mcap`, without beliefs).
+    #[arg(long)]
+    pub mcap: bool,
+    /// Serve the live view (see `mrbp view`) while the run goes; it ends with the run, and
+    /// an open page keeps what it got.
+    #[arg(long)]
+    pub view: bool,
+    /// Where the live view listens; port 0 picks a free one.
+    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
+    pub view_address: SocketAddr,
 }
 
 /// Runs `mrbp world`.
@@ -97,6 +109,23 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
         control_token: ControlToken::from_env()?,
         freezes: args.freeze.clone(),
         restarts: args.restart.clone(),
+        frame_period_s: args.view.then_some(SAMPLE_PERIOD_S),
+    };
+    let mut live = if args.view {
+        let title = format!(
+            "{} seed {} over UDP (live)",
+            args.scenario.display(),
+            scenario.seed
+        );
+        let points = model.lattice().points();
+        Some(LiveView::start(
+            args.view_address,
+            &scenario,
+            &title,
+            points,
+        )?)
+    } else {
+        None
     };
     let server = WorldServer::bind(&scenario, model, config)?;
     let mut stdout = std::io::stdout();
@@ -108,8 +137,18 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
     emit(&WorldLine::Listening {
         addr: server.local_addr()?,
     });
-    let outcome = server.run(&mut emit)?;
+    let outcome = server.run(&mut emit, |progress| {
+        if let Some(live) = &mut live {
+            live.update(progress);
+        }
+    })?;
     write_run_folder(&scenario, &outcome, &dir, !args.no_render)?;
+    if args.mcap {
+        crate::mcap_log::write_mcap(&dir.path("run.mcap"), &scenario, &outcome.records, None)?;
+    }
+    if let Some(live) = &live {
+        live.end();
+    }
     let r = &outcome.report;
     eprintln!(
         "{}: {} over UDP ({}): chain formed {}, {} messages in all; wrote {}",

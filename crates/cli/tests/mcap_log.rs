@@ -32,8 +32,17 @@ fn run_mcap_has_a_schema_on_every_channel_the_expected_messages_and_ordered_time
         assert_eq!(schema.encoding, "jsonschema");
         assert!(schema.name.starts_with("foxglove."), "{}", schema.name);
         assert_eq!(channel.message_encoding, "json");
-        let _: serde_json::Value =
+        let value: serde_json::Value =
             serde_json::from_slice(&message.data).expect("every message is JSON");
+        if channel.topic.ends_with("/belief") {
+            assert_eq!(value["fields"][0]["name"], "belief");
+            assert_eq!(value["fields"][1]["name"], "evidence");
+            let cells =
+                value["column_count"].as_u64().unwrap() * value["cell_stride"].as_u64().unwrap();
+            assert_eq!(value["row_stride"].as_u64().unwrap(), cells);
+            let bytes = value["data"].as_str().unwrap().len() / 4 * 3;
+            assert!(bytes as u64 >= cells, "the grid holds at least a row");
+        }
         assert!(
             message.log_time >= last,
             "time went back at {}",
@@ -62,4 +71,17 @@ fn run_mcap_has_a_schema_on_every_channel_the_expected_messages_and_ordered_time
         allocations
     );
     assert!(allocations > 0, "the robots allocated nothing in 30 s");
+    // Each robot's beliefs, one grid per sample of beliefs.jsonl, written with --mcap.
+    let beliefs = text("beliefs.jsonl");
+    for robot in 0..5 {
+        let samples = beliefs
+            .lines()
+            .filter(|l| l.contains(&format!("\"robot\":{robot},")))
+            .count();
+        assert_eq!(samples, 30, "robot {robot}: one sample a second");
+        assert_eq!(
+            counts.get(&format!("/robot_{robot}/belief")),
+            Some(&samples)
+        );
+    }
 }

@@ -32,10 +32,11 @@
 //!     control_token: None,
 //!     freezes: Vec::new(),
 //!     restarts: Vec::new(),
+//!     frame_period_s: None,
 //! };
 //! let server = WorldServer::bind(&scenario, model, config)?;
 //! println!("robots: connect to {}", server.local_addr()?);
-//! let outcome = server.run(|line| println!("{}", line.to_json()))?;
+//! let outcome = server.run(|line| println!("{}", line.to_json()), |_progress| {})?;
 //! println!("chain formed at {:?} s", outcome.report.chain_formed_at_s);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

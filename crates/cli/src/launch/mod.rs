@@ -81,6 +81,15 @@ pub struct LaunchArgs {
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
+    /// Also write `run.mcap` (the world's record: map, robots, allocations, events).
+    #[arg(long)]
+    pub mcap: bool,
+    /// Serve the live view from the world process while the run goes (see `mrbp view`).
+    #[arg(long)]
+    pub view: bool,
+    /// Where the live view listens.
+    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
+    pub view_address: SocketAddr,
 }
 
 /// A process that claims robot `id`'s identity at sim time `at_s`.
@@ -136,6 +145,13 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
         epoch: mrbp_net::epoch_now(),
     };
     let (w, lines, world_addr) = start_world(&exe, &args, &launch, &cache, &dir, &mut children)?;
+    if args.view {
+        eprintln!(
+            "live view: http://{}/ while the run goes (the world serves it; replay the run after with `mrbp view {}`)",
+            args.view_address,
+            args.out.display()
+        );
+    }
     let peers = match args.radio {
         RadioArg::Relay => Vec::new(),
         RadioArg::Direct => free_ports(n)?,
@@ -212,6 +228,15 @@ fn world_command(exe: &Path, args: &LaunchArgs, launch: &Launch, cache: &Path) -
     }
     if args.no_render {
         world.arg("--no-render");
+    }
+    if args.mcap {
+        world.arg("--mcap");
+    }
+    if args.view {
+        world
+            .arg("--view")
+            .arg("--view-address")
+            .arg(args.view_address.to_string());
     }
     for kill in &args.kill {
         world.arg("--kill").arg(kill.to_string());

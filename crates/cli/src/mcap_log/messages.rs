@@ -1,6 +1,7 @@
 //! The JSON messages of `run.mcap` and the JSON Schemas they are written under.
 
-use mrbp_cos::GridMap;
+use mrbp_cos::{GridMap, Lattice};
+use mrbp_sim::trial::BeliefFrame;
 use serde_json::{json, Value};
 
 use super::RobotPose;
@@ -83,6 +84,57 @@ pub fn grid(map: &GridMap) -> String {
         // Foxglove's numeric type 1 is UINT8.
         "fields": [{ "name": "occupied", "offset": 0, "type": 1 }],
         "data": base64(&bytes),
+    })
+    .to_string()
+}
+
+/// One robot's beliefs at one sample as a grid over the lattice's blocks (one cell per
+/// location, the blocks off free space zero), one `uint8` field each: `belief`, `evidence`
+/// and `advice_from_J` for each neighbour `J` heard, each scaled to its peak.
+pub fn belief_grid(lattice: &Lattice, frame: &BeliefFrame) -> String {
+    let (columns, rows) = lattice.coarse_size();
+    let mut layers: Vec<(String, &[u8])> = vec![
+        ("belief".into(), frame.belief.as_bytes()),
+        ("evidence".into(), frame.evidence.as_bytes()),
+    ];
+    for (j, heat) in &frame.advice {
+        layers.push((format!("advice_from_{j}"), heat.as_bytes()));
+    }
+    let stride = layers.len();
+    let mut data = vec![0u8; columns * rows * stride];
+    for id in lattice.ids() {
+        let (i, j) = lattice.coarse_of(id);
+        let cell = (j as usize * columns + i as usize) * stride;
+        for (k, (_, values)) in layers.iter().enumerate() {
+            data[cell + k] = values.get(id.index()).copied().unwrap_or(0);
+        }
+    }
+    // The grid's corner: half a block before the first location's block.
+    let spacing = lattice.spacing_m();
+    let (x, y) = match lattice.ids().next() {
+        Some(first) => {
+            let p = lattice.point(first);
+            let (i, j) = lattice.coarse_of(first);
+            (
+                p.x - (i as f64 + 0.5) * spacing,
+                p.y - (j as f64 + 0.5) * spacing,
+            )
+        }
+        None => (0.0, 0.0),
+    };
+    // Foxglove's numeric type 1 is UINT8.
+    let fields: Vec<Value> = layers
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _))| json!({ "name": name, "offset": k, "type": 1 }))
+        .collect();
+    json!({
+        "timestamp": time(frame.t), "frame_id": "map", "pose": position(x, y, 0.01),
+        "column_count": columns,
+        "cell_size": { "x": spacing, "y": spacing },
+        "row_stride": columns * stride, "cell_stride": stride,
+        "fields": fields,
+        "data": base64(&data),
     })
     .to_string()
 }

@@ -7,6 +7,7 @@
 //! | `/robots` | `foxglove.SceneUpdate` | one per pose sample: a disc and the number of each robot |
 //! | `/allocations` | `foxglove.SceneUpdate` | one per allocation change: a ring at the robot's new place |
 //! | `/events` | `foxglove.Log` | one per event of `events.jsonl`, the event as its text |
+//! | `/robot_N/belief` | `foxglove.Grid` | one per belief sample of robot N (`beliefs.jsonl`): fields `belief`, `evidence`, `advice_from_J` over the lattice |
 //!
 //! Each schema is a JSON Schema of the fields written (this project's own text, naming the
 //! well-known type Foxglove reads by its name). Messages are written in time order.
@@ -17,16 +18,25 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use anyhow::Context as _;
-use mrbp_sim::trial::{EventKind, Records};
+use mrbp_cos::Lattice;
+use mrbp_sim::trial::{BeliefFrame, EventKind, Records};
 use mrbp_sim::Scenario;
 
-use messages::{allocation_update, grid, log, robots_update, Schemas};
+use messages::{allocation_update, belief_grid, grid, log, robots_update, Schemas};
 
 /// The topics of `run.mcap`, in the order of the table above.
 pub const TOPICS: [&str; 4] = ["/map", "/robots", "/allocations", "/events"];
 
-/// Writes `path` from a run's scenario and records.
-pub fn write_mcap(path: &Path, scenario: &Scenario, records: &Records) -> anyhow::Result<()> {
+/// The robots' beliefs for `run.mcap`: the lattice they are over, and the samples.
+pub type Beliefs<'a> = (&'a Lattice, &'a [BeliefFrame]);
+
+/// Writes `path` from a run's scenario and records, and the beliefs when there are any.
+pub fn write_mcap(
+    path: &Path,
+    scenario: &Scenario,
+    records: &Records,
+    beliefs: Option<Beliefs<'_>>,
+) -> anyhow::Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let options = mcap::WriteOptions::new().compression(None);
@@ -36,6 +46,15 @@ pub fn write_mcap(path: &Path, scenario: &Scenario, records: &Records) -> anyhow
     for (topic, (name, schema)) in TOPICS.iter().zip(Schemas::ALL) {
         let schema_id = out.add_schema(name, "jsonschema", schema.as_bytes())?;
         channels.push(out.add_channel(schema_id, topic, "json", &Default::default())?);
+    }
+    let grid_schema = out.add_schema(
+        Schemas::ALL[0].0,
+        "jsonschema",
+        Schemas::ALL[0].1.as_bytes(),
+    )?;
+    for robot in 0..scenario.poses.len() {
+        let topic = format!("/robot_{robot}/belief");
+        channels.push(out.add_channel(grid_schema, &topic, "json", &Default::default())?);
     }
     // (time, topic index, message), sorted by time: the log reads in order.
     let mut queue: Vec<(f64, usize, String)> = vec![(0.0, 0, grid(&scenario.map))];
@@ -49,8 +68,14 @@ pub fn write_mcap(path: &Path, scenario: &Scenario, records: &Records) -> anyhow
         let text = serde_json::to_string(e)?;
         queue.push((e.t, 3, log(e.t, e.robot, &text)));
     }
+    if let Some((lattice, frames)) = beliefs {
+        for frame in frames {
+            let topic = TOPICS.len() + frame.robot as usize;
+            queue.push((frame.t, topic, belief_grid(lattice, frame)));
+        }
+    }
     queue.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut sequence = [0u32; TOPICS.len()];
+    let mut sequence = vec![0u32; channels.len()];
     for (t, topic, message) in queue {
         let nanos = (t.max(0.0) * 1e9).round() as u64;
         sequence[topic] += 1;

@@ -59,6 +59,8 @@ pub struct WorldConfig {
     pub freezes: Vec<Freeze>,
     /// Robot processes to kill and start again (announced as [`WorldLine::Restart`]).
     pub restarts: Vec<Fault>,
+    /// Seconds between two frames the run's watcher sees (a live view); `None` records none.
+    pub frame_period_s: Option<f64>,
 }
 
 /// The world server could not run.

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, Point};
 use mrbp_node::wire::TeamKey;
 use mrbp_sim::radio::{self, Radio};
-use mrbp_sim::trial::{Counts, Measurement};
+use mrbp_sim::trial::{Counts, Measurement, Progress, SAMPLE_PERIOD_S};
 use mrbp_sim::world::{VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
@@ -77,7 +77,7 @@ impl<'a> WorldServer<'a> {
             link: Link::new(config.team_key.map(TeamKey::new), config.epoch),
             radio,
             clients: Clients::new(n),
-            measurement: Measurement::new(scenario, model, &world, None),
+            measurement: Measurement::new(scenario, model, &world, config.frame_period_s),
             process_faults: ProcessFaults::new(&config.freezes, &config.restarts),
             stats: ServerStats {
                 radio: if config.relay { "relay" } else { "direct" }.into(),
@@ -101,10 +101,13 @@ impl<'a> WorldServer<'a> {
     }
 
     /// Runs to the end: waits for the robots, steps the world for the run's duration, shuts
-    /// the robots down and returns what was measured. `line` gets every progress line.
+    /// the robots down and returns what was measured. `line` gets every progress line;
+    /// `watch` the run so far at every sample (frames and events, no beliefs: those are in
+    /// the robots' processes), for a live view.
     pub fn run(
         mut self,
         mut line: impl FnMut(&WorldLine),
+        mut watch: impl FnMut(&Progress<'_>),
     ) -> Result<WorldOutcome, WorldServerError> {
         self.wait_for_robots()?;
         // Nobody was heard from while the world only listened for hellos: the silence of a
@@ -118,6 +121,7 @@ impl<'a> WorldServer<'a> {
         let period = Duration::from_secs_f64(dt / self.config.time_scale);
         let steps = (duration / dt).round() as u64;
         let tick_every = (0.5 / dt).round().max(1.0) as u64;
+        let sample_every = (SAMPLE_PERIOD_S / dt).round().max(1.0) as u64;
         let began = WallInstant::now();
         let mut due = began;
         for k in 0..steps {
@@ -127,6 +131,14 @@ impl<'a> WorldServer<'a> {
             }
             if k % tick_every == 0 {
                 line(&WorldLine::Tick(self.tick()));
+            }
+            if k % sample_every == 0 || k + 1 == steps {
+                watch(&Progress {
+                    t: self.world.time(),
+                    frames: self.measurement.frames(),
+                    events: self.measurement.events(),
+                    beliefs: &[],
+                });
             }
             due += period;
             let now = WallInstant::now();

@@ -84,6 +84,10 @@
       standing = !!f.chain;
     }
     for (const b of run.beliefs) beliefs[b.robot].push(b);
+    // A networked run's robots report their events a little out of order.
+    const byTime = (a, b) => a.t - b.t;
+    for (const list of [...allocations, ...hearing, ...beliefs]) list.sort(byTime);
+    marks.sort(byTime);
     const duration = run.live
       ? (run.frames.length ? run.frames[run.frames.length - 1].t : 0)
       : run.duration_s;
@@ -250,7 +254,7 @@
     const samples = index.beliefs[i];
     const b = samples[lastAt(samples, t)];
     if (!b) {
-      box.textContent = run.beliefs.length ? "no belief sampled yet" : "this run recorded no beliefs (it ran with --no-render)";
+      box.textContent = run.beliefs.length ? "no belief sampled yet" : "this run recorded no beliefs (mrbp sim records them unless run with --no-render; over UDP they stay in the robots' processes)";
       $("mind-time").textContent = "";
       return;
     }
