@@ -1,5 +1,5 @@
-//! The one JSON document the page draws from (`/data`): the scene (map, start, goal, ranges,
-//! lattice, colours) and the run's frames, events and belief samples. A replay reads them
+//! The one JSON document the page draws from (`/data`): the [`Scene`] (map, start, goal,
+//! ranges, lattice, colours) and the run's frames, events and belief samples. A replay reads them
 //! from a run folder; a live view sends the scene first and the rest in chunks of the same
 //! shape as they happen.
 
@@ -9,48 +9,91 @@ use anyhow::{bail, Context};
 use mrbp_cos::Point;
 use mrbp_sim::trial::Frame;
 use mrbp_sim::Scenario;
-use serde_json::{json, Map, Value};
+use serde::Serialize;
+use serde_json::{json, Value};
 
 use crate::base64::base64;
 use crate::render::robot_color;
 
-/// The scene of a run: everything the page draws that does not change with time, and empty
-/// `frames`, `events` and `beliefs` for the run to fill.
-pub fn scene(
-    scenario: &Scenario,
-    title: &str,
-    locations: &[Point],
+/// What the page draws that does not change with time.
+#[derive(Debug, Serialize)]
+pub struct Scene {
+    title: String,
     live: bool,
-) -> Map<String, Value> {
-    let map = &scenario.map;
-    let cells: Vec<u8> = map.cells().iter().map(|&o| u8::from(o)).collect();
-    let o = map.origin();
-    let colors: Vec<String> = (0..scenario.poses.len())
-        .map(|i| {
-            let [r, g, b] = robot_color(i).0;
-            format!("#{r:02x}{g:02x}{b:02x}")
-        })
-        .collect();
-    let value = json!({
-        "title": title,
-        "live": live,
-        "map": {
-            "width": map.width(), "height": map.height(), "resolution": map.resolution(),
-            "origin": [o.x, o.y], "occupied": base64(&cells),
-        },
-        "start": [scenario.start.x, scenario.start.y],
-        "goal": [scenario.goal.x, scenario.goal.y],
-        "sight_range_m": scenario.mrbp.sight_range,
-        "radio_range_m": scenario.radio.range_m,
-        "duration_s": scenario.duration_s,
-        "robots": scenario.poses.len(),
-        "colors": colors,
-        "locations": locations.iter().map(|p| [round(p.x), round(p.y)]).collect::<Vec<_>>(),
-        "frames": [], "events": [], "beliefs": [],
-    });
-    match value {
-        Value::Object(map) => map,
-        _ => unreachable!("json! of an object literal is an object"),
+    map: MapLayer,
+    start: [f64; 2],
+    goal: [f64; 2],
+    sight_range_m: f64,
+    radio_range_m: Option<f64>,
+    duration_s: f64,
+    robots: usize,
+    /// Each robot's colour, as in the pictures.
+    colors: Vec<String>,
+    /// The lattice, in the order of the belief samples' bytes.
+    locations: Vec<[f64; 2]>,
+}
+
+/// The occupancy grid: `occupied` is base64 of one byte a cell (1 occupied), rows from the
+/// bottom.
+#[derive(Debug, Serialize)]
+struct MapLayer {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: [f64; 2],
+    occupied: String,
+}
+
+/// The whole document: the scene and what happened, in time order.
+#[derive(Debug, Serialize)]
+pub struct Document {
+    #[serde(flatten)]
+    scene: Scene,
+    frames: Vec<Value>,
+    events: Vec<Value>,
+    beliefs: Vec<Value>,
+}
+
+impl Scene {
+    /// The scene of `scenario` on `locations`, titled.
+    pub fn new(scenario: &Scenario, title: &str, locations: &[Point], live: bool) -> Self {
+        let map = &scenario.map;
+        let cells: Vec<u8> = map.cells().iter().map(|&o| u8::from(o)).collect();
+        let o = map.origin();
+        Self {
+            title: title.to_owned(),
+            live,
+            map: MapLayer {
+                width: map.width(),
+                height: map.height(),
+                resolution: map.resolution(),
+                origin: [o.x, o.y],
+                occupied: base64(&cells),
+            },
+            start: [scenario.start.x, scenario.start.y],
+            goal: [scenario.goal.x, scenario.goal.y],
+            sight_range_m: scenario.mrbp.sight_range,
+            radio_range_m: scenario.radio.range_m,
+            duration_s: scenario.duration_s,
+            robots: scenario.poses.len(),
+            colors: (0..scenario.poses.len())
+                .map(|i| {
+                    let [r, g, b] = robot_color(i).0;
+                    format!("#{r:02x}{g:02x}{b:02x}")
+                })
+                .collect(),
+            locations: locations.iter().map(|p| [round(p.x), round(p.y)]).collect(),
+        }
+    }
+
+    /// The document of a run that has not begun: a live view's first answer.
+    pub fn into_document(self) -> Document {
+        Document {
+            scene: self,
+            frames: Vec::new(),
+            events: Vec::new(),
+            beliefs: Vec::new(),
+        }
     }
 }
 
@@ -79,7 +122,7 @@ fn round(v: f64) -> f64 {
 /// The whole document of a finished run folder: its `scenario.toml` (whose map must still
 /// be where it was), `poses.csv`, `events.jsonl`, and when present `chain.csv`,
 /// `locations.csv` and `beliefs.jsonl`.
-pub fn replay(dir: &Path) -> anyhow::Result<Value> {
+pub fn replay(dir: &Path) -> anyhow::Result<Document> {
     let scenario_path = dir.join("scenario.toml");
     if !scenario_path.exists() {
         bail!(
@@ -94,7 +137,7 @@ pub fn replay(dir: &Path) -> anyhow::Result<Value> {
         Some(text) => parse_locations(&text, &dir.join("locations.csv"))?,
         None => Vec::new(),
     };
-    let mut doc = scene(&scenario, &title, &locations, false);
+    let mut scene = Scene::new(&scenario, &title, &locations, false);
     let events = read_json_lines(&dir.join("events.jsonl"), true)?;
     let chains = match read_optional(&dir.join("chain.csv"))? {
         Some(text) => parse_chains(&text, &dir.join("chain.csv"))?,
@@ -104,14 +147,16 @@ pub fn replay(dir: &Path) -> anyhow::Result<Value> {
     let poses = std::fs::read_to_string(&poses_path)
         .with_context(|| format!("cannot read {}", poses_path.display()))?;
     let frames = parse_frames(&poses, &poses_path, scenario.poses.len(), &events, &chains)?;
-    if let Some(last) = frames.last() {
-        doc.insert("duration_s".into(), last["t"].clone());
+    // The run may have been cut short of the scenario's duration.
+    if let Some(last) = frames.last().and_then(|f| f["t"].as_f64()) {
+        scene.duration_s = last;
     }
-    doc.insert("frames".into(), Value::Array(frames));
-    doc.insert("events".into(), Value::Array(events));
-    let beliefs = read_json_lines(&dir.join("beliefs.jsonl"), false)?;
-    doc.insert("beliefs".into(), Value::Array(beliefs));
-    Ok(Value::Object(doc))
+    Ok(Document {
+        scene,
+        frames,
+        events,
+        beliefs: read_json_lines(&dir.join("beliefs.jsonl"), false)?,
+    })
 }
 
 /// "paper-3.toml, seed 0: success" from run.json, or the folder's name.
@@ -276,8 +321,8 @@ fn parse_frames(
                     f[1]
                 )
             })?;
-        if current.is_some_and(|c| c != t) {
-            flush(current.unwrap_or(t), &poses, &mut frames);
+        if let Some(previous) = current.filter(|&c| c != t) {
+            flush(previous, &poses, &mut frames);
         }
         current = Some(t);
         poses[robot] = [
@@ -290,4 +335,55 @@ fn parse_frames(
         flush(t, &poses, &mut frames);
     }
     Ok(frames)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn poses_become_frames_with_the_chain_and_deaths_of_their_time() {
+        let poses = "t,robot,x,y,theta\n0.10,0,1,2,0\n0.10,1,3,4,0\n0.20,0,1.5,2,0\n0.20,1,3,4,0\n";
+        let events = vec![json!({ "t": 0.15, "robot": 1, "event": "killed" })];
+        let chains = vec![(0.2, Some(vec![0]))];
+        let frames = parse_frames(poses, Path::new("poses.csv"), 2, &events, &chains).unwrap();
+        assert_eq!(frames.len(), 2);
+        assert_eq!(frames[0]["poses"][1], json!([3.0, 4.0, 0.0]));
+        assert_eq!(frames[0]["alive"], json!([true, true]));
+        assert_eq!(frames[0]["chain"], Value::Null);
+        assert_eq!(frames[1]["poses"][0][0], 1.5);
+        assert_eq!(frames[1]["alive"], json!([true, false]));
+        assert_eq!(frames[1]["chain"], json!([0]));
+    }
+
+    #[test]
+    fn a_bad_row_is_named_by_file_and_line() {
+        let path = Path::new("run/poses.csv");
+        let bad_number = "t,robot,x,y,theta\n0.1,0,1,2,0\n0.1,1,x,2,0\n";
+        let err = parse_frames(bad_number, path, 2, &[], &[]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "run/poses.csv, line 3: x `x` is not a number"
+        );
+        let stranger = "t,robot,x,y,theta\n0.1,7,1,2,0\n";
+        let err = parse_frames(stranger, path, 2, &[], &[]).unwrap_err();
+        assert!(err
+            .to_string()
+            .contains("line 2: robot `7` is not one of the scenario's 2"));
+        let err = parse_frames("time,robot\n", path, 2, &[], &[]).unwrap_err();
+        assert!(err.to_string().contains("line 1: the header is not"));
+        let err = parse_chains("t,robots\n1.0,0 a\n", Path::new("chain.csv")).unwrap_err();
+        assert!(err
+            .to_string()
+            .contains("chain.csv, line 2: robots `0 a` are not ids"));
+    }
+
+    #[test]
+    fn a_folder_without_a_scenario_is_not_a_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let err = replay(dir.path()).unwrap_err();
+        assert!(err
+            .to_string()
+            .contains("is not a run folder: it has no scenario.toml"));
+    }
 }

@@ -136,3 +136,44 @@ fn stream_events(out: &mut TcpStream, feed: &LiveFeed) -> anyhow::Result<()> {
     out.flush()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use std::io::Read;
+
+    use super::*;
+
+    fn ask(address: SocketAddr, request: &str) -> String {
+        let mut stream = TcpStream::connect(address).unwrap();
+        stream.write_all(request.as_bytes()).unwrap();
+        let mut reply = String::new();
+        stream.read_to_string(&mut reply).unwrap();
+        reply
+    }
+
+    #[test]
+    fn it_serves_its_paths_and_refuses_the_rest() {
+        let server = Server::bind("127.0.0.1:0".parse().unwrap()).unwrap();
+        let address = server.local_addr().unwrap();
+        let router: Arc<Router> = Arc::new(|path: &str| match path {
+            "/hello" => Reply::Body {
+                content_type: "text/plain",
+                body: b"hi".as_slice().into(),
+            },
+            _ => Reply::NotFound,
+        });
+        std::thread::spawn(move || server.serve(router));
+        let ok = ask(address, "GET /hello?x=1 HTTP/1.1\r\nHost: here\r\n\r\n");
+        assert!(ok.starts_with("HTTP/1.1 200 OK\r\n"), "{ok}");
+        assert!(
+            ok.contains("Content-Length: 2\r\n") && ok.ends_with("\r\n\r\nhi"),
+            "{ok}"
+        );
+        let missing = ask(address, "GET /nothing HTTP/1.1\r\n\r\n");
+        assert!(missing.starts_with("HTTP/1.1 404 Not Found"), "{missing}");
+        let post = ask(address, "POST /hello HTTP/1.1\r\n\r\n");
+        assert!(post.starts_with("HTTP/1.1 405"), "{post}");
+        let garbage = ask(address, "\r\n\r\n");
+        assert!(garbage.starts_with("HTTP/1.1 400"), "{garbage}");
+    }
+}

@@ -52,10 +52,10 @@ pub struct ViewArgs {
 
 /// Runs `mrbp view`: serves the run until the process is stopped.
 pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
-    let document = data::replay(&args.run_dir)?;
+    let document = serde_json::to_string(&data::replay(&args.run_dir)?)?;
     let server = Server::bind(args.address)?;
     announce(&server)?;
-    server.serve(router(document.to_string(), None));
+    server.serve(router(document, None));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -81,11 +81,12 @@ impl LiveView {
         title: &str,
         locations: &[Point],
     ) -> anyhow::Result<Self> {
-        let scene = Value::Object(data::scene(scenario, title, locations, true));
+        let scene = data::Scene::new(scenario, title, locations, true).into_document();
+        let scene = serde_json::to_string(&scene)?;
         let feed = Arc::new(LiveFeed::default());
         let server = Server::bind(address)?;
         announce(&server)?;
-        let routes = router(scene.to_string(), Some(feed.clone()));
+        let routes = router(scene, Some(feed.clone()));
         std::thread::spawn(move || server.serve(routes));
         Ok(Self {
             feed,
