@@ -12,13 +12,41 @@
 use crate::{Cell, FreeSpace, Point, WallCost};
 
 /// Geodesic distances in metres from a source to every cell; `f32::INFINITY` where the
-/// source cannot reach.
+/// source cannot reach. A [`bounded`](DistanceField::toward) field holds only the
+/// cells within its [`limit`](DistanceField::limit), in the smallest window of the grid that
+/// contains them: every distance it gives is exact, and infinity beyond the limit means "not
+/// searched", not "unreachable".
 #[derive(Debug, Clone, PartialEq)]
 pub struct DistanceField {
     width: usize,
     height: usize,
     source: Cell,
+    /// The window held: its lower-left cell and size.
+    window: Window,
+    /// The largest distance searched; infinite when the whole grid was.
+    limit: f32,
     dist: Vec<f32>,
+}
+
+/// The part of the grid a field holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Window {
+    x0: usize,
+    y0: usize,
+    width: usize,
+    height: usize,
+}
+
+/// Where a bounded search may stop: once the cell `reach` is settled at distance `d`, every
+/// cell up to `d * factor + slack_m` is settled too, and the search ends there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchBound {
+    /// The cell that must be reached (a robot's).
+    pub reach: Cell,
+    /// How much farther than `reach` to search, as a multiple of its distance.
+    pub factor: f32,
+    /// And in metres (cost-weighted, for a weighted field).
+    pub slack_m: f32,
 }
 
 impl DistanceField {
@@ -26,40 +54,36 @@ impl DistanceField {
     /// pushed against a wall): it is seeded anyway and the search leaves it into free cells.
     /// A source off the map reaches nothing.
     pub fn from_cell(free: &FreeSpace, source: Cell) -> DistanceField {
-        let (w, h) = (free.width(), free.height());
-        let mut dist = vec![f32::INFINITY; w * h];
-        if (source.x as usize) < w && (source.y as usize) < h {
-            dijkstra(free, None, source, &mut dist);
-        }
-        DistanceField {
-            width: w,
-            height: h,
-            source,
-            dist,
-        }
+        dijkstra(free, None, source, None)
     }
 
     /// Cost-weighted distances from a source cell: each step costs its length times the
     /// [`WallCost`] of the cell it enters, so the field descends along the middle of passages
     /// where it can. Panics if `cost` was built for a grid of another size.
     pub fn weighted(free: &FreeSpace, cost: &WallCost, source: Cell) -> DistanceField {
+        Self::toward(free, Some(cost), source, None)
+    }
+
+    /// [`from_cell`](Self::from_cell) or, with a cost, [`weighted`](Self::weighted),
+    /// searched only as far as `bound` says (the whole grid without one, or when its cell is
+    /// never reached): a plan for one robot on a big map costs the region between it and its
+    /// target, not the map. Panics if `cost` was built for a grid of another size.
+    pub fn toward(
+        free: &FreeSpace,
+        cost: Option<&WallCost>,
+        source: Cell,
+        bound: Option<SearchBound>,
+    ) -> DistanceField {
         let (w, h) = (free.width(), free.height());
-        assert!(
-            cost.width() == w && cost.height() == h,
-            "a wall cost of {}x{} cells for a free space of {w}x{h}",
-            cost.width(),
-            cost.height()
-        );
-        let mut dist = vec![f32::INFINITY; w * h];
-        if (source.x as usize) < w && (source.y as usize) < h {
-            dijkstra(free, Some(cost), source, &mut dist);
+        if let Some(cost) = cost {
+            assert!(
+                cost.width() == w && cost.height() == h,
+                "a wall cost of {}x{} cells for a free space of {w}x{h}",
+                cost.width(),
+                cost.height()
+            );
         }
-        DistanceField {
-            width: w,
-            height: h,
-            source,
-            dist,
-        }
+        dijkstra(free, cost, source, bound)
     }
 
     /// Distances from the cell containing a map-frame point; `None` when it is off the map.
@@ -67,18 +91,33 @@ impl DistanceField {
         free.cell_of(p).map(|c| Self::from_cell(free, c))
     }
 
-    /// Distance of a cell in metres; infinite when unreachable or off the map.
+    /// Distance of a cell in metres; infinite when unreachable, beyond the limit or off the
+    /// map.
     pub fn distance(&self, cell: Cell) -> f32 {
-        if (cell.x as usize) < self.width && (cell.y as usize) < self.height {
-            self.dist[cell.y as usize * self.width + cell.x as usize]
+        let w = &self.window;
+        let (x, y) = (cell.x as usize, cell.y as usize);
+        if x >= w.x0 && y >= w.y0 && x - w.x0 < w.width && y - w.y0 < w.height {
+            self.dist[(y - w.y0) * w.width + (x - w.x0)]
         } else {
             f32::INFINITY
         }
     }
 
-    /// Distances per flat cell index (`y * width + x`).
+    /// The distances held, row by row over the window (the whole grid for an unbounded
+    /// field, `y * width + x`).
     pub fn as_slice(&self) -> &[f32] {
         &self.dist
+    }
+
+    /// The largest distance searched: infinite when the whole grid was, so that an infinite
+    /// [`distance`](Self::distance) is final only then, or below it.
+    pub fn limit(&self) -> f32 {
+        self.limit
+    }
+
+    /// Whether the field's answer for `cell` is final: a distance, or unreachable for sure.
+    pub fn covers(&self, cell: Cell) -> bool {
+        self.limit.is_infinite() || self.distance(cell).is_finite()
     }
 
     /// The source cell.
@@ -113,44 +152,117 @@ impl DistanceField {
 /// infinity, so that no relaxation improves it and one array says both what is free and how
 /// far it is (the source, seeded even when blocked, counts as free once seeded: a diagonal
 /// step past its corner is never shorter than the straight step out of it).
-fn dijkstra(free: &FreeSpace, cost: Option<&WallCost>, source: Cell, dist: &mut [f32]) {
+fn dijkstra(
+    free: &FreeSpace,
+    cost: Option<&WallCost>,
+    source: Cell,
+    bound: Option<SearchBound>,
+) -> DistanceField {
     let (w, h) = (free.width(), free.height());
-    let pw = w + 2;
-    let mut pd = vec![BLOCKED; pw * (h + 2)];
-    for (y, row) in free.as_slice().chunks_exact(w).enumerate() {
-        let at = (y + 1) * pw + 1;
-        for (d, &ok) in pd[at..at + w].iter_mut().zip(row) {
-            if ok {
-                *d = f32::INFINITY;
-            }
-        }
+    let whole = Window {
+        x0: 0,
+        y0: 0,
+        width: w,
+        height: h,
+    };
+    let mut field = DistanceField {
+        width: w,
+        height: h,
+        source,
+        window: whole,
+        limit: f32::INFINITY,
+        dist: Vec::new(),
+    };
+    if (source.x as usize) >= w || (source.y as usize) >= h {
+        field.dist = vec![f32::INFINITY; w * h];
+        return field;
     }
-    match cost {
-        None => search(&mut pd, pw, free.resolution() as f32, |_| 1.0, 4, source),
+    let pw = w + 2;
+    let mut pd = Vec::with_capacity(pw * (h + 2));
+    pd.resize(pw + 1, BLOCKED);
+    for row in free.as_slice().chunks_exact(w) {
+        pd.extend(
+            row.iter()
+                .map(|&ok| if ok { f32::INFINITY } else { BLOCKED }),
+        );
+        // This row's right border and the next one's left.
+        pd.extend([BLOCKED, BLOCKED]);
+    }
+    pd.resize(pw * (h + 2), BLOCKED);
+    let padded = |c: Cell| (c.y as usize + 1) * pw + c.x as usize + 1;
+    let stop = bound
+        .filter(|b| (b.reach.x as usize) < w && (b.reach.y as usize) < h)
+        .map(|b| Stop {
+            reach: padded(b.reach),
+            factor: b.factor,
+            slack: b.slack_m,
+        });
+    let searched = match cost {
+        None => search(
+            &mut pd,
+            pw,
+            free.resolution() as f32,
+            |_| 1.0,
+            4,
+            padded(source),
+            stop,
+        ),
         Some(cost) => {
-            let mut per_metre = vec![1.0f32; pd.len()];
-            for (y, row) in cost.as_slice().chunks_exact(w).enumerate() {
-                let at = (y + 1) * pw + 1;
-                per_metre[at..at + w].copy_from_slice(row);
-            }
+            let per_metre = cost.padded();
             let ring = (cost.max_multiplier() * std::f32::consts::SQRT_2).ceil() as usize + 3;
             let entering = |j: usize| per_metre[j];
+            let resolution = free.resolution() as f32;
             search(
                 &mut pd,
                 pw,
-                free.resolution() as f32,
+                resolution,
                 entering,
                 ring,
-                source,
+                padded(source),
+                stop,
             )
         }
+    };
+    field.limit = searched.limit;
+    // The window: every settled cell, in unpadded coordinates.
+    field.window = match searched.settled {
+        Some((lo, hi)) if searched.limit.is_finite() => Window {
+            x0: lo % pw - 1,
+            y0: lo / pw - 1,
+            width: hi % pw - lo % pw + 1,
+            height: hi / pw - lo / pw + 1,
+        },
+        _ => whole,
+    };
+    let win = field.window;
+    field.dist = Vec::with_capacity(win.width * win.height);
+    for y in win.y0..win.y0 + win.height {
+        let at = (y + 1) * pw + win.x0 + 1;
+        field.dist.extend(pd[at..at + win.width].iter().map(|&p| {
+            if p == BLOCKED || p > searched.limit {
+                f32::INFINITY
+            } else {
+                p
+            }
+        }));
     }
-    for (y, row) in dist.chunks_exact_mut(w).enumerate() {
-        let at = (y + 1) * pw + 1;
-        for (d, &p) in row.iter_mut().zip(&pd[at..at + w]) {
-            *d = if p == BLOCKED { f32::INFINITY } else { p };
-        }
-    }
+    field
+}
+
+/// A bounded search's stop, in padded cells.
+#[derive(Debug, Clone, Copy)]
+struct Stop {
+    reach: usize,
+    factor: f32,
+    slack: f32,
+}
+
+/// What a search did: the distance up to which every cell is settled (infinite when it ran
+/// out of cells), and the padded columns and rows spanned by the settled cells, as the
+/// lowest and highest padded index of the box (`y * pw + x`).
+struct Searched {
+    limit: f32,
+    settled: Option<(usize, usize)>,
 }
 
 /// The tentative distance of a blocked (or padding) cell.
@@ -158,16 +270,18 @@ const BLOCKED: f32 = f32::NEG_INFINITY;
 
 /// The search itself over the padded grid `pd` (rows of `pw` cells: [`BLOCKED`], or
 /// infinity for a free cell not reached yet), each step's length multiplied by
-/// `entering(j)` for the padded cell `j` it enters; `ring` buckets. Leaves the distances in
-/// `pd`.
+/// `entering(j)` for the padded cell `j` it enters; `ring` buckets; from the padded cell
+/// `s`, to the end or to `stop`. Leaves the distances in `pd`: final up to the returned
+/// limit, tentative beyond it.
 fn search(
     pd: &mut [f32],
     pw: usize,
     resolution: f32,
     entering: impl Fn(usize) -> f32,
     ring_len: usize,
-    source: Cell,
-) {
+    s: usize,
+    stop: Option<Stop>,
+) -> Searched {
     let straight = resolution;
     let diagonal = straight * std::f32::consts::SQRT_2;
     let per_bucket = 1.0 / straight;
@@ -176,12 +290,19 @@ fn search(
     let mask = ring_len - 1;
     let slot_of = |d: f32| (d * per_bucket) as usize & mask;
     let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
-    let s = (source.y as usize + 1) * pw + source.x as usize + 1;
     pd[s] = 0.0;
     ring[0].push(pack(0.0, s));
     let mut live = 1usize;
     let mut current = 0usize;
+    let mut limit = f32::INFINITY;
+    // The box of settled cells, as padded columns and rows.
+    let (mut x_lo, mut x_hi, mut y_lo, mut y_hi) = (usize::MAX, 0, usize::MAX, 0);
     while live > 0 {
+        // Bucket `current` holds distances from `current` straight steps on: once that is
+        // past the limit, every cell up to the limit is settled.
+        if current as f32 * straight > limit {
+            break;
+        }
         let slot = current & mask;
         while let Some(key) = ring[slot].pop() {
             live -= 1;
@@ -190,6 +311,11 @@ fn search(
             if d > pd[i] {
                 continue;
             }
+            if let Some(stop) = stop.filter(|stop| stop.reach == i) {
+                limit = d * stop.factor + stop.slack;
+            }
+            let (x, y) = (i % pw, i / pw);
+            (x_lo, x_hi, y_lo, y_hi) = (x_lo.min(x), x_hi.max(x), y_lo.min(y), y_hi.max(y));
             let mut relax = |pd: &mut [f32], j: usize, step: f32| {
                 let nd = d + step * entering(j);
                 if nd < pd[j] {
@@ -228,6 +354,12 @@ fn search(
         }
         current += 1;
     }
+    let settled = (x_lo <= x_hi).then(|| (y_lo * pw + x_lo, y_hi * pw + x_hi));
+    if live == 0 {
+        // Ran out of cells: everything reachable is settled.
+        limit = f32::INFINITY;
+    }
+    Searched { limit, settled }
 }
 
 /// A queue entry: the distance's `f32` bits above the padded cell index.
@@ -346,5 +478,54 @@ mod tests {
                 assert!(slow.iter().filter(|d| d.is_finite()).count() > 1);
             }
         }
+    }
+
+    #[test]
+    fn a_bounded_field_is_the_whole_field_up_to_its_limit_and_holds_only_a_window() {
+        // 20 m x 20 m of 0.1 m cells with a wall across the middle and a door in it.
+        let (w, h) = (200, 200);
+        let cells = (0..w * h)
+            .map(|i| i / w == 100 && !(90..110).contains(&(i % w)))
+            .collect();
+        let map = GridMap::new(w, h, 0.1, Point::default(), cells).unwrap();
+        let free = FreeSpace::inflate(&map, 0.2);
+        let cost = WallCost::of(&free, crate::WallCostParams::default());
+        let source = Cell::new(100, 40);
+        let whole = DistanceField::weighted(&free, &cost, source);
+        let bound = SearchBound {
+            reach: Cell::new(120, 60),
+            factor: 1.25,
+            slack_m: 1.0,
+        };
+        let bounded = DistanceField::toward(&free, Some(&cost), source, Some(bound));
+        let limit = bounded.limit();
+        let reach = whole.distance(bound.reach);
+        assert_eq!(limit, reach * 1.25 + 1.0);
+        assert!(bounded.as_slice().len() < whole.as_slice().len() / 4);
+        let mut inside = 0;
+        for y in 0..h as u32 {
+            for x in 0..w as u32 {
+                let c = Cell::new(x, y);
+                let d = whole.distance(c);
+                if d <= limit {
+                    inside += 1;
+                    assert_eq!(bounded.distance(c).to_bits(), d.to_bits(), "{c:?}");
+                    assert!(bounded.covers(c));
+                } else {
+                    assert!(bounded.distance(c).is_infinite(), "{c:?}");
+                    assert!(!bounded.covers(c));
+                }
+            }
+        }
+        assert!(inside > 1000);
+        // Beyond the wall is beyond this limit; an unreachable reach searches everything.
+        assert!(bounded.distance(Cell::new(100, 150)).is_infinite());
+        let nowhere = SearchBound {
+            reach: Cell::new(0, 0),
+            ..bound
+        };
+        let full = DistanceField::toward(&free, Some(&cost), source, Some(nowhere));
+        assert_eq!(full, whole);
+        assert!(full.covers(Cell::new(0, 0)));
     }
 }

@@ -42,7 +42,7 @@ mod wall_cost;
 pub use baseline::{greedy_assignment, optimal_assignment, Assignment, AssignmentError};
 pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
-pub use distance_field::DistanceField;
+pub use distance_field::{DistanceField, SearchBound};
 pub use floor::{floor, FLOOR_HEIGHT, FLOOR_RESOLUTION, FLOOR_WIDTH};
 pub use floorplan::{generate_floor, FloorKind, FloorSpec, FloorSpecError};
 pub use format::{

@@ -52,6 +52,9 @@ pub struct WallCost {
     width: usize,
     height: usize,
     per_metre: Vec<f32>,
+    /// The same, with a border of one cell (cost 1) round the grid: the layout the distance
+    /// search runs on, kept so that no plan has to copy the costs into it.
+    padded: Vec<f32>,
     params: WallCostParams,
 }
 
@@ -74,11 +77,18 @@ impl WallCost {
                 let inside = (d - half_cell).max(0.0);
                 1.0 + params.weight * (-inside / params.decay_m).exp()
             })
-            .collect();
+            .collect::<Vec<f32>>();
+        let pw = w + 2;
+        let mut padded = vec![1.0f32; pw * (h + 2)];
+        for (y, row) in per_metre.chunks_exact(w).enumerate() {
+            let at = (y + 1) * pw + 1;
+            padded[at..at + w].copy_from_slice(row);
+        }
         WallCost {
             width: w,
             height: h,
             per_metre,
+            padded,
             params,
         }
     }
@@ -95,6 +105,12 @@ impl WallCost {
     /// The cost per metre of every cell, row-major from the bottom row.
     pub fn as_slice(&self) -> &[f32] {
         &self.per_metre
+    }
+
+    /// [`as_slice`](Self::as_slice) with a border of one cell of cost 1 round the grid, rows
+    /// of `width + 2`.
+    pub fn padded(&self) -> &[f32] {
+        &self.padded
     }
 
     /// The largest cost per metre any cell can have.

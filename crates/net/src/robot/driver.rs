@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, GridMap, Point};
 use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
-use mrbp_sim::nav::{robots_seen, NavSpace, Navigator, RouteCache};
+use mrbp_sim::nav::{robots_seen, NavSpace, Navigator, Route, RouteCache};
 use mrbp_sim::robot::{Robot, RobotEvent};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
@@ -74,6 +74,8 @@ struct RobotProcess {
     map: GridMap,
     radius_m: f64,
     sees_goal: bool,
+    /// Where the world last put this robot, where its routes are planned from.
+    position: Point,
     next_status_us: u64,
     /// When the last hello went out.
     last_hello: WallInstant,
@@ -132,6 +134,10 @@ impl RobotProcess {
             map: scenario.map.clone(),
             radius_m: world.radius_m,
             sees_goal: false,
+            position: scenario
+                .poses
+                .get(config.id as usize)
+                .map_or(scenario.start, |p| p.position()),
             next_status_us: 0,
             last_hello: WallInstant::now(),
             status: RobotStatus {
@@ -313,6 +319,18 @@ impl RobotProcess {
             }
         }
         let t = time_us as f64 * 1e-6;
+        self.position = pose.position();
+        // A robot pushed beyond its route's searched region plans again from where it is.
+        let space = self.navigator.space();
+        let stale = self
+            .navigator
+            .route()
+            .filter(|r| !r.covers(space.free(), self.position))
+            .map(Route::target);
+        if let Some(target) = stale {
+            let route = self.routes.route_from(space, target, self.position);
+            self.navigator.set_route(route, t);
+        }
         let (cmd, event) = self
             .navigator
             .command_with_robots(t, pose, &scan, &self.seen);
@@ -411,7 +429,8 @@ impl RobotProcess {
         for e in events {
             match e {
                 RobotEvent::Target(target) => {
-                    let route = self.routes.route(self.navigator.space(), target);
+                    let from = self.position;
+                    let route = self.routes.route_from(self.navigator.space(), target, from);
                     self.navigator.set_route(route, time_us as f64 * 1e-6);
                     self.status.allocation_changes += 1;
                     self.note(time_us, NetEvent::Allocation([target.x, target.y]));

@@ -2,7 +2,7 @@
 //! robots), one command per robot per step, and routes shared between robots with the same
 //! target and kept for the next robot sent there ([`RouteCache`]).
 
-use super::{robots_seen, NavConfig, NavEvent, NavSpace, Navigator, RouteCache};
+use super::{robots_seen, NavConfig, NavEvent, NavSpace, Navigator, Route, RouteCache};
 use crate::world::{LaserScan, Pose, StepReport, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
 use std::sync::Arc;
@@ -31,6 +31,8 @@ pub struct Fleet {
     /// Routes by target, shared by every robot going there and kept after they arrive.
     routes: RouteCache,
     scan_period: u64,
+    /// Every robot's position at the last step, where its routes are planned from.
+    positions: Vec<Point>,
 }
 
 impl Fleet {
@@ -50,6 +52,7 @@ impl Fleet {
             seen: vec![Vec::new(); world.len()],
             space,
             scan_period,
+            positions: world.positions(),
         }
     }
 
@@ -72,7 +75,8 @@ impl Fleet {
     /// Send robot `i` to `target` (or stop it). Plans only for a target not in the route
     /// cache; a target off the map stops the robot. Panics if `i` is not a robot.
     pub fn set_target(&mut self, i: usize, target: Option<Point>, now_s: f64) {
-        let route = target.and_then(|t| self.routes.route(&self.space, t));
+        let from = self.positions[i];
+        let route = target.and_then(|t| self.routes.route_from(&self.space, t, from));
         self.navigators[i].set_route(route, now_s);
     }
 
@@ -87,6 +91,15 @@ impl Fleet {
         for (i, nav) in self.navigators.iter_mut().enumerate() {
             if !world.alive(i) {
                 continue;
+            }
+            // A robot pushed beyond its route's searched region plans again from where it is.
+            let stale = nav
+                .route()
+                .filter(|r| !r.covers(self.space.free(), positions[i]))
+                .map(Route::target);
+            if let Some(target) = stale {
+                let replanned = self.routes.route_from(&self.space, target, positions[i]);
+                nav.set_route(replanned, now);
             }
             let due = (step + i as u64) % self.scan_period == 0;
             if due || self.scans[i].is_none() {
@@ -115,8 +128,10 @@ impl Fleet {
         for i in stuck {
             self.ask_to_give_way(world, i, &mut events);
         }
+        let world_step = world.step(&commands);
+        self.positions = world.positions();
         FleetStep {
-            world: world.step(&commands),
+            world: world_step,
             events,
         }
     }

@@ -35,6 +35,12 @@ impl NavSpace {
         self.plan_over(&self.free, target)
     }
 
+    /// A route to `target` for a robot at `from`, searched only as far beyond the robot as
+    /// [`Route::plan_from`] says; `None` when the target is off the map.
+    pub fn plan_from(&self, target: Point, from: Point) -> Option<Route> {
+        Route::plan_from(&self.free, self.cost.as_deref(), target, from)
+    }
+
     /// A route to `target` over `free`, a copy of this space with cells taken out (bodies
     /// in the way), weighing the same wall cost.
     pub fn plan_over(&self, free: &FreeSpace, target: Point) -> Option<Route> {

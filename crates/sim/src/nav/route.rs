@@ -1,15 +1,22 @@
 //! The wavefront planner: a distance transform from the target over inflated free space, and
 //! the lookahead point found by descending it.
 
-use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, WallCost, EIGHT_NEIGHBOURS};
+use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, SearchBound, WallCost, EIGHT_NEIGHBOURS};
 use std::sync::Arc;
 
 /// How far around a robot outside free space (in the inflation margin, say after a push) the
 /// route looks for a cell to rejoin the field, in cells.
 const REJOIN_CELLS: i64 = 8;
 
-/// A plan to one target: the geodesic distance from the target to every free cell. Cheap to
-/// clone (the field is shared), so robots with the same target can share one.
+/// How far beyond the robot it is planned for a route searches: half as far again as the
+/// robot is from its target, plus 10 m. A robot drives downhill, so the field around it and
+/// ahead of it is all it reads; a robot pushed out of the searched region plans again.
+const BOUND_FACTOR: f32 = 1.5;
+const BOUND_SLACK_M: f32 = 10.0;
+
+/// A plan to one target: the geodesic distance from the target to every free cell, or, for a
+/// route planned from a robot's position, to every cell up to a bound beyond the robot. Cheap
+/// to clone (the field is shared), so robots with the same target can share one.
 #[derive(Debug, Clone)]
 pub struct Route {
     target: Point,
@@ -33,6 +40,34 @@ impl Route {
             target,
             field: Arc::new(DistanceField::weighted(free, cost, c)),
         })
+    }
+
+    /// Plan to `target` over `free` (weighed by `cost` when given) for a robot at `from`:
+    /// searched as far as [`BOUND_FACTOR`] and [`BOUND_SLACK_M`] say beyond the robot, so that
+    /// the plan costs the region between the two, not the whole map. `None` when the target
+    /// is off the map.
+    pub fn plan_from(
+        free: &FreeSpace,
+        cost: Option<&WallCost>,
+        target: Point,
+        from: Point,
+    ) -> Option<Route> {
+        let source = free.cell_of(target)?;
+        let bound = free.cell_of(from).map(|reach| SearchBound {
+            reach,
+            factor: BOUND_FACTOR,
+            slack_m: BOUND_SLACK_M,
+        });
+        Some(Route {
+            target,
+            field: Arc::new(DistanceField::toward(free, cost, source, bound)),
+        })
+    }
+
+    /// Whether the route says where to go from `p`: its field reaches `p` or a cell near it,
+    /// or it was searched to the end (so that nothing found means nothing to find).
+    pub fn covers(&self, free: &FreeSpace, p: Point) -> bool {
+        self.field.limit().is_infinite() || self.entry(free, p).is_some()
     }
 
     /// A route from a field already computed for `target`.

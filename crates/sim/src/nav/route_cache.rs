@@ -55,6 +55,30 @@ impl RouteCache {
         Some(route)
     }
 
+    /// The route to `target` for a robot at `from`: the cached one if it covers `from`
+    /// ([`Route::covers`]), else one planned from there ([`NavSpace::plan_from`]), which
+    /// takes the old one's place. `None` when the target is off the map.
+    pub fn route_from(&mut self, space: &NavSpace, target: Point, from: Point) -> Option<Route> {
+        self.clock += 1;
+        let key = (target.x.to_bits(), target.y.to_bits());
+        if let Some((route, used)) = self.entries.get_mut(&key) {
+            if route.covers(space.free(), from) {
+                *used = self.clock;
+                return Some(route.clone());
+            }
+        }
+        if let Some((old, _)) = self.entries.remove(&key) {
+            self.used_bytes -= field_bytes(&old);
+        }
+        let route = space.plan_from(target, from)?;
+        self.plans += 1;
+        let bytes = field_bytes(&route);
+        while self.idle_bytes() + bytes > self.budget_bytes && self.evict_oldest_idle() {}
+        self.used_bytes += bytes;
+        self.entries.insert(key, (route.clone(), self.clock));
+        Some(route)
+    }
+
     /// Routes held.
     pub fn len(&self) -> usize {
         self.entries.len()
@@ -188,5 +212,34 @@ mod tests {
         assert!(cache.route(&free, Point::new(0.5, 0.5)).is_some());
         assert!(cache.route(&free, Point::new(1.5, 0.5)).is_some());
         assert_eq!(cache.len(), 1);
+    }
+
+    #[test]
+    fn a_route_from_a_robot_is_searched_short_and_planned_again_for_one_beyond_it() {
+        // 60 m x 2 m of open corridor, 0.1 m cells.
+        let map = GridMap::new(600, 20, 0.1, Point::new(0.0, 0.0), vec![false; 12000]).unwrap();
+        let space = NavSpace::new(Arc::new(FreeSpace::inflate(&map, 0.0)), None);
+        let mut cache = RouteCache::new(1 << 24);
+        let target = Point::new(1.0, 1.0);
+        let near = cache
+            .route_from(&space, target, Point::new(5.0, 1.0))
+            .unwrap();
+        assert!(near.covers(space.free(), Point::new(5.0, 1.0)));
+        // 4 m away, searched to 4 * 1.5 + 10 = 16 m: not 50 m down the corridor.
+        assert!(!near.covers(space.free(), Point::new(50.0, 1.0)));
+        assert!(near.field().as_slice().len() < 12000 / 2);
+        let again = cache
+            .route_from(&space, target, Point::new(5.5, 1.0))
+            .unwrap();
+        assert!(std::sync::Arc::ptr_eq(near.field(), again.field()));
+        assert_eq!(cache.plans(), 1);
+        let far = cache
+            .route_from(&space, target, Point::new(50.0, 1.0))
+            .unwrap();
+        assert!(far.covers(space.free(), Point::new(50.0, 1.0)));
+        assert_eq!(cache.plans(), 2);
+        assert_eq!(cache.len(), 1, "the new plan took the old one's place");
+        let d = far.distance_at(space.free(), Point::new(5.0, 1.0));
+        assert_eq!(d, near.distance_at(space.free(), Point::new(5.0, 1.0)));
     }
 }
