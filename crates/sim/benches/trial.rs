@@ -1,7 +1,8 @@
 //! Whole runs: the 300 s trial of `scenarios/paper-1.toml` with rendering off (5 robots, MRBP
 //! nodes, radio, world and navigation), paper-3 with a team of 40 (MRBP included, unlimited
-//! radio) for 60 simulated seconds, and 100 robots navigating a 2000 x 2000 map of rooms
-//! for 30 simulated seconds, planning included. The throughput criterion reports is simulated
+//! radio) for 60 simulated seconds, 100 robots navigating a 2000 x 2000 map of rooms
+//! for 30 simulated seconds, planning included, and 500 robots with their nodes on a
+//! 100 m office for 2 simulated seconds. The throughput criterion reports is simulated
 //! seconds per wall second ("elem/s").
 
 // criterion_group! generates an undocumented public function.
@@ -74,5 +75,21 @@ fn hundred_robots(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_1, forty_robots, hundred_robots);
+/// Issue 13's scale test: `scenarios/scale/office-100m-500.toml` (500 robots with MRBP nodes,
+/// lasers, a 30 m radio, a 2060 x 2060 office of 34,475 locations) for 2 simulated seconds.
+fn five_hundred_robots(c: &mut Criterion) {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/scale/office-100m-500.toml");
+    let mut scenario = Scenario::load(&path, None).expect("the shipped scenario loads");
+    scenario.duration_s = 2.0;
+    bench_trial(c, "500 robots office 100 m 2 s", &scenario);
+}
+
+criterion_group!(
+    benches,
+    paper_1,
+    forty_robots,
+    hundred_robots,
+    five_hundred_robots
+);
 criterion_main!(benches);
