@@ -1,5 +1,7 @@
 //! Normalised probability vectors over a finite set of states.
 
+use std::sync::OnceLock;
+
 use thiserror::Error;
 
 /// What happened when a vector of weights was normalised.
@@ -45,38 +47,71 @@ pub enum DistributionError {
 /// A distribution may also know its *support*: the states outside which every probability
 /// is zero (one decoded from a sparse message does). Work that only touches the states
 /// with mass, such as occupancy from a neighbour's peaked belief, then costs the support,
-/// not the number of states. Equality compares the probabilities only.
+/// not the number of states. One built from its support alone
+/// ([`from_sparse_normalised`](Self::from_sparse_normalised)) stores only that, and lays its
+/// probabilities out by state the first time something asks for them all
+/// ([`as_slice`](Self::as_slice)): a robot that keeps a hundred neighbours' peaked beliefs
+/// keeps a hundred short lists, not a hundred vectors over every location. Equality
+/// compares the probabilities only.
 #[derive(Debug, Clone)]
 pub struct Distribution {
-    p: Vec<f32>,
-    /// Ascending states outside which `p` is zero; `None`: not known.
-    support: Option<Box<[u32]>>,
+    len: usize,
+    /// The probabilities by state: set at construction, or laid out from `sparse` on first
+    /// use.
+    dense: OnceLock<Vec<f32>>,
+    /// Ascending states outside which every probability is zero, and theirs; `None`: not
+    /// known.
+    sparse: Option<Sparse>,
+}
+
+#[derive(Debug, Clone)]
+struct Sparse {
+    support: Box<[u32]>,
+    values: Box<[f32]>,
 }
 
 impl PartialEq for Distribution {
     fn eq(&self, other: &Self) -> bool {
-        self.p == other.p
+        self.len == other.len && (0..self.len).all(|i| self.get(i) == other.get(i))
     }
 }
 
 impl Distribution {
+    fn dense(p: Vec<f32>) -> Self {
+        Self {
+            len: p.len(),
+            dense: OnceLock::from(p),
+            sparse: None,
+        }
+    }
+
+    /// The probabilities by state, laid out from the support if not yet.
+    fn probabilities(&self) -> &[f32] {
+        self.dense.get_or_init(|| {
+            let mut p = vec![0.0; self.len];
+            if let Some(s) = &self.sparse {
+                for (&i, &v) in s.support.iter().zip(s.values.iter()) {
+                    p[i as usize] = v;
+                }
+            }
+            p
+        })
+    }
+
     /// The uniform distribution over `states` states.
     ///
     /// # Panics
     /// If `states` is zero (a programming error, not an input error).
     pub fn uniform(states: usize) -> Self {
         assert!(states > 0, "a distribution needs at least one state");
-        Self {
-            p: vec![1.0 / states as f32; states],
-            support: None,
-        }
+        Self::dense(vec![1.0 / states as f32; states])
     }
 
     /// The uniform distribution over the states where `allowed` is true (all states if none is).
     pub fn uniform_over(allowed: &[bool]) -> Self {
         let mut p = vec![0.0; allowed.len()];
         fill_uniform(&mut p, Some(allowed));
-        Self { p, support: None }
+        Self::dense(p)
     }
 
     /// Normalises `weights` into a distribution. All-zero weights become uniform over the
@@ -104,13 +139,7 @@ impl Distribution {
             }
         }
         let how = normalise_in_place(&mut weights, allowed);
-        Ok((
-            Self {
-                p: weights,
-                support: None,
-            },
-            how,
-        ))
+        Ok((Self::dense(weights), how))
     }
 
     /// Wraps weights that the caller has already normalised with [`normalise_in_place`].
@@ -120,7 +149,7 @@ impl Distribution {
         debug_assert!(!p.is_empty());
         debug_assert!(p.iter().all(|w| w.is_finite() && *w >= 0.0));
         debug_assert!((p.iter().map(|&w| w as f64).sum::<f64>() - 1.0).abs() < 1e-3);
-        Self { p, support: None }
+        Self::dense(p)
     }
 
     /// Wraps normalised weights that are zero outside `support` (ascending states below
@@ -134,19 +163,54 @@ impl Distribution {
             support.iter().for_each(|&s| inside[s as usize] = true);
             p.iter().zip(&inside).all(|(&w, &i)| i || w == 0.0)
         });
+        let values = support.iter().map(|&i| p[i as usize]).collect();
         let mut d = Self::from_normalised(p);
-        d.support = Some(support.into_boxed_slice());
+        d.sparse = Some(Sparse {
+            support: support.into_boxed_slice(),
+            values,
+        });
         d
+    }
+
+    /// A distribution over `len` states that is `values[k]` at state `support[k]` and zero
+    /// elsewhere, stored as that alone. The support ascends below `len`, the values are
+    /// normalised (checked in debug builds only, as
+    /// [`from_normalised`](Self::from_normalised)).
+    pub fn from_sparse_normalised(len: usize, support: Vec<u32>, values: Vec<f32>) -> Self {
+        debug_assert!(len > 0 && support.len() == values.len());
+        debug_assert!(support.windows(2).all(|w| w[0] < w[1]));
+        debug_assert!(support.last().is_none_or(|&s| (s as usize) < len));
+        debug_assert!(values.iter().all(|w| w.is_finite() && *w >= 0.0));
+        debug_assert!((values.iter().map(|&w| w as f64).sum::<f64>() - 1.0).abs() < 1e-3);
+        Self {
+            len,
+            dense: OnceLock::new(),
+            sparse: Some(Sparse {
+                support: support.into_boxed_slice(),
+                values: values.into_boxed_slice(),
+            }),
+        }
     }
 
     /// The states outside which every probability is zero, ascending, when known.
     pub fn support(&self) -> Option<&[u32]> {
-        self.support.as_deref()
+        self.sparse.as_ref().map(|s| &*s.support)
+    }
+
+    /// The support and the probabilities there, when the support is known.
+    pub fn sparse_entries(&self) -> Option<(&[u32], &[f32])> {
+        self.sparse.as_ref().map(|s| (&*s.support, &*s.values))
+    }
+
+    /// The probabilities by state if they are laid out already (always, unless the
+    /// distribution was built from its support alone and nobody has asked for them).
+    pub fn laid_out(&self) -> Option<&[f32]> {
+        self.dense.get().map(Vec::as_slice)
     }
 
     /// Number of states.
     pub fn len(&self) -> usize {
-        self.p.len()
+        self.len
     }
 
     /// Always false: a distribution has at least one state.
@@ -156,24 +220,43 @@ impl Distribution {
 
     /// The probabilities, indexed by state.
     pub fn as_slice(&self) -> &[f32] {
-        &self.p
+        self.probabilities()
     }
 
     /// Gives the vector back.
     pub fn into_vec(self) -> Vec<f32> {
-        self.p
+        self.probabilities();
+        self.dense.into_inner().unwrap_or_default()
     }
 
     /// Probability of one state.
     pub fn get(&self, state: usize) -> f32 {
-        self.p[state]
+        match (self.dense.get(), &self.sparse) {
+            (None, Some(s)) => s
+                .support
+                .binary_search(&(state as u32))
+                .map_or(0.0, |k| s.values[k]),
+            _ => self.probabilities()[state],
+        }
     }
 
     /// The most probable state; ties go to the lowest index, so the answer is deterministic.
     pub fn argmax(&self) -> usize {
+        if let (None, Some(s)) = (self.dense.get(), &self.sparse) {
+            // Some state of the support has mass, and the support ascends: the first of the
+            // largest is the lowest-indexed one.
+            let mut best = 0;
+            for (k, &w) in s.values.iter().enumerate() {
+                if w > s.values[best] {
+                    best = k;
+                }
+            }
+            return s.support.get(best).map_or(0, |&i| i as usize);
+        }
+        let p = self.probabilities();
         let mut best = 0;
-        for (i, &w) in self.p.iter().enumerate() {
-            if w > self.p[best] {
+        for (i, &w) in p.iter().enumerate() {
+            if w > p[best] {
                 best = i;
             }
         }
@@ -182,7 +265,7 @@ impl Distribution {
 
     /// Shannon entropy in nats.
     pub fn entropy(&self) -> f64 {
-        self.p
+        self.probabilities()
             .iter()
             .filter(|&&w| w > 0.0)
             .map(|&w| {
@@ -202,7 +285,7 @@ impl Distribution {
             });
         }
         let mut kl = 0.0;
-        for (&p, &q) in self.p.iter().zip(&other.p) {
+        for (&p, &q) in self.probabilities().iter().zip(other.probabilities()) {
             if p > 0.0 {
                 if q <= 0.0 {
                     return Ok(f64::INFINITY);
@@ -215,9 +298,9 @@ impl Distribution {
 
     /// Largest absolute difference between two distributions (the residual of loopy BP).
     pub fn max_abs_diff(&self, other: &Distribution) -> f32 {
-        self.p
+        self.probabilities()
             .iter()
-            .zip(&other.p)
+            .zip(other.probabilities())
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f32::max)
     }
@@ -228,10 +311,13 @@ impl Distribution {
     /// does not overlap cannot veto every state between them.
     pub fn mix_uniform(&mut self, eps: f32) {
         // Every state gets mass: the support is all of them.
-        self.support = None;
-        let floor = eps / self.p.len() as f32;
-        for w in &mut self.p {
-            *w = (1.0 - eps) * *w + floor;
+        self.probabilities();
+        self.sparse = None;
+        let floor = eps / self.len as f32;
+        if let Some(p) = self.dense.get_mut() {
+            for w in p {
+                *w = (1.0 - eps) * *w + floor;
+            }
         }
     }
 }
@@ -303,6 +389,34 @@ mod tests {
     fn nan_weight_is_rejected_with_its_index() {
         let err = Distribution::from_weights(vec![1.0, f32::NAN], None).unwrap_err();
         assert!(matches!(err, DistributionError::BadWeight { index: 1, .. }));
+    }
+
+    #[test]
+    fn one_kept_as_its_support_reads_as_its_laid_out_twin() {
+        let dense = Distribution::from_normalised(vec![0.0, 0.25, 0.0, 0.5, 0.25, 0.0]);
+        let sparse = Distribution::from_sparse_normalised(6, vec![1, 3, 4], vec![0.25, 0.5, 0.25]);
+        assert!(sparse.laid_out().is_none(), "nothing laid out until asked");
+        assert_eq!(sparse.len(), 6);
+        assert_eq!(sparse.support(), Some(&[1u32, 3, 4][..]));
+        for i in 0..6 {
+            assert_eq!(sparse.get(i), dense.get(i));
+        }
+        assert_eq!(sparse.argmax(), 3);
+        assert!(
+            sparse.laid_out().is_none(),
+            "get and argmax read the support"
+        );
+        assert_eq!(sparse, dense);
+        assert_eq!(sparse.as_slice(), dense.as_slice());
+        assert!((sparse.entropy() - dense.entropy()).abs() < 1e-12);
+        let (mut a, mut b) = (sparse.clone(), dense.clone());
+        a.mix_uniform(0.1);
+        b.mix_uniform(0.1);
+        assert_eq!(a.as_slice(), b.as_slice());
+        assert!(a.support().is_none());
+        assert_eq!(sparse.into_vec(), dense.into_vec());
+        let tie = Distribution::from_sparse_normalised(4, vec![1, 2], vec![0.5, 0.5]);
+        assert_eq!(tie.argmax(), 1);
     }
 
     #[test]

@@ -151,25 +151,28 @@ impl CosObservation {
         // upper bound after a sparse one (factors are at most one).
         let mut bound = f32::INFINITY;
         let mut sparse_since_exact = false;
+        let mut scratch: Vec<f32> = Vec::new();
         for b in shared_beliefs {
             if b.len() != out.len() {
                 continue;
             }
-            let p = b.as_slice();
-            match b.support().filter(|s| s.len() * SPARSE_BELOW < out.len()) {
-                Some(support) => {
+            match b
+                .sparse_entries()
+                .filter(|(s, _)| s.len() * SPARSE_BELOW < out.len())
+            {
+                Some((support, values)) => {
                     // Outside its support a belief's factor is exactly 1: only the support
                     // is touched, and the result is the dense loop's bit for bit.
                     let scale = match rule {
                         OccupancyRule::Belief => 1.0,
                         OccupancyRule::Claim => {
-                            let peak = support.iter().map(|&i| p[i as usize]).fold(0.0, f32::max);
+                            let peak = values.iter().copied().fold(0.0, f32::max);
                             1.0 / peak.max(f32::MIN_POSITIVE)
                         }
                     };
-                    for &i in support {
+                    for (&i, &p) in support.iter().zip(values) {
                         let i = i as usize;
-                        out[i] *= (1.0 - p[i] * scale).max(0.0);
+                        out[i] *= (1.0 - p * scale).max(0.0);
                     }
                     sparse_since_exact = true;
                     if bound < UNDERFLOW_GUARD {
@@ -178,6 +181,19 @@ impl CosObservation {
                     }
                 }
                 None => {
+                    // A broad belief kept as its support is laid out in a scratch vector,
+                    // not in the belief: the node keeps it short.
+                    let p = match (b.laid_out(), b.sparse_entries()) {
+                        (None, Some((support, values))) => {
+                            scratch.clear();
+                            scratch.resize(out.len(), 0.0);
+                            for (&i, &v) in support.iter().zip(values) {
+                                scratch[i as usize] = v;
+                            }
+                            &scratch[..]
+                        }
+                        _ => b.as_slice(),
+                    };
                     let scale = match rule {
                         OccupancyRule::Belief => 1.0,
                         OccupancyRule::Claim => {

@@ -159,13 +159,13 @@ pub(crate) fn unpack(wire: &SparseWire<'_>, expected: usize) -> Result<Distribut
     // Levels are finite and their sum is positive, so every probability is finite, in [0, 1],
     // and they sum to 1 within f32 rounding. Indices strictly increase: each is written once.
     let inv = 1.0 / total as f64;
-    let mut p = vec![0.0f32; expected];
-    let mut support = Vec::with_capacity(entries.len());
-    for (index, q) in entries {
-        p[index as usize] = (f64::from(q) * inv) as f32;
-        support.push(index);
-    }
-    Ok(Distribution::from_normalised_sparse(p, support))
+    let (support, values) = entries
+        .into_iter()
+        .map(|(index, q)| (index, (f64::from(q) * inv) as f32))
+        .unzip();
+    Ok(Distribution::from_sparse_normalised(
+        expected, support, values,
+    ))
 }
 
 #[cfg(test)]
