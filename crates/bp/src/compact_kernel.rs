@@ -180,6 +180,43 @@ impl Compatibility for CompactKernel {
         }
         add_uniform_parts(&self.uniform, self.columns(), h, out);
     }
+
+    /// The maximum over each column's entries of `h(x_j) * level(x_j) * q`, then over the
+    /// uniform parts' `h(x_j) * w / columns`: exact when no row has both entries and a
+    /// uniform part (the f32 kernel is exact for those too).
+    fn maximise_transposed(&self, h: &[f32], out: &mut [f32]) {
+        assert_eq!(h.len(), self.rows, "h must have one entry per kernel row");
+        assert_eq!(
+            out.len(),
+            self.columns(),
+            "out must have one entry per column"
+        );
+        let per_level: Vec<f32> = h.iter().zip(&self.level).map(|(&h, &l)| h * l).collect();
+        for (c, o) in out.iter_mut().enumerate() {
+            let segments = self.column_segments[c] as usize..self.column_segments[c + 1] as usize;
+            for s in segments {
+                let entries = self.segment_starts[s] as usize..self.segment_starts[s + 1] as usize;
+                let base = self.segment_base[s] as usize;
+                for (&offset, &q) in self.offsets[entries.clone()]
+                    .iter()
+                    .zip(&self.levels[entries])
+                {
+                    *o = o.max(per_level[base + usize::from(offset)] * f32::from(q));
+                }
+            }
+        }
+        let columns = self.columns() as f32;
+        let floor = self
+            .uniform
+            .iter()
+            .map(|&(row, w)| h[row as usize] * w / columns)
+            .fold(0.0f32, f32::max);
+        if floor > 0.0 {
+            for o in out.iter_mut() {
+                *o = o.max(floor);
+            }
+        }
+    }
 }
 
 /// Spreads each uniform row's share of the sender mass evenly over every column.

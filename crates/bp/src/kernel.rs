@@ -239,6 +239,46 @@ impl SparseKernel {
     }
 }
 
+impl SparseKernel {
+    /// [`Compatibility::maximise_transposed`]: exact also for a row with both explicit
+    /// entries and a uniform part (their sum is the row's weight on those columns).
+    pub fn maximise_transposed(&self, h: &[f32], out: &mut [f32]) {
+        assert_eq!(h.len(), self.rows(), "h must have one entry per kernel row");
+        assert_eq!(
+            out.len(),
+            self.columns,
+            "out must have one entry per column"
+        );
+        let share = |w: f32| w / self.columns as f32;
+        let mut uniform = self.uniform.iter().peekable();
+        let mut floor = 0.0f32;
+        for (row, &weight) in h.iter().enumerate() {
+            let part = match uniform.peek() {
+                Some(&&(r, w)) if r as usize == row => {
+                    uniform.next();
+                    share(w)
+                }
+                _ => 0.0,
+            };
+            if weight == 0.0 {
+                continue;
+            }
+            floor = floor.max(weight * part);
+            let start = self.row_starts[row] as usize;
+            let end = self.row_starts[row + 1] as usize;
+            for (&col, &w) in self.cols[start..end].iter().zip(&self.weights[start..end]) {
+                let o = &mut out[col as usize];
+                *o = o.max(weight * (w + part));
+            }
+        }
+        if floor > 0.0 {
+            for o in out.iter_mut() {
+                *o = o.max(floor);
+            }
+        }
+    }
+}
+
 impl Compatibility for SparseKernel {
     fn rows(&self) -> usize {
         SparseKernel::rows(self)
@@ -250,6 +290,10 @@ impl Compatibility for SparseKernel {
 
     fn accumulate_transposed(&self, h: &[f32], out: &mut [f32]) {
         SparseKernel::accumulate_transposed(self, h, out)
+    }
+
+    fn maximise_transposed(&self, h: &[f32], out: &mut [f32]) {
+        SparseKernel::maximise_transposed(self, h, out)
     }
 }
 

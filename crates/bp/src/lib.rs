@@ -61,7 +61,7 @@ pub use exact::{exact_marginals, ExactError, EXACT_STATE_LIMIT};
 pub use kernel::{KernelError, SparseKernel};
 pub use loopy::{loopy_bp, LoopyOptions, LoopyOptionsError, LoopyOutcome, Schedule};
 pub use mar::{parse_mar, write_mar, MarError};
-pub use message::{advice, belief, cavity, multiply_rescaled};
+pub use message::{advice, advice_by, belief, cavity, multiply_rescaled, Inference};
 pub use model::AllocationModel;
 pub use mrf::{Directed, Edge, MrfBuilder, MrfError, PairwiseMrf};
 pub use uai::{parse_uai, UaiError, UaiErrorKind, MAX_CARDINALITY, MAX_TOTAL_STATES};

@@ -97,6 +97,35 @@ pub fn advice<K: Compatibility + ?Sized>(
     (Distribution::from_normalised(out), how)
 }
 
+/// How Eq. 2 folds the sender's states into a message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Inference {
+    /// The paper's sum over the sender's states: marginals (sum-product).
+    #[default]
+    SumProduct,
+    /// The largest term instead of the sum: max-marginals (max-product).
+    MaxProduct,
+}
+
+/// [`advice`], or its max-product form (the same message with the maximum over the sender's
+/// states in place of the sum).
+pub fn advice_by<K: Compatibility + ?Sized>(
+    inference: Inference,
+    cavity: &[f32],
+    kernel: &K,
+    allowed: Option<&[bool]>,
+) -> (Distribution, Normalisation) {
+    match inference {
+        Inference::SumProduct => advice(cavity, kernel, allowed),
+        Inference::MaxProduct => {
+            let mut out = vec![0.0f32; kernel.columns()];
+            kernel.maximise_transposed(cavity, &mut out);
+            let how = normalise_in_place(&mut out, allowed);
+            (Distribution::from_normalised(out), how)
+        }
+    }
+}
+
 /// Rescales a non-negative vector so its largest entry is one; false if it is all zeros.
 fn rescale(acc: &mut [f32]) -> bool {
     let max = acc.iter().copied().fold(0.0f32, f32::max);
@@ -150,5 +179,45 @@ mod tests {
         let k = SparseKernel::from_rows(2, vec![vec![(1, 1.0)], vec![(0, 1.0)]]).unwrap();
         let (m, _) = advice(&[1.0, 0.0], &k, None);
         assert_eq!(m.as_slice(), &[0.0, 1.0]);
+    }
+
+    #[test]
+    fn max_product_advice_takes_the_largest_term_not_the_sum() {
+        // Row 0: columns 0 and 1; row 1: column 1 and a uniform part of 0.3 on each of 3.
+        let kernel =
+            crate::SparseKernel::from_rows(3, vec![vec![(0, 1.0), (1, 0.5)], vec![(1, 1.0)]])
+                .unwrap()
+                .with_uniform_parts([(1, 0.9)])
+                .unwrap();
+        let h = [1.0, 0.8];
+        // psi(1, x) = explicit + 0.3: terms for column 0: 1.0 and 0.24; column 1: 0.5 and
+        // 1.04; column 2: 0 and 0.24.
+        let (max, how) = advice_by(Inference::MaxProduct, &h, &kernel, None);
+        assert_eq!(how, Normalisation::Normal);
+        let expected = [1.0f32, 1.04, 0.24];
+        let total: f32 = expected.iter().sum();
+        for (got, want) in max.as_slice().iter().zip(expected) {
+            assert!((got - want / total).abs() < 1e-6, "{:?}", max.as_slice());
+        }
+        let (sum, _) = advice_by(Inference::SumProduct, &h, &kernel, None);
+        assert_eq!(sum, advice(&h, &kernel, None).0);
+        assert_ne!(sum, max);
+        // The compact kernel gives the same maxima within its quantisation.
+        let plain = crate::SparseKernel::from_rows(
+            3,
+            vec![vec![(0, 1.0), (1, 0.5)], vec![(1, 1.0), (2, 0.25)]],
+        )
+        .unwrap();
+        let compact = crate::CompactKernel::new(&plain);
+        let (a, _) = advice_by(Inference::MaxProduct, &h, &plain, None);
+        let (b, _) = advice_by(Inference::MaxProduct, &h, &compact, None);
+        for (x, y) in a.as_slice().iter().zip(b.as_slice()) {
+            assert!(
+                (x - y).abs() < 1e-3,
+                "{:?} vs {:?}",
+                a.as_slice(),
+                b.as_slice()
+            );
+        }
     }
 }

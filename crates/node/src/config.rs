@@ -2,6 +2,7 @@
 
 use std::time::Duration;
 
+use mrbp_bp::Inference;
 use thiserror::Error;
 
 use crate::wire::{HEADER_LEN, MAX_BUDGET, TAG_LEN};
@@ -48,6 +49,8 @@ pub struct NodeConfig {
     /// Largest number of senders whose replay windows are kept (1024); datagrams from new
     /// senders beyond it are dropped. Bounds memory against forged sender ids.
     pub max_senders: usize,
+    /// How advice folds the sender's states (Eq. 2): the paper's sum, or max-product.
+    pub inference: Inference,
 }
 
 impl Default for NodeConfig {
@@ -67,6 +70,7 @@ impl Default for NodeConfig {
             epoch: 0,
             seed: 0,
             max_senders: 1024,
+            inference: Inference::SumProduct,
         }
     }
 }

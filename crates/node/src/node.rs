@@ -10,7 +10,7 @@ use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 
 use mrbp_bp::{
-    advice, belief, cavity, normalise_in_place, AllocationModel, Distribution, Normalisation,
+    advice_by, belief, cavity, normalise_in_place, AllocationModel, Distribution, Normalisation,
     SparseKernel,
 };
 use rand::{Rng, SeedableRng};
@@ -751,7 +751,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let allowed = self.model.allowed();
         let others = self.used_advice().filter(|&(k, _)| k != j).map(|(_, a)| a);
         let h = cavity(&self.evidence, others, usize::MAX);
-        let (m, how) = advice(&h, psi, allowed);
+        let (m, how) = advice_by(self.config.inference, &h, psi, allowed);
         let (m, how) = match self.allocation {
             Some(a) if self.config.rules.advise_from_allocation => {
                 let (row, _) = allocation_advice(psi, a, allowed);

@@ -31,7 +31,8 @@ pub mod world;
 
 pub use fault::Fault;
 pub use params::{
-    MrbpParams, OccupancyName, ParamError, PsiRuleName, PsiTargetName, Variant, NAV_MARGIN_M,
+    InferenceName, MrbpParams, OccupancyName, ParamError, PsiRuleName, PsiTargetName, Variant,
+    NAV_MARGIN_M,
 };
 pub use plan_in_place::{
     plan, BeliefSnapshot, FirstChain, Plan, PlanOptions, PlanReport, PlannedRobot,

@@ -49,6 +49,17 @@ pub enum OccupancyName {
     Claim,
 }
 
+/// How advice folds the sender's states (Eq. 2; see [`mrbp_bp::Inference`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InferenceName {
+    /// The paper's sum over the sender's states.
+    #[default]
+    SumProduct,
+    /// The maximum instead of the sum.
+    MaxProduct,
+}
+
 /// A named set of defaults for the `[mrbp]` table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -99,6 +110,8 @@ pub struct MrbpParams {
     pub psi_target: PsiTargetName,
     /// How neighbours' shared beliefs enter the occupancy factor `O`.
     pub occupancy: OccupancyName,
+    /// Sum-product (the paper's) or max-product advice.
+    pub inference: InferenceName,
     /// Weight of `psi`'s backward half, toward the goal (0: the paper's kernel; see
     /// [`mrbp_cos::CosParams::psi_backward`]).
     pub psi_backward: f64,
@@ -161,6 +174,7 @@ impl MrbpParams {
             psi_rule: PsiRuleName::SeesStartUniform,
             psi_target: PsiTargetName::Geodesic,
             occupancy: OccupancyName::Belief,
+            inference: InferenceName::SumProduct,
             psi_backward: 0.0,
             beacon_period_s: 0.5,
             message_period_s: 1.0,
@@ -246,6 +260,7 @@ struct MrbpTable {
     psi_rule: Option<PsiRuleName>,
     psi_target: Option<PsiTargetName>,
     occupancy: Option<OccupancyName>,
+    inference: Option<InferenceName>,
     psi_backward: Option<f64>,
     beacon_period_s: Option<f64>,
     message_period_s: Option<f64>,
@@ -278,6 +293,7 @@ impl From<MrbpTable> for MrbpParams {
             psi_rule: t.psi_rule.unwrap_or(d.psi_rule),
             psi_target: t.psi_target.unwrap_or(d.psi_target),
             occupancy: t.occupancy.unwrap_or(d.occupancy),
+            inference: t.inference.unwrap_or(d.inference),
             psi_backward: t.psi_backward.unwrap_or(d.psi_backward),
             beacon_period_s: t.beacon_period_s.unwrap_or(d.beacon_period_s),
             message_period_s: t.message_period_s.unwrap_or(d.message_period_s),
@@ -471,6 +487,10 @@ impl MrbpParams {
             allocation_hysteresis: self.allocation_hysteresis as f32,
             rules: self.chain_rules(),
             seed,
+            inference: match self.inference {
+                InferenceName::SumProduct => mrbp_bp::Inference::SumProduct,
+                InferenceName::MaxProduct => mrbp_bp::Inference::MaxProduct,
+            },
             ..NodeConfig::default()
         }
     }
