@@ -1,7 +1,6 @@
 //! `mrbp sim` and `mrbp demo`: a scenario played out in the simulated world.
 
 use std::io::IsTerminal;
-use std::net::SocketAddr;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,7 +16,7 @@ use mrbp_sim::{Fault, Scenario};
 use crate::fig4::save_beliefs;
 use crate::render::GifRecorder;
 use crate::run_dir::RunDir;
-use crate::view::LiveView;
+use crate::view::LiveArgs;
 
 /// Simulated seconds between two frames of run.gif.
 const GIF_PERIOD_S: f64 = 1.0;
@@ -54,13 +53,9 @@ pub struct SimArgs {
     /// to watch a trial of an experiment played out by the method it ran.
     #[arg(long, default_value = "mrbp")]
     pub method: Method,
-    /// Serve the live view while the run goes (see `mrbp view`), and go on serving the
-    /// finished run until stopped.
-    #[arg(long)]
-    pub view: bool,
-    /// Where the live view listens; port 0 picks a free one.
-    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
-    pub view_address: SocketAddr,
+    /// The live view; after the run it goes on serving the finished run until stopped.
+    #[command(flatten)]
+    pub live: LiveArgs,
     /// Simulated seconds per wall-clock second (1 is real time); as fast as it can without.
     #[arg(long)]
     pub speed: Option<f64>,
@@ -97,8 +92,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         no_render: false,
         mcap: false,
         method: Method::Mrbp,
-        view: false,
-        view_address: crate::view::DEFAULT_ADDRESS.parse()?,
+        live: LiveArgs::off()?,
         speed: None,
     })?;
     eprintln!(
@@ -131,29 +125,19 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     let model = Arc::new(scenario.model(Some(&dir.cache_dir()))?);
     let picture = !args.no_render;
     // The live view shows every sample; the GIF takes one frame a second of them.
-    let frame_period_s = if args.view {
+    let frame_period_s = if args.live.view {
         Some(SAMPLE_PERIOD_S)
     } else {
         picture.then_some(GIF_PERIOD_S)
     };
     let options = TrialOptions {
         frame_period_s,
-        belief_period_s: (picture || args.view || args.mcap).then_some(BELIEF_PERIOD_S),
+        belief_period_s: (picture || args.live.view || args.mcap).then_some(BELIEF_PERIOD_S),
         method: args.method,
         ..TrialOptions::default()
     };
-    let mut live = if args.view {
-        let title = format!("{} seed {} (live)", args.scenario.display(), scenario.seed);
-        let points = model.lattice().points();
-        Some(LiveView::start(
-            args.view_address,
-            &scenario,
-            &title,
-            points,
-        )?)
-    } else {
-        None
-    };
+    let title = format!("{} seed {} (live)", args.scenario.display(), scenario.seed);
+    let mut live = args.live.start(&scenario, &model, &title)?;
     let bar = progress_bar(scenario.duration_s);
     // The resident set after the first simulated minute, to tell growth from start-up.
     let mut after_a_minute = None;

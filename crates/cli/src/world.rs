@@ -17,7 +17,7 @@ use mrbp_sim::trial::SAMPLE_PERIOD_S;
 use mrbp_sim::{Fault, Scenario};
 
 use crate::run_dir::RunDir;
-use crate::view::LiveView;
+use crate::view::LiveArgs;
 
 /// How MRBP datagrams travel, as spelled on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -81,13 +81,9 @@ pub struct WorldArgs {
     /// Also write `run.mcap` (as `mrbp sim --mcap`, without beliefs).
     #[arg(long)]
     pub mcap: bool,
-    /// Serve the live view (see `mrbp view`) while the run goes; it ends with the run, and
-    /// an open page keeps what it got.
-    #[arg(long)]
-    pub view: bool,
-    /// Where the live view listens; port 0 picks a free one.
-    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
-    pub view_address: SocketAddr,
+    /// The live view; it ends with the run, and an open page keeps what it got.
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// Runs `mrbp world`.
@@ -109,24 +105,14 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
         control_token: ControlToken::from_env()?,
         freezes: args.freeze.clone(),
         restarts: args.restart.clone(),
-        frame_period_s: args.view.then_some(SAMPLE_PERIOD_S),
+        frame_period_s: args.live.view.then_some(SAMPLE_PERIOD_S),
     };
-    let mut live = if args.view {
-        let title = format!(
-            "{} seed {} over UDP (live)",
-            args.scenario.display(),
-            scenario.seed
-        );
-        let points = model.lattice().points();
-        Some(LiveView::start(
-            args.view_address,
-            &scenario,
-            &title,
-            points,
-        )?)
-    } else {
-        None
-    };
+    let title = format!(
+        "{} seed {} over UDP (live)",
+        args.scenario.display(),
+        scenario.seed
+    );
+    let mut live = args.live.start(&scenario, &model, &title)?;
     let server = WorldServer::bind(&scenario, model, config)?;
     let mut stdout = std::io::stdout();
     let mut emit = |line: &WorldLine| {

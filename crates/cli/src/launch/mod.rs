@@ -84,12 +84,9 @@ pub struct LaunchArgs {
     /// Also write `run.mcap` (the world's record: map, robots, allocations, events).
     #[arg(long)]
     pub mcap: bool,
-    /// Serve the live view from the world process while the run goes (see `mrbp view`).
-    #[arg(long)]
-    pub view: bool,
-    /// Where the live view listens.
-    #[arg(long, default_value = crate::view::DEFAULT_ADDRESS)]
-    pub view_address: SocketAddr,
+    /// The live view, served by the world process while the run goes.
+    #[command(flatten)]
+    pub live: crate::view::LiveArgs,
 }
 
 /// A process that claims robot `id`'s identity at sim time `at_s`.
@@ -145,10 +142,10 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
         epoch: mrbp_net::epoch_now(),
     };
     let (w, lines, world_addr) = start_world(&exe, &args, &launch, &cache, &dir, &mut children)?;
-    if args.view {
+    if args.live.view {
         eprintln!(
             "live view: http://{}/ while the run goes (the world serves it; replay the run after with `mrbp view {}`)",
-            args.view_address,
+            args.live.view_address,
             args.out.display()
         );
     }
@@ -232,11 +229,9 @@ fn world_command(exe: &Path, args: &LaunchArgs, launch: &Launch, cache: &Path) -
     if args.mcap {
         world.arg("--mcap");
     }
-    if args.view {
-        world
-            .arg("--view")
-            .arg("--view-address")
-            .arg(args.view_address.to_string());
+    if args.live.view {
+        let address = args.live.view_address.to_string();
+        world.arg("--view").arg("--view-address").arg(address);
     }
     for kill in &args.kill {
         world.arg("--kill").arg(kill.to_string());

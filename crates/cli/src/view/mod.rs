@@ -24,7 +24,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use mrbp_cos::Point;
+use mrbp_cos::{ChainOfSight, Point};
 use mrbp_sim::trial::Progress;
 use mrbp_sim::Scenario;
 use serde_json::{json, Value};
@@ -57,6 +57,41 @@ pub fn run(args: ViewArgs) -> anyhow::Result<ExitCode> {
     announce(&server)?;
     server.serve(router(document, None));
     Ok(ExitCode::SUCCESS)
+}
+
+/// The live view's flags, the same for `sim`, `world` and `launch`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LiveArgs {
+    /// Serve the live view (see `mrbp view`) while the run goes.
+    #[arg(long)]
+    pub view: bool,
+    /// Where the live view listens; port 0 picks a free one (printed on standard error).
+    #[arg(long, default_value = DEFAULT_ADDRESS)]
+    pub view_address: SocketAddr,
+}
+
+impl LiveArgs {
+    /// No live view.
+    pub fn off() -> anyhow::Result<Self> {
+        Ok(Self {
+            view: false,
+            view_address: DEFAULT_ADDRESS.parse()?,
+        })
+    }
+
+    /// The live view of `scenario` on `model`'s lattice if asked for, titled.
+    pub fn start(
+        &self,
+        scenario: &Scenario,
+        model: &ChainOfSight,
+        title: &str,
+    ) -> anyhow::Result<Option<LiveView>> {
+        if !self.view {
+            return Ok(None);
+        }
+        let points = model.lattice().points();
+        LiveView::start(self.view_address, scenario, title, points).map(Some)
+    }
 }
 
 /// The live view of a simulation: a server in the background and the feed it streams.

@@ -40,29 +40,28 @@ impl RouteCache {
     /// off the map. A new route evicts the least recently used ones until the budget holds.
     /// A cache serves one space: its routes are keyed by target alone.
     pub fn route(&mut self, space: &NavSpace, target: Point) -> Option<Route> {
-        self.clock += 1;
-        let key = (target.x.to_bits(), target.y.to_bits());
-        if let Some((route, used)) = self.entries.get_mut(&key) {
-            *used = self.clock;
-            return Some(route.clone());
-        }
-        let route = space.plan(target)?;
-        self.plans += 1;
-        let bytes = field_bytes(&route);
-        while self.idle_bytes() + bytes > self.budget_bytes && self.evict_oldest_idle() {}
-        self.used_bytes += bytes;
-        self.entries.insert(key, (route.clone(), self.clock));
-        Some(route)
+        self.get_or_plan(space, target, None)
     }
 
     /// The route to `target` for a robot at `from`: the cached one if it covers `from`
     /// ([`Route::covers`]), else one planned from there ([`NavSpace::plan_from`]), which
     /// takes the old one's place. `None` when the target is off the map.
     pub fn route_from(&mut self, space: &NavSpace, target: Point, from: Point) -> Option<Route> {
+        self.get_or_plan(space, target, Some(from))
+    }
+
+    /// The cached route to `target` if it serves a robot at `from` (any cached one without
+    /// `from`), else a new plan in its place, from `from` when given.
+    fn get_or_plan(
+        &mut self,
+        space: &NavSpace,
+        target: Point,
+        from: Option<Point>,
+    ) -> Option<Route> {
         self.clock += 1;
         let key = (target.x.to_bits(), target.y.to_bits());
         if let Some((route, used)) = self.entries.get_mut(&key) {
-            if route.covers(space.free(), from) {
+            if from.is_none_or(|p| route.covers(space.free(), p)) {
                 *used = self.clock;
                 return Some(route.clone());
             }
@@ -70,7 +69,10 @@ impl RouteCache {
         if let Some((old, _)) = self.entries.remove(&key) {
             self.used_bytes -= field_bytes(&old);
         }
-        let route = space.plan_from(target, from)?;
+        let route = match from {
+            Some(p) => space.plan_from(target, p),
+            None => space.plan(target),
+        }?;
         self.plans += 1;
         let bytes = field_bytes(&route);
         while self.idle_bytes() + bytes > self.budget_bytes && self.evict_oldest_idle() {}
