@@ -43,8 +43,8 @@ impl Route {
     }
 
     /// Plan to `target` over `free` (weighed by `cost` when given) for a robot at `from`:
-    /// searched as far as [`BOUND_FACTOR`] and [`BOUND_SLACK_M`] say beyond the robot, so that
-    /// the plan costs the region between the two, not the whole map. `None` when the target
+    /// searched until every cell up to 1.5 times the robot's distance plus 10 m is settled,
+    /// so that the plan costs the region between the two, not the whole map. `None` when the target
     /// is off the map.
     pub fn plan_from(
         free: &FreeSpace,
