@@ -138,20 +138,60 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
     };
     let title = format!("{} seed {} (live)", args.scenario.display(), scenario.seed);
     let mut live = args.live.start(&scenario, &model, &title)?;
+    let outcome = play(&scenario, &model, &options, live.as_mut(), args.speed)?;
+
+    let report = &outcome.report;
+    dir.write_run(&scenario, report, &report.robots, &outcome.records, picture)?;
+    if options.belief_period_s.is_some() {
+        dir.write_beliefs(model.lattice(), &outcome.beliefs)?;
+    }
+    if args.mcap {
+        let beliefs = (model.lattice(), outcome.beliefs.as_slice());
+        let path = dir.path("run.mcap");
+        crate::mcap_log::write_mcap(&path, &scenario, &outcome.records, Some(beliefs))?;
+    }
+    if picture {
+        let gif_every = frame_period_s.map_or(1, |p| (GIF_PERIOD_S / p).round().max(1.0) as usize);
+        render(&scenario, &model, &outcome, &dir, gif_every)?;
+    }
+    summarise(&outcome.report, &args.out);
+    if let Some(live) = live {
+        live.end();
+        eprintln!("the viewer goes on serving the finished run; stop it with Ctrl-C");
+        loop {
+            std::thread::park();
+        }
+    }
+    Ok(if outcome.report.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Runs the trial with a progress bar, streaming to `live` and held to `speed` simulated
+/// seconds per second when given; says the resident set after a minute and at the end.
+fn play(
+    scenario: &Scenario,
+    model: &Arc<mrbp_cos::ChainOfSight>,
+    options: &TrialOptions,
+    mut live: Option<&mut crate::view::LiveView>,
+    speed: Option<f64>,
+) -> anyhow::Result<TrialOutcome> {
     let bar = progress_bar(scenario.duration_s);
     // The resident set after the first simulated minute, to tell growth from start-up.
     let mut after_a_minute = None;
     let started = std::time::Instant::now();
-    let outcome = run_trial(&scenario, &model, &options, |progress| {
+    let outcome = run_trial(scenario, model, options, |progress| {
         let t = progress.t;
         bar.set_position(t as u64);
         if t >= 60.0 && after_a_minute.is_none() {
             after_a_minute = mrbp_net::resident_set();
         }
-        if let Some(live) = &mut live {
+        if let Some(live) = live.as_deref_mut() {
             live.update(progress);
         }
-        if let Some(speed) = args.speed {
+        if let Some(speed) = speed {
             let due = Duration::from_secs_f64(t / speed);
             if let Some(wait) = due.checked_sub(started.elapsed()) {
                 std::thread::sleep(wait);
@@ -169,27 +209,11 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
             mb(end.peak)
         );
     }
+    Ok(outcome)
+}
 
-    let report = &outcome.report;
-    dir.write_run(&scenario, report, &report.robots, &outcome.records, picture)?;
-    if options.belief_period_s.is_some() {
-        dir.write_beliefs(model.lattice(), &outcome.beliefs)?;
-    }
-    if args.mcap {
-        let beliefs = (model.lattice(), outcome.beliefs.as_slice());
-        crate::mcap_log::write_mcap(
-            &dir.path("run.mcap"),
-            &scenario,
-            &outcome.records,
-            Some(beliefs),
-        )?;
-    }
-    if picture {
-        let gif_every = frame_period_s.map_or(1, |p| (GIF_PERIOD_S / p).round().max(1.0) as usize);
-        render(&scenario, &model, &outcome, &dir, gif_every)?;
-    }
-
-    let r = &outcome.report;
+/// The run's one-line summary on standard error.
+fn summarise(r: &mrbp_sim::trial::RunReport, out: &Path) {
     let formed = r
         .chain_formed_at_s
         .map_or("never".to_owned(), |t| format!("at {t:.1} s"));
@@ -209,20 +233,8 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         r.minimal_chain_robots.map_or("-".into(), |k| k.to_string()),
         100.0 * r.chain_held_fraction,
         if r.chain_at_end { "yes" } else { "no" },
-        args.out.display(),
+        out.display(),
     );
-    if let Some(live) = live {
-        live.end();
-        eprintln!("the viewer goes on serving the finished run; stop it with Ctrl-C");
-        loop {
-            std::thread::park();
-        }
-    }
-    Ok(if r.success {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
 }
 
 /// The animation (`run.gif`) and the chosen robot's belief (`beliefs.png`).
