@@ -224,8 +224,15 @@ fn dijkstra(
         }
     };
     field.limit = searched.limit;
-    // The window: every settled cell, in unpadded coordinates.
-    field.window = match searched.settled {
+    (field.window, field.dist) = kept(&pd, pw, &searched, whole);
+    field
+}
+
+/// What a field keeps of a finished search over the padded grid `pd`: for a bounded one the
+/// window of its settled cells, each beyond the limit (or blocked) infinite; else all of
+/// `whole`.
+fn kept(pd: &[f32], pw: usize, searched: &Searched, whole: Window) -> (Window, Vec<f32>) {
+    let window = match searched.settled {
         Some((lo, hi)) if searched.limit.is_finite() => Window {
             x0: lo % pw - 1,
             y0: lo / pw - 1,
@@ -234,11 +241,10 @@ fn dijkstra(
         },
         _ => whole,
     };
-    let win = field.window;
-    field.dist = Vec::with_capacity(win.width * win.height);
-    for y in win.y0..win.y0 + win.height {
-        let at = (y + 1) * pw + win.x0 + 1;
-        field.dist.extend(pd[at..at + win.width].iter().map(|&p| {
+    let mut dist = Vec::with_capacity(window.width * window.height);
+    for y in window.y0..window.y0 + window.height {
+        let at = (y + 1) * pw + window.x0 + 1;
+        dist.extend(pd[at..at + window.width].iter().map(|&p| {
             if p == BLOCKED || p > searched.limit {
                 f32::INFINITY
             } else {
@@ -246,7 +252,7 @@ fn dijkstra(
             }
         }));
     }
-    field
+    (window, dist)
 }
 
 /// A bounded search's stop, in padded cells.
