@@ -108,20 +108,22 @@ pub fn expand(suite: &Suite) -> Vec<TrialSpec> {
             Some(m) => m.iter().copied().map(Some).collect(),
             None => vec![None],
         };
-        for scenario in fault.scenarios.as_ref().unwrap_or(&f.scenarios) {
-            for &method in &fault.methods {
-                for &seed in seeds {
-                    for &member in &members {
-                        let fault = Some(fault_file(fault, member));
-                        specs.push(spec(
-                            "fault",
-                            scenario,
-                            method,
-                            seed,
-                            &[],
-                            fault,
-                            f.duration_s,
-                        ));
+        for overrides in combinations(fault.values.iter().collect()) {
+            for scenario in fault.scenarios.as_ref().unwrap_or(&f.scenarios) {
+                for &method in &fault.methods {
+                    for &seed in seeds {
+                        for &member in &members {
+                            let fault = Some(fault_file(fault, member));
+                            specs.push(spec(
+                                "fault",
+                                scenario,
+                                method,
+                                seed,
+                                &overrides,
+                                fault,
+                                f.duration_s,
+                            ));
+                        }
                     }
                 }
             }
@@ -317,6 +319,27 @@ mod tests {
             specs.last().map(|s| s.id.as_str()),
             Some("b-mrbp-s0-kill-cut-vertex")
         );
+    }
+
+    #[test]
+    fn fault_trials_run_at_every_combination_of_their_values() {
+        let s = suite(
+            "[[fault]]\nkill = \"cut-vertex\"\nafter_chain_s = 5\nseeds = [0]\nvalues = { \"mrbp.inference\" = [\"sum-product\", \"max-product\"] }\n",
+        );
+        let faults: Vec<TrialSpec> = expand(&s)
+            .into_iter()
+            .filter(|t| t.fault.is_some())
+            .collect();
+        assert_eq!(faults.len(), 2 * 2, "2 values x 2 scenarios");
+        assert_eq!(
+            faults[0].id,
+            "a-mrbp-s0-mrbp.inference=sum-product-kill-cut-vertex"
+        );
+        assert_eq!(
+            faults[3].id,
+            "b-mrbp-s0-mrbp.inference=max-product-kill-cut-vertex"
+        );
+        assert_eq!(faults[0].overrides.len(), 1);
     }
 
     #[test]

@@ -17,6 +17,7 @@
 //! after_chain_s = 5
 //! seeds = [0, 1]                              # default: the suite's seeds
 //! methods = ["mrbp"]                          # default: ["mrbp"]
+//! values = { "mrbp.inference" = ["sum-product", "max-product"] }  # optional, as a grid's
 //! ```
 //!
 //! A grid key is a dotted path into the scenario file (`radio.loss`, `radio.range_m`,
@@ -100,6 +101,10 @@ pub struct SuiteFault {
     /// Methods of the fault trials; default: MRBP only.
     #[serde(default = "default_methods")]
     pub methods: Vec<Method>,
+    /// Per dotted scenario key, the values to try, as a `[[grid]]`'s: the fault trials run
+    /// at every combination (once, as the scenario has it, without any).
+    #[serde(default)]
+    pub values: BTreeMap<String, Vec<toml::Value>>,
 }
 
 /// A checked suite: scenario paths resolved against the suite's folder.
