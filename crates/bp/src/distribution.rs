@@ -88,14 +88,33 @@ impl Distribution {
     /// The probabilities by state, laid out from the support if not yet.
     fn probabilities(&self) -> &[f32] {
         self.dense.get_or_init(|| {
-            let mut p = vec![0.0; self.len];
-            if let Some(s) = &self.sparse {
-                for (&i, &v) in s.support.iter().zip(s.values.iter()) {
-                    p[i as usize] = v;
-                }
-            }
+            let mut p = Vec::new();
+            self.scatter_into(&mut p);
             p
         })
+    }
+
+    /// The probabilities by state in `out` (resized to [`len`](Self::len)), from the support.
+    fn scatter_into(&self, out: &mut Vec<f32>) {
+        out.clear();
+        out.resize(self.len, 0.0);
+        if let Some(s) = &self.sparse {
+            for (&i, &v) in s.support.iter().zip(s.values.iter()) {
+                out[i as usize] = v;
+            }
+        }
+    }
+
+    /// The probabilities by state: [`as_slice`](Self::as_slice) when they are laid out, else
+    /// laid out in `scratch` for the caller, leaving the distribution as short as it was.
+    pub fn as_slice_in<'a>(&'a self, scratch: &'a mut Vec<f32>) -> &'a [f32] {
+        match self.dense.get() {
+            Some(p) => p,
+            None => {
+                self.scatter_into(scratch);
+                scratch
+            }
+        }
     }
 
     /// The uniform distribution over `states` states.

@@ -301,8 +301,8 @@ fn search(
     let mut live = 1usize;
     let mut current = 0usize;
     let mut limit = f32::INFINITY;
-    // The box of settled cells, as padded columns and rows.
-    let (mut x_lo, mut x_hi, mut y_lo, mut y_hi) = (usize::MAX, 0, usize::MAX, 0);
+    // Only a bounded field keeps a window: a whole one needs no box.
+    let mut settled = SettledBox::default();
     while live > 0 {
         // Bucket `current` holds distances from `current` straight steps on: once that is
         // past the limit, every cell up to the limit is settled.
@@ -320,52 +320,91 @@ fn search(
             if let Some(stop) = stop.filter(|stop| stop.reach == i) {
                 limit = d * stop.factor + stop.slack;
             }
-            let (x, y) = (i % pw, i / pw);
-            (x_lo, x_hi, y_lo, y_hi) = (x_lo.min(x), x_hi.max(x), y_lo.min(y), y_hi.max(y));
-            let mut relax = |pd: &mut [f32], j: usize, step: f32| {
+            if stop.is_some() {
+                settled.add(i, pw);
+            }
+            let free = |j: usize| pd[j] != BLOCKED;
+            let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
+            steps_out(i, pw, sides, (straight, diagonal), |j, step| {
                 let nd = d + step * entering(j);
                 if nd < pd[j] {
                     pd[j] = nd;
                     ring[slot_of(nd)].push(pack(nd, j));
                     live += 1;
                 }
-            };
-            let free = |pd: &[f32], j: usize| pd[j] != BLOCKED;
-            let (left, right, down, up) = (
-                free(pd, i - 1),
-                free(pd, i + 1),
-                free(pd, i - pw),
-                free(pd, i + pw),
-            );
-            relax(pd, i - 1, straight);
-            relax(pd, i + 1, straight);
-            relax(pd, i - pw, straight);
-            relax(pd, i + pw, straight);
-            if down {
-                if left {
-                    relax(pd, i - pw - 1, diagonal);
-                }
-                if right {
-                    relax(pd, i - pw + 1, diagonal);
-                }
-            }
-            if up {
-                if left {
-                    relax(pd, i + pw - 1, diagonal);
-                }
-                if right {
-                    relax(pd, i + pw + 1, diagonal);
-                }
-            }
+            });
         }
         current += 1;
     }
-    let settled = (x_lo <= x_hi).then(|| (y_lo * pw + x_lo, y_hi * pw + x_hi));
     if live == 0 {
         // Ran out of cells: everything reachable is settled.
         limit = f32::INFINITY;
     }
-    Searched { limit, settled }
+    Searched {
+        limit,
+        settled: settled.corners(pw),
+    }
+}
+
+/// Calls `step` with each step out of the padded cell `i` and its length: the four straight
+/// ones, then each diagonal whose two side cells are free (no cutting of corners), given
+/// whether the cells left, right, below and above are free.
+#[inline(always)]
+fn steps_out(
+    i: usize,
+    pw: usize,
+    [left, right, down, up]: [bool; 4],
+    (straight, diagonal): (f32, f32),
+    mut step: impl FnMut(usize, f32),
+) {
+    step(i - 1, straight);
+    step(i + 1, straight);
+    step(i - pw, straight);
+    step(i + pw, straight);
+    if down {
+        if left {
+            step(i - pw - 1, diagonal);
+        }
+        if right {
+            step(i - pw + 1, diagonal);
+        }
+    }
+    if up {
+        if left {
+            step(i + pw - 1, diagonal);
+        }
+        if right {
+            step(i + pw + 1, diagonal);
+        }
+    }
+}
+
+/// The smallest box of padded columns and rows holding every cell added.
+struct SettledBox {
+    x: (usize, usize),
+    y: (usize, usize),
+}
+
+impl Default for SettledBox {
+    fn default() -> Self {
+        Self {
+            x: (usize::MAX, 0),
+            y: (usize::MAX, 0),
+        }
+    }
+}
+
+impl SettledBox {
+    fn add(&mut self, i: usize, pw: usize) {
+        let (x, y) = (i % pw, i / pw);
+        self.x = (self.x.0.min(x), self.x.1.max(x));
+        self.y = (self.y.0.min(y), self.y.1.max(y));
+    }
+
+    /// The lowest and highest padded index of the box, when a cell was added.
+    fn corners(&self, pw: usize) -> Option<(usize, usize)> {
+        (self.x.0 <= self.x.1).then(|| (self.y.0 * pw + self.x.0, self.y.1 * pw + self.x.1))
+    }
 }
 
 /// A queue entry: the distance's `f32` bits above the padded cell index.

@@ -163,13 +163,7 @@ impl CosObservation {
                 Some((support, values)) => {
                     // Outside its support a belief's factor is exactly 1: only the support
                     // is touched, and the result is the dense loop's bit for bit.
-                    let scale = match rule {
-                        OccupancyRule::Belief => 1.0,
-                        OccupancyRule::Claim => {
-                            let peak = values.iter().copied().fold(0.0, f32::max);
-                            1.0 / peak.max(f32::MIN_POSITIVE)
-                        }
-                    };
+                    let scale = rule_scale(rule, values);
                     for (&i, &p) in support.iter().zip(values) {
                         let i = i as usize;
                         out[i] *= (1.0 - p * scale).max(0.0);
@@ -181,43 +175,46 @@ impl CosObservation {
                     }
                 }
                 None => {
-                    // A broad belief kept as its support is laid out in a scratch vector,
+                    // A broad belief kept as its support is laid out in the scratch vector,
                     // not in the belief: the node keeps it short.
-                    let p = match (b.laid_out(), b.sparse_entries()) {
-                        (None, Some((support, values))) => {
-                            scratch.clear();
-                            scratch.resize(out.len(), 0.0);
-                            for (&i, &v) in support.iter().zip(values) {
-                                scratch[i as usize] = v;
-                            }
-                            &scratch[..]
-                        }
-                        _ => b.as_slice(),
-                    };
-                    let scale = match rule {
-                        OccupancyRule::Belief => 1.0,
-                        OccupancyRule::Claim => {
-                            let peak = p.iter().copied().fold(0.0f32, f32::max);
-                            // A distribution has positive mass somewhere.
-                            1.0 / peak.max(f32::MIN_POSITIVE)
-                        }
-                    };
-                    let mut max = 0.0f32;
-                    for (o, &p) in out.iter_mut().zip(p) {
-                        *o *= (1.0 - p * scale).max(0.0);
-                        max = max.max(*o);
-                    }
-                    bound = max;
+                    let p = b.as_slice_in(&mut scratch);
+                    bound = apply_dense(out, p, rule_scale(rule, p));
                     sparse_since_exact = false;
-                    if max > 0.0 && max < UNDERFLOW_GUARD {
-                        bound = rescale(out, max);
-                    }
                 }
             }
         }
         if sparse_since_exact {
             rescale_if_tiny(out);
         }
+    }
+}
+
+/// What a belief's probabilities are multiplied by before `1 - b` is taken: 1 under the
+/// paper's rule, one over the peak under the claim rule (its values over its support or over
+/// every state: the peak is the same).
+fn rule_scale(rule: OccupancyRule, values: &[f32]) -> f32 {
+    match rule {
+        OccupancyRule::Belief => 1.0,
+        OccupancyRule::Claim => {
+            let peak = values.iter().copied().fold(0.0f32, f32::max);
+            // A distribution has positive mass somewhere.
+            1.0 / peak.max(f32::MIN_POSITIVE)
+        }
+    }
+}
+
+/// `out *= 1 - p * scale` over every state, rescaled when it grows tiny; the largest entry
+/// afterwards (an exact bound).
+fn apply_dense(out: &mut [f32], p: &[f32], scale: f32) -> f32 {
+    let mut max = 0.0f32;
+    for (o, &p) in out.iter_mut().zip(p) {
+        *o *= (1.0 - p * scale).max(0.0);
+        max = max.max(*o);
+    }
+    if max > 0.0 && max < UNDERFLOW_GUARD {
+        rescale(out, max)
+    } else {
+        max
     }
 }
 
