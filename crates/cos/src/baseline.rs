@@ -133,9 +133,11 @@ fn prepare(
     Ok((chain, margin_m, costs))
 }
 
-/// The minimal chain with the model's link margin, or, when the team is too small for it,
-/// with half that margin, or none: the largest margin the team can span.
-fn chain_the_team_spans(
+/// The chain a team of `robots` robots is asked to form: the minimal chain with the model's
+/// link margin, or, when the team is too small for it, with half that margin, or none (the
+/// largest margin the team can span), and that margin. The baselines assign its locations;
+/// CBBA's robots bid for them.
+pub fn chain_the_team_spans(
     model: &ChainOfSight,
     goal: Point,
     robots: usize,

@@ -39,7 +39,9 @@ mod psi_cache;
 mod visibility;
 mod wall_cost;
 
-pub use baseline::{greedy_assignment, optimal_assignment, Assignment, AssignmentError};
+pub use baseline::{
+    chain_the_team_spans, greedy_assignment, optimal_assignment, Assignment, AssignmentError,
+};
 pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
 pub use distance_field::{DistanceField, SearchBound};

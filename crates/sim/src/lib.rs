@@ -2,7 +2,8 @@
 //!
 //! Scenarios ([`Scenario`], TOML files), the planner that runs MRBP on fixed positions
 //! ([`plan()`]), bodies that drive and collide ([`world`]), navigation ([`nav`]), the radio
-//! medium ([`radio`]) and the trial runner.
+//! medium ([`radio`]), the trial runner, and the CBBA auction MRBP is compared with
+//! ([`cbba_robot`]).
 //!
 //! ```no_run
 //! use std::{path::Path, sync::Arc};
@@ -15,6 +16,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod cbba_robot;
 pub mod experiment;
 mod fault;
 pub mod nav;

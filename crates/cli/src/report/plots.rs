@@ -195,6 +195,7 @@ pub fn method_color(m: Method) -> Rgb {
         Method::Mrbp => 0,
         Method::Optimal => 2,
         Method::Greedy => 1,
+        Method::Cbba => 3,
     })
 }
 

@@ -234,6 +234,7 @@ impl NetEvent {
             EventKind::ChainFormed { .. }
             | EventKind::ChainRecovered { .. }
             | EventKind::Killed
+            | EventKind::Released
             | EventKind::ReducedMargin { .. } => return None,
         })
     }

@@ -411,6 +411,7 @@ impl<'a> WorldServer<'a> {
             let r = self.radio.counters();
             counts.datagrams_delivered = r.delivered;
             counts.datagrams_dropped_by_radio = r.dropped_total();
+            counts.bytes_sent = r.bytes_sent;
         } else {
             // Counters come from the robots: a forged one saturates, it does not overflow.
             counts.datagrams_delivered = reported.clone().fold(0u64, |acc, st| {

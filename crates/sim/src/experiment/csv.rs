@@ -7,7 +7,7 @@ use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 29] = [
+pub const COLUMNS: [&str; 30] = [
     "id",
     "group",
     "method",
@@ -26,6 +26,7 @@ pub const COLUMNS: [&str; 29] = [
     "messages_until_allocation_chain",
     "messages_until_position_chain",
     "messages_total",
+    "bytes_sent",
     "chain_robots",
     "minimal_chain_robots",
     "distance_m",

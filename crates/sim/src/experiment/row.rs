@@ -72,6 +72,8 @@ pub struct ResultRow {
     pub messages_until_position_chain: Option<u64>,
     /// Advice messages in the whole run.
     pub messages_total: Option<u64>,
+    /// Payload bytes the robots put on the radio in the whole run, every kind of datagram.
+    pub bytes_sent: Option<u64>,
     /// Robots in the chain at formation (0 when none formed).
     pub chain_robots: Option<usize>,
     /// Robots in the minimal chain.
@@ -123,6 +125,7 @@ impl ResultRow {
             messages_until_allocation_chain: None,
             messages_until_position_chain: None,
             messages_total: None,
+            bytes_sent: None,
             chain_robots: None,
             minimal_chain_robots: None,
             distance_m: None,
@@ -157,6 +160,7 @@ impl ResultRow {
             messages_until_allocation_chain: r.messages_until_allocation_chain,
             messages_until_position_chain: r.messages_until_position_chain,
             messages_total: Some(r.messages_total),
+            bytes_sent: Some(r.counts.bytes_sent),
             chain_robots: Some(r.chain.len()),
             minimal_chain_robots: r.minimal_chain_robots,
             distance_m: Some(r.robots.iter().map(|b| b.distance_m).sum()),

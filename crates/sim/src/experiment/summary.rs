@@ -84,6 +84,8 @@ pub struct Figures {
     pub messages_until_position_chain: Option<Stats>,
     /// Seconds until the positions' chain began to stand.
     pub time_to_chain_s: Option<Stats>,
+    /// Kilobytes the robots put on the radio in the whole run.
+    pub radio_kb: Option<Stats>,
     /// Robots in the chain minus robots in the minimal chain.
     pub extra_robots: Option<Stats>,
     /// Metres driven by the team.
@@ -124,6 +126,7 @@ impl Figures {
                 r.messages_until_position_chain.map(|m| m as f64)
             }),
             time_to_chain_s: stat(&|r| r.chain_formed_at_s),
+            radio_kb: stat(&|r| r.bytes_sent.map(|b| b as f64 / 1000.0)),
             extra_robots: stat(&ResultRow::extra_robots),
             distance_m: stat(&|r| r.distance_m),
             chain_held_fraction: stat(&|r| r.chain_formed_at_s.and(r.chain_held_fraction)),

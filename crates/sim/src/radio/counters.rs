@@ -7,6 +7,9 @@
 pub struct RadioCounters {
     /// Datagrams handed to `send`.
     pub sent: u64,
+    /// Payload bytes of the datagrams live robots sent (a broadcast counts once: it is one
+    /// transmission).
+    pub bytes_sent: u64,
     /// Copies addressed to a receiver (one per receiver of a broadcast).
     pub copies: u64,
     /// Copies handed to their receiver by `poll`, duplicates included.

@@ -136,6 +136,7 @@ impl Radio {
             self.counters.dropped_dead_sender += 1;
             return Ok(());
         }
+        self.counters.bytes_sent += payload.len() as u64;
         match to {
             Destination::Unicast(j) => self.send_copy(now_us, from, j, &payload, positions),
             Destination::Broadcast => {

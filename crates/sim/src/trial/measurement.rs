@@ -136,6 +136,15 @@ impl Measurement {
         self.log(t, Some(robot), EventKind::Allocation { to: [to.x, to.y] });
     }
 
+    /// Robot `robot` let go of its allocation at `t`: it stays where it is.
+    pub fn released(&mut self, t: f64, robot: usize) {
+        if let Some(slot) = self.allocations.get_mut(robot) {
+            *slot = None;
+            self.allocations_changed = true;
+        }
+        self.log(t, Some(robot), EventKind::Released);
+    }
+
     /// The kills due now, each victim chosen by its rule, alive, once each. The driver kills
     /// them and reports each with [`killed`](Self::killed).
     pub fn kills_due(&mut self, world: &World) -> Vec<usize> {

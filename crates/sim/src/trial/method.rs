@@ -1,9 +1,12 @@
-//! Which method allocates the robots of a trial: MRBP, or a centralised baseline.
+//! Which method allocates the robots of a trial: MRBP, the CBBA auction, or a centralised
+//! baseline.
 //!
-//! A baseline runs in the same world with the same navigation, so its distance, time and
-//! robots compare with MRBP's: at t = 0 every robot is handed its target from an assignment
-//! of the minimal chain's locations computed centrally ([`mrbp_cos::optimal_assignment`] or
-//! [`mrbp_cos::greedy_assignment`]), and no MRBP message is sent.
+//! Every method runs in the same world with the same navigation, so its distance, time and
+//! robots compare with MRBP's. A centralised baseline hands every robot its target at t = 0
+//! from an assignment of the minimal chain's locations ([`mrbp_cos::optimal_assignment`] or
+//! [`mrbp_cos::greedy_assignment`]) and sends no message. CBBA's robots bid for the same
+//! locations in a distributed auction ([`crate::cbba_robot`]) whose bulletins travel
+//! through the same radio as MRBP's messages.
 
 use std::fmt;
 use std::str::FromStr;
@@ -24,27 +27,26 @@ pub enum Method {
     Optimal,
     /// Each chain location, from the start side, takes the nearest robot still free.
     Greedy,
+    /// Every robot bids for the minimal chain's locations in a CBBA auction over the radio.
+    Cbba,
 }
 
 impl Method {
     /// Every method, in the order reports list them.
-    pub const ALL: [Method; 3] = [Method::Mrbp, Method::Optimal, Method::Greedy];
+    pub const ALL: [Method; 4] = [Method::Mrbp, Method::Cbba, Method::Optimal, Method::Greedy];
 
-    /// The name used in files: `mrbp`, `optimal` or `greedy`.
+    /// The name used in files: `mrbp`, `cbba`, `optimal` or `greedy`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Mrbp => "mrbp",
             Method::Optimal => "optimal",
             Method::Greedy => "greedy",
+            Method::Cbba => "cbba",
         }
     }
 
-    /// Whether this is a centralised baseline (no MRBP nodes run).
-    pub fn is_baseline(self) -> bool {
-        self != Method::Mrbp
-    }
-
-    /// A baseline's plan for robots standing at `positions`: `None` for MRBP, else a target
+    /// A centralised baseline's plan for robots standing at `positions`: `None` for the
+    /// distributed methods (MRBP, CBBA), else a target
     /// per robot (a robot without one stays where it is) and the link margin planned with.
     /// An assignment that cannot be made (too few robots, no chain, a chain location no
     /// robot reaches) is an error that says why: a trial in which nothing was planned is
@@ -56,7 +58,7 @@ impl Method {
         positions: &[Point],
     ) -> Result<Option<BaselinePlan>, AssignmentError> {
         let assignment = match self {
-            Method::Mrbp => return Ok(None),
+            Method::Mrbp | Method::Cbba => return Ok(None),
             Method::Optimal => optimal_assignment(model, goal, positions)?,
             Method::Greedy => greedy_assignment(model, goal, positions)?,
         };
@@ -87,9 +89,9 @@ impl fmt::Display for Method {
     }
 }
 
-/// A method name that is none of `mrbp`, `optimal`, `greedy`.
+/// A method name that is none of `mrbp`, `cbba`, `optimal`, `greedy`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown method `{0}`: expected mrbp, optimal or greedy")]
+#[error("unknown method `{0}`: expected mrbp, cbba, optimal or greedy")]
 pub struct UnknownMethod(pub String);
 
 impl FromStr for Method {

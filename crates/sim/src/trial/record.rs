@@ -61,6 +61,9 @@ pub enum EventKind {
         /// The location, `[x, y]` metres.
         to: [f64; 2],
     },
+    /// The robot holds no allocation any more (a CBBA robot outbid with nothing left to
+    /// win); it stays where it is.
+    Released,
     /// The robot heard a new neighbour.
     NeighbourUp {
         /// The neighbour.

@@ -75,6 +75,9 @@ pub struct RobotReport {
 pub struct Counts {
     /// Beacons sent.
     pub beacons_sent: u64,
+    /// Payload bytes the robots put on the radio, every kind of datagram (a broadcast counts
+    /// once); 0 in a networked run whose robots talk over their own UDP sockets.
+    pub bytes_sent: u64,
     /// Datagrams the radio delivered.
     pub datagrams_delivered: u64,
     /// Datagrams the radio lost or could not deliver.

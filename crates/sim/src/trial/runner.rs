@@ -4,7 +4,8 @@
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
-use mrbp_cos::{AssignmentError, ChainOfSight, Point};
+use mrbp_cbba::AgentConfig;
+use mrbp_cos::{chain_the_team_spans, AssignmentError, ChainOfSight, Point};
 use mrbp_node::{ConfigError, Destination, Instant, RobotId};
 use thiserror::Error;
 
@@ -13,6 +14,7 @@ use super::{
     SAMPLE_PERIOD_S,
 };
 
+use crate::cbba_robot::CbbaRobot;
 use crate::nav::Fleet;
 use crate::plan_in_place::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
@@ -33,9 +35,13 @@ pub enum TrialError {
     /// The radio refused its configuration.
     #[error("cannot set up the radio")]
     Radio(#[from] RadioError),
-    /// A centralised baseline could not assign the robots.
+    /// A centralised baseline could not assign the robots, or CBBA's team has no chain to
+    /// bid for.
     #[error("the baseline cannot assign the robots: {0}")]
     Assignment(#[from] AssignmentError),
+    /// CBBA's agents cannot be configured.
+    #[error("cannot configure the robots' CBBA agents")]
+    Auction(#[from] mrbp_cbba::AgentConfigError),
     /// The caller's progress callback stopped the trial.
     #[error("stopped by its caller at {at_s:.1} s of sim time")]
     Stopped {
@@ -132,8 +138,10 @@ struct Trial<'a> {
     world: World,
     fleet: Fleet,
     radio: Radio,
-    /// Every robot's node and observation builder (none for a baseline).
+    /// Every robot's node and observation builder (none unless the method is MRBP).
     robots: Vec<Robot<u32>>,
+    /// Every robot's CBBA agent (none unless the method is CBBA).
+    bidders: Vec<CbbaRobot>,
     messages: u64,
     counts: Counts,
     measurement: Measurement,
@@ -166,8 +174,8 @@ impl<'a> Trial<'a> {
             derive_seed(scenario.seed, "radio", 0),
         )?;
         let t0 = Instant::ZERO;
-        // A baseline runs no nodes: its robots drive to their assigned targets.
-        let node_count = if baseline.is_some() { 0 } else { n };
+        // Only MRBP's robots run MRBP nodes: a baseline's drive to their assigned targets.
+        let node_count = if options.method == Method::Mrbp { n } else { 0 };
         let robots = (0..node_count)
             .map(|i| {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
@@ -176,6 +184,19 @@ impl<'a> Trial<'a> {
                 Robot::new(id, config, model.clone(), t0, options.observe_period_s)
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let mut reduced_margin = baseline.as_ref().map(|plan| plan.margin_m);
+        let mut bidders = Vec::new();
+        if options.method == Method::Cbba {
+            let (tasks, margin_m) = chain_the_team_spans(model, scenario.goal, n)?;
+            reduced_margin = Some(margin_m);
+            bidders = (0..n)
+                .map(|i| {
+                    let (m, config) = (model.clone(), AgentConfig::default());
+                    let period = options.observe_period_s;
+                    CbbaRobot::new(i as u32, n, tasks.clone(), m, config, t0, period)
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+        }
         let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
         let dt = world.config().dt_s;
         let belief_every = options
@@ -189,19 +210,19 @@ impl<'a> Trial<'a> {
             fleet,
             radio,
             robots,
+            bidders,
             messages: 0,
             counts: Counts::default(),
             measurement,
             world,
         };
+        // A method that had to plan with a smaller margin says so.
+        if let Some(margin_m) = reduced_margin.filter(|&m| m < params.link_margin_m) {
+            trial
+                .measurement
+                .log(0.0, None, EventKind::ReducedMargin { margin_m });
+        }
         if let Some(plan) = baseline {
-            // A baseline that had to plan with a smaller margin says so.
-            if plan.margin_m < params.link_margin_m {
-                let margin_m = plan.margin_m;
-                trial
-                    .measurement
-                    .log(0.0, None, EventKind::ReducedMargin { margin_m });
-            }
             // Where it sent each robot, as MRBP's robots log their allocations.
             for (i, target) in plan.targets.iter().enumerate() {
                 if let Some(p) = target {
@@ -220,11 +241,22 @@ impl<'a> Trial<'a> {
 
         let positions = self.world.positions();
         while let Some(d) = self.radio.poll(now.as_micros()) {
-            if self.world.alive(d.to) {
-                let node = self.robots[d.to].node_mut();
-                node.handle_datagram(now, d.from as u32, &d.payload);
+            if !self.world.alive(d.to) {
+                continue;
+            }
+            if let Some(robot) = self.robots.get_mut(d.to) {
+                robot
+                    .node_mut()
+                    .handle_datagram(now, d.from as u32, &d.payload);
+            } else if let Some(bidder) = self.bidders.get_mut(d.to) {
+                // A refused datagram is counted by the agent and changes nothing.
+                let _ =
+                    bidder
+                        .agent_mut()
+                        .handle_datagram(now.as_micros(), d.from as u32, &d.payload);
             }
         }
+        self.step_auction(t, now, &positions);
         for i in 0..self.robots.len() {
             if !self.world.alive(i) {
                 continue;
@@ -260,6 +292,35 @@ impl<'a> Trial<'a> {
         }
         self.measurement
             .after_step(&self.world, &fleet_step.world, self.messages);
+    }
+
+    /// CBBA's robots: each rescores from where it stands, keeps its timers, broadcasts its
+    /// bulletins (each one message) and drives where the auction sends it.
+    fn step_auction(&mut self, t: f64, now: Instant, positions: &[Point]) {
+        let now_us = now.as_micros();
+        for (i, bidder) in self.bidders.iter_mut().enumerate() {
+            if !self.world.alive(i) {
+                continue;
+            }
+            bidder.sense(now, positions[i]);
+            if bidder.agent().poll_timeout() <= now_us {
+                bidder.agent_mut().handle_timeout(now_us);
+            }
+            if let Some(bulletin) = bidder.agent_mut().poll_transmit(now_us) {
+                self.messages += 1;
+                let to = radio::Destination::Broadcast;
+                // Robot indices and positions come from the same world: the radio accepts them.
+                let _ = self.radio.send(now_us, i, to, bulletin, positions);
+            }
+            while let Some(target) = bidder.poll_target() {
+                self.counts.allocation_changes += 1;
+                self.fleet.set_target(i, target, t);
+                match target {
+                    Some(p) => self.measurement.allocation(t, i, p),
+                    None => self.measurement.released(t, i),
+                }
+            }
+        }
     }
 
     /// Robot `i` senses at `now`: its pose, whether it sees the goal, and the navigator's
@@ -335,10 +396,12 @@ impl<'a> Trial<'a> {
         let radio = self.radio.counters();
         self.counts.datagrams_delivered = radio.delivered;
         self.counts.datagrams_dropped_by_radio = radio.dropped_total();
+        self.counts.bytes_sent = radio.bytes_sent;
         self.counts.datagrams_dropped_by_nodes = self
             .robots
             .iter()
             .map(|r| r.node().counters().dropped_total())
+            .chain(self.bidders.iter().map(|b| b.agent().counters().refused))
             .sum();
         let (report, records) = self.measurement.finish(
             self.scenario,
