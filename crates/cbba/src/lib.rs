@@ -33,8 +33,10 @@
 pub mod consensus;
 
 mod agent;
+mod agreement;
 mod bulletin;
 
 pub use agent::{Agent, AgentConfig, AgentConfigError, AgentCounters, Event};
+pub use agreement::conflict_free;
 pub use bulletin::{Bulletin, BulletinError, MAGIC, VERSION};
 pub use consensus::Claim;

@@ -2,7 +2,7 @@
 //! reach a conflict-free assignment, the one CBBA is known to reach with capacity 1 (the
 //! sequential greedy: the highest score of all pairs first), and re-run it when one dies.
 
-use mrbp_cbba::{Agent, AgentConfig};
+use mrbp_cbba::{conflict_free, Agent, AgentConfig};
 use proptest::prelude::*;
 
 /// A broadcast medium over which every live agent hears every other, each copy lost with
@@ -81,18 +81,8 @@ impl Team {
             .filter(|&i| self.alive[i])
             .map(|i| &self.agents[i])
             .collect();
-        let winners: Vec<Option<u32>> = live[0].claims().iter().map(|c| c.winner).collect();
-        let all_agree = live.iter().all(|a| {
-            a.claims()
-                .iter()
-                .map(|c| c.winner)
-                .eq(winners.iter().copied())
-        });
-        // Agreement includes the holders themselves holding what everyone says they hold.
-        let held = winners.iter().enumerate().all(|(j, w)| {
-            w.is_none_or(|w| self.alive[w as usize] && self.agents[w as usize].bundle() == [j])
-        });
-        (all_agree && held).then_some(winners)
+        conflict_free(live.iter().copied())
+            .then(|| live[0].claims().iter().map(|c| c.winner).collect())
     }
 }
 

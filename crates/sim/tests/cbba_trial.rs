@@ -63,6 +63,12 @@ fn cbba_robots_bid_over_a_lossy_radio_and_form_the_minimal_chain() {
         "30% of copies lost"
     );
     assert!(r.messages_until_allocation_chain.is_some());
+    // The claims settled, after at least every robot's first bulletin.
+    let agreed = r.messages_until_agreement.expect("the auction settled");
+    assert!(
+        (5..r.messages_total).contains(&agreed),
+        "agreed after {agreed}"
+    );
     // No MRBP node ran: no beacons.
     assert_eq!(r.counts.beacons_sent, 0);
 }

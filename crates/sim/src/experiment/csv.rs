@@ -7,7 +7,7 @@ use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 30] = [
+pub const COLUMNS: [&str; 31] = [
     "id",
     "group",
     "method",
@@ -25,6 +25,7 @@ pub const COLUMNS: [&str; 30] = [
     "chain_formed_at_s",
     "messages_until_allocation_chain",
     "messages_until_position_chain",
+    "messages_until_agreement",
     "messages_total",
     "bytes_sent",
     "chain_robots",

@@ -70,6 +70,8 @@ pub struct ResultRow {
     pub messages_until_allocation_chain: Option<u64>,
     /// Advice messages until the positions' chain began to stand.
     pub messages_until_position_chain: Option<u64>,
+    /// CBBA: bulletins until the robots' claims were first free of conflicts.
+    pub messages_until_agreement: Option<u64>,
     /// Advice messages in the whole run.
     pub messages_total: Option<u64>,
     /// Payload bytes the robots put on the radio in the whole run, every kind of datagram.
@@ -124,6 +126,7 @@ impl ResultRow {
             chain_formed_at_s: None,
             messages_until_allocation_chain: None,
             messages_until_position_chain: None,
+            messages_until_agreement: None,
             messages_total: None,
             bytes_sent: None,
             chain_robots: None,
@@ -159,6 +162,7 @@ impl ResultRow {
             chain_formed_at_s: r.chain_formed_at_s,
             messages_until_allocation_chain: r.messages_until_allocation_chain,
             messages_until_position_chain: r.messages_until_position_chain,
+            messages_until_agreement: r.messages_until_agreement,
             messages_total: Some(r.messages_total),
             bytes_sent: Some(r.counts.bytes_sent),
             chain_robots: Some(r.chain.len()),

@@ -82,6 +82,8 @@ pub struct Figures {
     pub messages_until_allocation_chain: Option<Stats>,
     /// Advice messages until the positions' chain began to stand.
     pub messages_until_position_chain: Option<Stats>,
+    /// CBBA: bulletins until the claims were first free of conflicts.
+    pub messages_until_agreement: Option<Stats>,
     /// Seconds until the positions' chain began to stand.
     pub time_to_chain_s: Option<Stats>,
     /// Kilobytes the robots put on the radio in the whole run.
@@ -125,6 +127,7 @@ impl Figures {
             messages_until_position_chain: stat(&|r| {
                 r.messages_until_position_chain.map(|m| m as f64)
             }),
+            messages_until_agreement: stat(&|r| r.messages_until_agreement.map(|m| m as f64)),
             time_to_chain_s: stat(&|r| r.chain_formed_at_s),
             radio_kb: stat(&|r| r.bytes_sent.map(|b| b as f64 / 1000.0)),
             extra_robots: stat(&ResultRow::extra_robots),

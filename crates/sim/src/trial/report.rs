@@ -29,6 +29,11 @@ pub struct RunReport {
     pub messages_until_allocation_chain: Option<u64>,
     /// Advice messages sent until the positions' chain began to stand.
     pub messages_until_position_chain: Option<u64>,
+    /// CBBA: bulletins sent until the live robots' claims were first free of conflicts
+    /// ([`mrbp_cbba::conflict_free`]); `None` for the other methods and for an auction
+    /// that never settled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub messages_until_agreement: Option<u64>,
     /// Advice messages sent in the whole run.
     pub messages_total: u64,
     /// Whether the positions form a chain at the end.
@@ -148,6 +153,7 @@ impl RunReport {
             chain_formed_at_s: formed.map(|f| f.at_s),
             messages_until_allocation_chain: measured.messages_until_allocation_chain,
             messages_until_position_chain: formed.map(|f| f.messages),
+            messages_until_agreement: None,
             messages_total: measured.messages_total,
             chain_at_end: measured.chain_at_end,
             chain_held_fraction: measured.watch.held_fraction(),

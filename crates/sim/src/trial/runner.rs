@@ -143,6 +143,8 @@ struct Trial<'a> {
     /// Every robot's CBBA agent (none unless the method is CBBA).
     bidders: Vec<CbbaRobot>,
     messages: u64,
+    /// Messages sent when CBBA's claims were first free of conflicts.
+    agreed_at: Option<u64>,
     counts: Counts,
     measurement: Measurement,
     /// Steps between two belief samples, when they are recorded.
@@ -212,6 +214,7 @@ impl<'a> Trial<'a> {
             robots,
             bidders,
             messages: 0,
+            agreed_at: None,
             counts: Counts::default(),
             measurement,
             world,
@@ -321,6 +324,16 @@ impl<'a> Trial<'a> {
                 }
             }
         }
+        if !self.bidders.is_empty() && self.agreed_at.is_none() {
+            let world = &self.world;
+            let live = self.bidders.iter().enumerate();
+            let live = live
+                .filter(|(i, _)| world.alive(*i))
+                .map(|(_, b)| b.agent());
+            if mrbp_cbba::conflict_free(live) {
+                self.agreed_at = Some(self.messages);
+            }
+        }
     }
 
     /// Robot `i` senses at `now`: its pose, whether it sees the goal, and the navigator's
@@ -403,13 +416,14 @@ impl<'a> Trial<'a> {
             .map(|r| r.node().counters().dropped_total())
             .chain(self.bidders.iter().map(|b| b.agent().counters().refused))
             .sum();
-        let (report, records) = self.measurement.finish(
+        let (mut report, records) = self.measurement.finish(
             self.scenario,
             &self.world,
             self.options.method.name(),
             self.messages,
             self.counts,
         );
+        report.messages_until_agreement = self.agreed_at;
         let belief = self
             .robots
             .get(self.options.belief_robot)
