@@ -7,7 +7,7 @@ use std::time::{Duration, Instant as WallInstant};
 use mrbp_cos::{ChainOfSight, GridMap, Point};
 use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
-use mrbp_sim::nav::{robots_seen, NavSpace, Navigator, Route, RouteCache};
+use mrbp_sim::nav::{robots_seen_reusing, NavSpace, Navigator, Route, RouteCache, SeenCache};
 use mrbp_sim::robot::{Robot, RobotEvent};
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
@@ -70,6 +70,8 @@ struct RobotProcess {
     scan: Option<LaserScan>,
     /// The other robots the latest scan shows, map frame (as the simulator's fleet sees them).
     seen: Vec<Point>,
+    /// What the last scan's beams showed, reused while the robot stands still.
+    seen_beams: SeenCache,
     /// The map and the robots' radius, to tell robots from walls in a scan.
     map: GridMap,
     radius_m: f64,
@@ -131,6 +133,7 @@ impl RobotProcess {
             phase: Phase::Joining,
             scan: None,
             seen: Vec::new(),
+            seen_beams: SeenCache::default(),
             map: scenario.map.clone(),
             radius_m: world.radius_m,
             sees_goal: false,
@@ -304,7 +307,8 @@ impl RobotProcess {
         self.start_running(now, time_us);
         if let Some(scan) = scan {
             let scan: LaserScan = scan.into();
-            self.seen = robots_seen(&self.map, pose, &scan, self.radius_m);
+            let beams = &mut self.seen_beams;
+            self.seen = robots_seen_reusing(&self.map, pose, &scan, self.radius_m, beams);
             self.scan = Some(scan);
             self.sees_goal = sees_goal;
         }

@@ -8,7 +8,7 @@ use mrbp_cos::{ChainOfSight, Point};
 use mrbp_node::wire::TeamKey;
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, Measurement, Progress, SAMPLE_PERIOD_S};
-use mrbp_sim::world::{VelocityCommand, World};
+use mrbp_sim::world::{SweepCache, VelocityCommand, World};
 use mrbp_sim::{derive_seed, Scenario};
 
 use super::clients::{Clients, Joined, Refused};
@@ -41,6 +41,8 @@ pub struct WorldServer<'a> {
     process_faults: ProcessFaults,
     stats: ServerStats,
     scan_period: u64,
+    /// Each robot's last sweep of the map, reused while it stands still.
+    sweeps: Vec<SweepCache>,
 }
 
 impl<'a> WorldServer<'a> {
@@ -85,6 +87,7 @@ impl<'a> WorldServer<'a> {
                 ..ServerStats::default()
             },
             scan_period,
+            sweeps: vec![SweepCache::default(); scenario.poses.len()],
             world,
             config,
         })
@@ -369,7 +372,7 @@ impl<'a> WorldServer<'a> {
                 continue;
             }
             let scan_due = (step + i as u64) % self.scan_period == 0;
-            let scan = scan_due.then(|| self.world.scan(i).into());
+            let scan = scan_due.then(|| self.world.scan_reusing(i, &mut self.sweeps[i]).into());
             let p = self.world.pose(i);
             let sense = ToRobot::Sense {
                 time_us: self.world.time_us(),

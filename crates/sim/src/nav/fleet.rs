@@ -2,8 +2,10 @@
 //! robots), one command per robot per step, and routes shared between robots with the same
 //! target and kept for the next robot sent there ([`RouteCache`]).
 
-use super::{robots_seen, NavConfig, NavEvent, NavSpace, Navigator, Route, RouteCache};
-use crate::world::{LaserScan, Pose, StepReport, VelocityCommand, World};
+use super::{
+    robots_seen_reusing, NavConfig, NavEvent, NavSpace, Navigator, Route, RouteCache, SeenCache,
+};
+use crate::world::{LaserScan, Pose, StepReport, SweepCache, VelocityCommand, World};
 use mrbp_cos::{FreeSpace, Point};
 use std::sync::Arc;
 
@@ -26,6 +28,10 @@ pub struct Fleet {
     /// A scan is a pure function of them (and the map), so while they stand still the last
     /// scan is the next one, bit for bit, and is not cast again.
     scanned_from: Vec<Vec<u64>>,
+    /// What each robot's last sweep read of the map, reused while it stands still.
+    sweeps: Vec<SweepCache>,
+    /// What each robot made of its last scan's beams, reused while it stands still.
+    seen_beams: Vec<SeenCache>,
     /// The other robots each robot's latest scan shows ([`robots_seen`]), map frame.
     seen: Vec<Vec<Point>>,
     /// Routes by target, shared by every robot going there and kept after they arrive.
@@ -49,6 +55,8 @@ impl Fleet {
                 .collect(),
             scans: vec![None; world.len()],
             scanned_from: vec![Vec::new(); world.len()],
+            sweeps: vec![SweepCache::default(); world.len()],
+            seen_beams: vec![SeenCache::default(); world.len()],
             seen: vec![Vec::new(); world.len()],
             space,
             scan_period,
@@ -105,8 +113,10 @@ impl Fleet {
             if due || self.scans[i].is_none() {
                 let inputs = scan_inputs(world.pose(i), &positions);
                 if self.scans[i].is_none() || self.scanned_from[i] != inputs {
-                    let scan = world.scan(i);
-                    self.seen[i] = robots_seen(world.map(), world.pose(i), &scan, radius);
+                    let scan = world.scan_reusing(i, &mut self.sweeps[i]);
+                    let (map, pose) = (world.map(), world.pose(i));
+                    let beams = &mut self.seen_beams[i];
+                    self.seen[i] = robots_seen_reusing(map, pose, &scan, radius, beams);
                     self.scans[i] = Some(scan);
                     self.scanned_from[i] = inputs;
                 }

@@ -43,7 +43,7 @@ pub use fleet::{Fleet, FleetStep};
 pub use nav_space::NavSpace;
 pub use navigator::{LocalController, NavConfig, NavEvent, Navigator};
 pub use recovery::{Recovery, WAIT_S};
-pub use robots_seen::robots_seen;
+pub use robots_seen::{robots_seen, robots_seen_reusing, SeenCache};
 pub use route::Route;
 pub use route_cache::RouteCache;
 pub use vfh::{Vfh, VfhConfig};

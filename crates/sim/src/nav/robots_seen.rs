@@ -29,10 +29,50 @@ use mrbp_cos::{GridMap, Point};
 
 use crate::world::{LaserScan, Pose};
 
+/// What [`robots_seen_reusing`] made of each beam of a robot's last scan: where it hit and
+/// whether the map is free just past the hit. A pure function of the pose, the beam's angle
+/// and its range, so a robot that stands still computes it again only for the beams whose
+/// range changed (those on a moving robot). One per robot, kept by whoever scans.
+#[derive(Debug, Clone, Default)]
+pub struct SeenCache {
+    /// The pose and the scan's first angle and increment, as bits.
+    from: Option<[u64; 5]>,
+    /// Per beam: its range as bits, and its hit with the map's verdict past it.
+    beams: Vec<(u32, Option<(Point, bool)>)>,
+}
+
 /// The centres of the bodies the map does not have that `scan`, taken at `pose`, hits, for
 /// bodies of `radius_m`; in beam order.
 pub fn robots_seen(map: &GridMap, pose: Pose, scan: &LaserScan, radius_m: f64) -> Vec<Point> {
+    robots_seen_reusing(map, pose, scan, radius_m, &mut SeenCache::default())
+}
+
+/// [`robots_seen`], reusing what `cache` holds of the beams that read the same range from
+/// the same pose as before (then it keeps this scan's beams). The bodies are
+/// [`robots_seen`]'s, bit for bit.
+pub fn robots_seen_reusing(
+    map: &GridMap,
+    pose: Pose,
+    scan: &LaserScan,
+    radius_m: f64,
+    cache: &mut SeenCache,
+) -> Vec<Point> {
     let beyond = 0.5 * map.resolution();
+    let key = [
+        pose.x.to_bits(),
+        pose.y.to_bits(),
+        pose.theta.to_bits(),
+        scan.angle_min.to_bits(),
+        scan.angle_increment.to_bits(),
+    ];
+    if cache.from != Some(key) || cache.beams.len() != scan.ranges.len() {
+        cache.from = Some(key);
+        cache.beams.clear();
+        // No range is NaN's bits from a fresh scan: every beam is computed below.
+        cache
+            .beams
+            .resize(scan.ranges.len(), (f32::NAN.to_bits(), None));
+    }
     let mut bodies = Vec::new();
     // The hits of the body being gathered: its first hit, the sum of its hits and their count.
     let mut group: Option<(Point, Point, usize)> = None;
@@ -49,14 +89,18 @@ pub fn robots_seen(map: &GridMap, pose: Pose, scan: &LaserScan, radius_m: f64) -
         }
     };
     let mut last_beam = None;
-    for (k, &range) in scan.ranges.iter().enumerate() {
-        let range = f64::from(range);
-        let hit = (range.is_finite() && range < scan.range_max).then(|| {
-            let (s, c) = (pose.theta + scan.angle(k)).sin_cos();
-            let hit = Point::new(own.x + range * c, own.y + range * s);
-            let past = Point::new(hit.x + beyond * c, hit.y + beyond * s);
-            (hit, map.is_free_point(past))
-        });
+    for (k, (&reading, kept)) in scan.ranges.iter().zip(&mut cache.beams).enumerate() {
+        let range = f64::from(reading);
+        if kept.0 != reading.to_bits() {
+            let hit = (range.is_finite() && range < scan.range_max).then(|| {
+                let (s, c) = (pose.theta + scan.angle(k)).sin_cos();
+                let hit = Point::new(own.x + range * c, own.y + range * s);
+                let past = Point::new(hit.x + beyond * c, hit.y + beyond * s);
+                (hit, map.is_free_point(past))
+            });
+            *kept = (reading.to_bits(), hit);
+        }
+        let hit = kept.1;
         match hit {
             Some((hit, true)) => {
                 let joins = last_beam == Some(k.wrapping_sub(1))
@@ -119,6 +163,27 @@ mod tests {
         assert_eq!(seen.len(), 2, "{seen:?}");
         assert!((seen[0].distance(pose.position()) - 2.2).abs() < 0.01);
         assert!((seen[1].distance(pose.position()) - 4.2).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_kept_cache_sees_what_a_fresh_one_sees_as_bodies_move() {
+        let pose = Pose::new(2.0, 5.0, 0.0);
+        let mut cache = SeenCache::default();
+        for ranges in [
+            vec![2.0, 2.0, 8.0, 4.0, 4.0],
+            vec![2.0, 2.1, 8.0, 8.0, 4.0],
+            vec![8.0, 8.0, 8.0, 8.0, 8.0],
+            vec![1.0, 1.0, 1.0, 6.0, 6.0],
+        ] {
+            let s = scan(ranges, 0.02);
+            let kept = robots_seen_reusing(&room(), pose, &s, 0.2, &mut cache);
+            assert_eq!(kept, robots_seen(&room(), pose, &s, 0.2));
+        }
+        // A turn invalidates every beam.
+        let turned = Pose::new(2.0, 5.0, 0.3);
+        let s = scan(vec![1.0, 1.0, 1.0, 6.0, 6.0], 0.02);
+        let kept = robots_seen_reusing(&room(), turned, &s, 0.2, &mut cache);
+        assert_eq!(kept, robots_seen(&room(), turned, &s, 0.2));
     }
 
     #[test]

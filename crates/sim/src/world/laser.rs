@@ -46,14 +46,28 @@ impl LaserScan {
     }
 }
 
-/// Sweep the laser of a robot at `pose` against the caster's map and the discs of `radius` centred at
-/// `discs` (the other robots; a disc containing the laser is ignored).
-pub fn sweep(
+/// What one robot's last sweep read of the map alone: a pure function of its pose (the map
+/// does not move), so a robot that stands still casts no ray again however the other robots
+/// move; only their discs are intersected afresh. One per robot, kept by whoever scans.
+#[derive(Debug, Clone, Default)]
+pub struct SweepCache {
+    /// The pose the ranges were cast from, as bits.
+    from: Option<[u64; 3]>,
+    /// Each beam's range against the map.
+    map_ranges: Vec<f64>,
+}
+
+/// Sweep the laser of a robot at `pose` against the caster's map and the discs of `radius`
+/// centred at `discs` (the other robots; a disc containing the laser is ignored), casting the
+/// map's rays only when `pose` is not the pose `cache` was cast from (then it keeps them for
+/// the next sweep). A fresh cache gives the same scan, bit for bit, as a kept one.
+pub fn sweep_reusing(
     caster: &RayCaster,
     cfg: &LaserConfig,
     pose: Pose,
     discs: &[Point],
     radius: f64,
+    cache: &mut SweepCache,
 ) -> LaserScan {
     let beams = cfg.beams.max(1);
     let increment = if beams > 1 {
@@ -71,23 +85,37 @@ pub fn sweep(
         .filter(|d| (d.x - from.x).powi(2) + (d.y - from.y).powi(2) <= reach * reach)
         .collect();
     // Beam directions by rotating the first one: two trigonometric calls per sweep, not two
-    // per beam.
+    // per beam. Both passes rotate alike, so each beam has the same direction in both.
     let (s0, c0) = (pose.theta + angle_min).sin_cos();
     let (si, ci) = increment.sin_cos();
-    let mut dir = (c0, s0);
-    let mut ranges = Vec::with_capacity(beams);
-    for _ in 0..beams {
-        let mut r = caster
-            .first_occupied(from, dir, cfg.range_m)
-            .unwrap_or(cfg.range_m);
-        for &d in &near {
-            if let Some(t) = ray_disc(from, dir, d, radius) {
-                r = r.min(t);
-            }
-        }
-        ranges.push(r as f32);
-        dir = (dir.0 * ci - dir.1 * si, dir.0 * si + dir.1 * ci);
+    let directions = || {
+        std::iter::successors(Some((c0, s0)), move |&(c, s)| {
+            Some((c * ci - s * si, c * si + s * ci))
+        })
+        .take(beams)
+    };
+    let bits = [pose.x.to_bits(), pose.y.to_bits(), pose.theta.to_bits()];
+    if cache.from != Some(bits) || cache.map_ranges.len() != beams {
+        cache.map_ranges.clear();
+        cache.map_ranges.extend(directions().map(|dir| {
+            caster
+                .first_occupied(from, dir, cfg.range_m)
+                .unwrap_or(cfg.range_m)
+        }));
+        cache.from = Some(bits);
     }
+    let ranges = directions()
+        .zip(&cache.map_ranges)
+        .map(|(dir, &map_range)| {
+            let mut r = map_range;
+            for &d in &near {
+                if let Some(t) = ray_disc(from, dir, d, radius) {
+                    r = r.min(t);
+                }
+            }
+            r as f32
+        })
+        .collect();
     LaserScan {
         angle_min,
         angle_increment: increment,
@@ -111,13 +139,10 @@ mod tests {
         let map = GridMap::new(w, h, 0.1, Point::new(0.0, 0.0), cells).unwrap();
         let cfg = LaserConfig::default();
         let pose = Pose::new(2.0, 2.0, 0.0);
-        let scan = sweep(
-            &RayCaster::new(Arc::new(map)),
-            &cfg,
-            pose,
-            &[Point::new(2.0, 3.0)],
-            0.2,
-        );
+        let caster = RayCaster::new(Arc::new(map));
+        let mut cache = SweepCache::default();
+        let disc = [Point::new(2.0, 3.0)];
+        let scan = sweep_reusing(&caster, &cfg, pose, &disc, 0.2, &mut cache);
         assert_eq!(scan.ranges.len(), 181);
         assert!((scan.angle(90)).abs() < 1e-12);
         assert!((scan.ranges[90] - 3.0).abs() < 1e-5, "{}", scan.ranges[90]);
@@ -132,5 +157,23 @@ mod tests {
             "floor edge: {}",
             scan.ranges[0]
         );
+        // The robot to the left walks away: the kept map ranges and a fresh sweep agree.
+        let moved = [Point::new(2.5, 3.5)];
+        let kept = sweep_reusing(&caster, &cfg, pose, &moved, 0.2, &mut cache);
+        let fresh = sweep_reusing(&caster, &cfg, pose, &moved, 0.2, &mut SweepCache::default());
+        assert_eq!(kept, fresh);
+        assert_ne!(kept, scan, "the disc moved");
+        // And the robot itself turns: the cache is cast again.
+        let turned = Pose::new(2.0, 2.0, 0.1);
+        let kept = sweep_reusing(&caster, &cfg, turned, &moved, 0.2, &mut cache);
+        let fresh = sweep_reusing(
+            &caster,
+            &cfg,
+            turned,
+            &moved,
+            0.2,
+            &mut SweepCache::default(),
+        );
+        assert_eq!(kept, fresh);
     }
 }

@@ -38,7 +38,7 @@ pub use clearance::clearance;
 pub use config::{LaserConfig, WorldConfig};
 pub use error::WorldError;
 pub use grid_walk::first_occupied;
-pub use laser::LaserScan;
+pub use laser::{LaserScan, SweepCache};
 pub use physics::{Collision, StepReport, World};
 pub use pose::{wrap_angle, Pose, VelocityCommand};
 pub use ray_caster::RayCaster;

@@ -3,7 +3,7 @@
 use super::advance::{advance, Blocker};
 use super::body::Body;
 use super::clearance::clearance;
-use super::laser::{sweep, LaserScan};
+use super::laser::{sweep_reusing, LaserScan, SweepCache};
 use super::{wrap_angle, Pose, RayCaster, VelocityCommand, WorldConfig, WorldError};
 use mrbp_cos::{GridMap, Point};
 use std::sync::Arc;
@@ -163,6 +163,12 @@ impl World {
     /// A laser sweep of robot `i` against the map and every other robot (dead ones too).
     /// Panics if `i >= len()`.
     pub fn scan(&self, i: usize) -> LaserScan {
+        self.scan_reusing(i, &mut SweepCache::default())
+    }
+
+    /// [`scan`](Self::scan), reusing what `cache` (robot `i`'s own) holds of its last sweep
+    /// of the map when the robot has not moved since. Panics if `i >= len()`.
+    pub fn scan_reusing(&self, i: usize, cache: &mut SweepCache) -> LaserScan {
         let others: Vec<Point> = self
             .bodies
             .iter()
@@ -170,12 +176,13 @@ impl World {
             .filter(|&(j, _)| j != i)
             .map(|(_, b)| b.pose.position())
             .collect();
-        sweep(
+        sweep_reusing(
             &self.caster,
             &self.config.laser,
             self.bodies[i].pose,
             &others,
             self.config.radius_m,
+            cache,
         )
     }
 
