@@ -8,9 +8,58 @@
 //! frontier are found in parallel (each location's visible locations in range), then merged
 //! in frontier order, so the result does not depend on the number of threads.
 
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 
 use crate::{ChainOfSight, LocationId, Point};
+
+/// Goals and margins a model remembers the minimal chain of, at most.
+const REMEMBERED: usize = 64;
+
+/// The minimal chains a model has found, by goal and margin. A chain depends on nothing
+/// else, and every trial of a scenario asks for the same one (its report, a baseline, CBBA's
+/// tasks): the search, a ray walk per candidate link, runs once per model.
+#[derive(Debug, Default)]
+pub(crate) struct ChainMemo(Mutex<Vec<(ChainKey, Option<Vec<LocationId>>)>>);
+
+/// A goal's coordinates and a margin, as bits.
+type ChainKey = [u64; 3];
+
+impl ChainMemo {
+    fn get_or_find(
+        &self,
+        key: ChainKey,
+        find: impl FnOnce() -> Option<Vec<LocationId>>,
+    ) -> Option<Vec<LocationId>> {
+        let known = |memo: &Self| {
+            let entries = memo.0.lock().ok()?;
+            entries
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, c)| c.clone())
+        };
+        if let Some(chain) = known(self) {
+            return chain;
+        }
+        let chain = find();
+        // A poisoned lock only loses the memo: the answer is still returned.
+        if let Ok(mut entries) = self.0.lock() {
+            if entries.len() >= REMEMBERED {
+                entries.remove(0);
+            }
+            entries.push((key, chain.clone()));
+        }
+        chain
+    }
+}
+
+impl Clone for ChainMemo {
+    fn clone(&self) -> Self {
+        let entries = self.0.lock().map(|e| e.clone()).unwrap_or_default();
+        Self(Mutex::new(entries))
+    }
+}
 
 /// The locations of a minimal chain from the start side to the goal side with the model's
 /// link margin; an empty chain when the start sees the goal, `None` when no chain through
@@ -25,6 +74,14 @@ pub fn minimal_chain_with_margin(
     goal: Point,
     margin_m: f64,
 ) -> Option<Vec<LocationId>> {
+    let key = [goal.x.to_bits(), goal.y.to_bits(), margin_m.to_bits()];
+    model
+        .chain_memo()
+        .get_or_find(key, || search(model, goal, margin_m))
+}
+
+/// The breadth-first search of [`minimal_chain_with_margin`].
+fn search(model: &ChainOfSight, goal: Point, margin_m: f64) -> Option<Vec<LocationId>> {
     let lattice = model.lattice();
     let range = model.params().sight_range_m;
     if model.sees(model.start(), goal) {

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use mrbp_bp::{AllocationModel, Distribution, KernelError, SparseKernel};
 use thiserror::Error;
 
+use crate::minimal_chain::ChainMemo;
 use crate::psi_cache::{cache_key, cache_path, load, store};
 use crate::{
     build_psi, sees, sees_fixed_with_margin, sees_with_margin, Clearance, CosObservation,
@@ -80,6 +81,7 @@ pub struct ChainOfSight {
     start_distance: Vec<f32>,
     psi: SparseKernel,
     psi_source: PsiSource,
+    minimal_chains: ChainMemo,
 }
 
 impl ChainOfSight {
@@ -155,7 +157,13 @@ impl ChainOfSight {
             start_distance,
             psi,
             psi_source,
+            minimal_chains: ChainMemo::default(),
         })
+    }
+
+    /// The minimal chains found on this model so far.
+    pub(crate) fn chain_memo(&self) -> &ChainMemo {
+        &self.minimal_chains
     }
 
     /// The (un-inflated) map.

@@ -1,18 +1,37 @@
 //! A robot's observation and the local evidence `phi = D * G * O` it gives (docs/model.md, section 3).
 
+use std::sync::{Arc, OnceLock};
+
 use mrbp_bp::Distribution;
 
 use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
 
 /// What one robot perceives, with the geodesic distance from it to every location computed
 /// once (by [`ChainOfSight::observe`](crate::ChainOfSight::observe)).
-#[derive(Debug, Clone, PartialEq)]
+///
+/// What depends only on the position (the distances, `D`, and `D * G`, computed the first
+/// time a root asks for it) is shared by the observations a robot makes without moving.
+#[derive(Debug, Clone)]
 pub struct CosObservation {
     position: Point,
     sees_goal: bool,
     blocked: Vec<LocationId>,
-    distance: Vec<f32>,
-    distance_factor: Vec<f32>,
+    distance: Arc<[f32]>,
+    distance_factor: Arc<[f32]>,
+    /// `D * G` for this position, once a robot that sees the goal has needed it.
+    with_goal: Arc<OnceLock<Vec<f32>>>,
+}
+
+/// Equal perceptions: the position, the goal sighting, the blocked set and the distances
+/// (what is cached from them is not compared).
+impl PartialEq for CosObservation {
+    fn eq(&self, other: &Self) -> bool {
+        self.position == other.position
+            && self.sees_goal == other.sees_goal
+            && self.blocked == other.blocked
+            && self.distance == other.distance
+            && self.distance_factor == other.distance_factor
+    }
 }
 
 /// The three factors of `phi` for one observation, each one entry per location.
@@ -43,8 +62,9 @@ impl CosObservation {
             position,
             sees_goal,
             blocked,
-            distance,
-            distance_factor,
+            distance: distance.into(),
+            distance_factor: distance_factor.into(),
+            with_goal: Arc::default(),
         }
     }
 
@@ -58,6 +78,7 @@ impl CosObservation {
             blocked,
             distance: self.distance.clone(),
             distance_factor: self.distance_factor.clone(),
+            with_goal: self.with_goal.clone(),
         }
     }
 
@@ -105,14 +126,15 @@ impl CosObservation {
         let mut occupancy = vec![1.0f32; n];
         self.occupancy_into(params.occupancy, shared_beliefs, &mut occupancy);
         EvidenceParts {
-            distance: self.distance_factor.clone(),
+            distance: self.distance_factor.to_vec(),
             goal,
             occupancy,
         }
     }
 
     /// Writes `phi = D * G * O` into `out`, or `D * O` when `goal_term` is false (a recruit
-    /// that glimpses the goal is not pinned by it). Shared beliefs of another length are
+    /// that glimpses the goal is not pinned by it). `D * G` is computed once per position and
+    /// kept: an observation belongs to one model, whose `lattice` and `params` these are. Shared beliefs of another length are
     /// ignored; the product is rescaled as it goes so that many neighbours cannot underflow
     /// it.
     pub fn local_evidence(
@@ -123,15 +145,24 @@ impl CosObservation {
         goal_term: bool,
         out: &mut [f32],
     ) {
-        for (o, &d) in out.iter_mut().zip(&self.distance_factor) {
-            *o = d;
-        }
-        if self.sees_goal && goal_term {
-            let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
-            for (o, p) in out.iter_mut().zip(lattice.points()) {
-                let d2 = p.distance(self.position).powi(2);
-                *o *= (-d2 / s2).exp() as f32;
-            }
+        let base: &[f32] = if self.sees_goal && goal_term {
+            self.with_goal.get_or_init(|| {
+                let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
+                let goal = lattice.points().iter().map(|p| {
+                    let d2 = p.distance(self.position).powi(2);
+                    (-d2 / s2).exp() as f32
+                });
+                self.distance_factor
+                    .iter()
+                    .zip(goal)
+                    .map(|(&d, g)| d * g)
+                    .collect()
+            })
+        } else {
+            &self.distance_factor
+        };
+        for (o, &b) in out.iter_mut().zip(base) {
+            *o = b;
         }
         self.occupancy_into(params.occupancy, shared_beliefs, out);
     }
