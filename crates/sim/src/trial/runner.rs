@@ -20,7 +20,7 @@ use crate::plan_in_place::{snapshot, BeliefSnapshot};
 use crate::radio::{self, Radio, RadioError};
 use crate::robot::{Robot, RobotEvent};
 use crate::seed::derive_seed;
-use crate::world::{World, WorldError};
+use crate::world::{RayCaster, World, WorldError};
 use crate::Scenario;
 
 /// A trial could not be set up.
@@ -159,7 +159,15 @@ impl<'a> Trial<'a> {
         options: &'a TrialOptions,
     ) -> Result<Self, TrialError> {
         let params = &scenario.mrbp;
-        let world = World::new(scenario.map.clone(), params.world_config(), &scenario.poses)?;
+        // The model's clearance is the map's when the model was built on this map: the
+        // laser's jump table is made from it instead of a second distance transform.
+        let map = Arc::new(scenario.map.clone());
+        let caster = if model.map() == &scenario.map {
+            RayCaster::with_clearance(map, model.clearance())
+        } else {
+            RayCaster::new(map)
+        };
+        let world = World::with_caster(Arc::new(caster), params.world_config(), &scenario.poses)?;
         let nav_free = Arc::new(params.nav_free_space(&scenario.map));
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();

@@ -56,8 +56,20 @@ impl World {
         config: WorldConfig,
         poses: &[Pose],
     ) -> Result<Self, WorldError> {
-        validate(&config)?;
         let map = map.into();
+        let caster = RayCaster::new(map.clone());
+        Self::with_caster(Arc::new(caster), config, poses)
+    }
+
+    /// [`World::new`] on the map of `caster`, whose jump table is made already (a trial
+    /// makes it from its model's clearance; many worlds on one map may share it).
+    pub fn with_caster(
+        caster: Arc<RayCaster>,
+        config: WorldConfig,
+        poses: &[Pose],
+    ) -> Result<Self, WorldError> {
+        validate(&config)?;
+        let map = caster.map().clone();
         let r = config.radius_m;
         for (i, p) in poses.iter().enumerate() {
             if !p.is_finite() {
@@ -88,7 +100,7 @@ impl World {
             .map(|p| Body::at(Pose::new(p.x, p.y, p.theta)))
             .collect();
         Ok(Self {
-            caster: Arc::new(RayCaster::new(map.clone())),
+            caster,
             map,
             config,
             bodies,

@@ -32,6 +32,15 @@ impl RayCaster {
     /// The jump table of `map` (one distance transform, linear in the cells).
     pub fn new(map: Arc<GridMap>) -> Self {
         let clearance = Clearance::of(&map);
+        Self::with_clearance(map, &clearance)
+    }
+
+    /// The jump table of `map` from its clearance, computed once elsewhere (the chain-of-sight
+    /// model keeps one); a clearance of another size is computed again.
+    pub fn with_clearance(map: Arc<GridMap>, clearance: &Clearance) -> Self {
+        if (clearance.width(), clearance.height()) != (map.width(), map.height()) {
+            return Self::new(map);
+        }
         let per_cell = 1.0 / map.resolution() as f32;
         let margin = SQRT_2 as f32 + LANDING_CELLS;
         let code = clearance
