@@ -143,6 +143,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     pending: VecDeque<Pending>,
     events: VecDeque<Event>,
     counters: Counters,
+    /// No neighbour times out and no advice expires before this: a node hearing hundreds of
+    /// datagrams a second does not look over its whole neighbour table for each.
+    next_expiry: Instant,
 }
 
 impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
@@ -190,6 +193,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             pending: VecDeque::new(),
             events: VecDeque::new(),
             counters: Counters::default(),
+            next_expiry: Instant::ZERO,
         })
     }
 
@@ -288,6 +292,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::btree_map::Entry::Vacant(e) => {
                 self.events.push_back(Event::NeighbourUp(h.sender));
+                let timeout = self.config.neighbour_timeout;
+                self.next_expiry = self.next_expiry.min(now + timeout);
                 e.insert(Neighbour::new(from, now))
             }
         };
@@ -314,6 +320,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                             _ => advice,
                         });
                         neighbour.advice_at = now;
+                        if let Some(expiry) = self.config.rules.advice_expiry {
+                            self.next_expiry = self.next_expiry.min(now + expiry);
+                        }
                         self.counters.advice_received += 1;
                     }
                     None if m.recipient == self.id => self.counters.shares_received += 1,
@@ -451,6 +460,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// Drops every neighbour not heard for the timeout at `now`, and advice older than the
     /// expiry of the chain rules.
     fn expire(&mut self, now: Instant) {
+        if now < self.next_expiry {
+            return;
+        }
         let timeout = self.config.neighbour_timeout;
         let gone: Vec<RobotId> = self
             .neighbours
@@ -483,6 +495,18 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 }
             }
         }
+        let expiry = self.config.rules.advice_expiry;
+        self.next_expiry = self
+            .neighbours
+            .values()
+            .flat_map(|n| {
+                let advice = expiry
+                    .filter(|_| n.advice.is_some())
+                    .map(|e| n.advice_at + e);
+                std::iter::once(n.last_heard + timeout).chain(advice)
+            })
+            .min()
+            .unwrap_or(Instant::from_micros(u64::MAX));
         if !gone.is_empty() || expired {
             self.refresh(now);
         }
