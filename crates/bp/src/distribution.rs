@@ -273,10 +273,12 @@ impl Distribution {
             return s.support.get(best).map_or(0, |&i| i as usize);
         }
         let p = self.probabilities();
-        let mut best = 0;
+        // The best value is kept in a register, not read back through its index: the same
+        // answer (the first strictly greater), without a load that depends on the last one.
+        let (mut best, mut best_w) = (0, p.first().copied().unwrap_or(0.0));
         for (i, &w) in p.iter().enumerate() {
-            if w > p[best] {
-                best = i;
+            if w > best_w {
+                (best, best_w) = (i, w);
             }
         }
         best
