@@ -159,15 +159,8 @@ impl<'a> Trial<'a> {
         options: &'a TrialOptions,
     ) -> Result<Self, TrialError> {
         let params = &scenario.mrbp;
-        // The model's clearance is the map's when the model was built on this map: the
-        // laser's jump table is made from it instead of a second distance transform.
-        let map = Arc::new(scenario.map.clone());
-        let caster = if model.map() == &scenario.map {
-            RayCaster::with_clearance(map, model.clearance())
-        } else {
-            RayCaster::new(map)
-        };
-        let world = World::with_caster(Arc::new(caster), params.world_config(), &scenario.poses)?;
+        let caster = Arc::new(ray_caster(scenario, model));
+        let world = World::with_caster(caster, params.world_config(), &scenario.poses)?;
         let nav_free = Arc::new(params.nav_free_space(&scenario.map));
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();
@@ -197,15 +190,9 @@ impl<'a> Trial<'a> {
         let mut reduced_margin = baseline.as_ref().map(|plan| plan.margin_m);
         let mut bidders = Vec::new();
         if options.method == Method::Cbba {
-            let (tasks, margin_m) = chain_the_team_spans(model, scenario.goal, n)?;
+            let margin_m;
+            (bidders, margin_m) = cbba_team(scenario, model, options, t0)?;
             reduced_margin = Some(margin_m);
-            bidders = (0..n)
-                .map(|i| {
-                    let (m, config) = (model.clone(), AgentConfig::default());
-                    let period = options.observe_period_s;
-                    CbbaRobot::new(i as u32, n, tasks.clone(), m, config, t0, period)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
         }
         let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
         let dt = world.config().dt_s;
@@ -443,4 +430,35 @@ impl<'a> Trial<'a> {
             beliefs: self.beliefs,
         }
     }
+}
+
+/// The laser's jump table for `scenario`'s map, made from the model's clearance when the
+/// model was built on this map (a second distance transform per trial otherwise).
+fn ray_caster(scenario: &Scenario, model: &ChainOfSight) -> RayCaster {
+    let map = Arc::new(scenario.map.clone());
+    if model.map() == &scenario.map {
+        RayCaster::with_clearance(map, model.clearance())
+    } else {
+        RayCaster::new(map)
+    }
+}
+
+/// Every robot's CBBA agent, bidding for the chain the team spans, and the margin that
+/// chain was planned with.
+fn cbba_team(
+    scenario: &Scenario,
+    model: &Arc<ChainOfSight>,
+    options: &TrialOptions,
+    t0: Instant,
+) -> Result<(Vec<CbbaRobot>, f64), TrialError> {
+    let n = scenario.poses.len();
+    let (tasks, margin_m) = chain_the_team_spans(model, scenario.goal, n)?;
+    let period = options.observe_period_s;
+    let bidders = (0..n)
+        .map(|i| {
+            let (m, config) = (model.clone(), AgentConfig::default());
+            CbbaRobot::new(i as u32, n, tasks.clone(), m, config, t0, period)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((bidders, margin_m))
 }
