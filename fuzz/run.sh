@@ -11,7 +11,7 @@ set -eu
 cd "$(dirname "$0")"
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
-targets=${*:-"decode decode_signed world_protocol uai scenario ros_map movingai"}
+targets=${*:-"decode decode_signed world_protocol uai scenario ros_map movingai cbba_bulletin"}
 for t in $targets; do
     work="target/corpus/$t"
     mkdir -p "$work"
