@@ -49,8 +49,9 @@ pub struct SimArgs {
     /// robot's beliefs, for Foxglove or Lichtblick.
     #[arg(long)]
     pub mcap: bool,
-    /// Who allocates the robots: `mrbp`, or a centralised baseline (`optimal`, `greedy`),
-    /// to watch a trial of an experiment played out by the method it ran.
+    /// Who allocates the robots: `mrbp`, the `cbba` auction, or a centralised baseline
+    /// (`optimal`, `greedy`), to watch a trial of an experiment played out by the method it
+    /// ran.
     #[arg(long, default_value = "mrbp")]
     pub method: Method,
     /// The live view; after the run it goes on serving the finished run until stopped.
