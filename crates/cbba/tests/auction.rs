@@ -19,10 +19,14 @@ const STEP_US: u64 = 10_000;
 
 impl Team {
     fn new(scores: &[Vec<Option<f64>>], loss: f64, seed: u64) -> Team {
+        Team::with_config(scores, loss, seed, AgentConfig::default())
+    }
+
+    fn with_config(scores: &[Vec<Option<f64>>], loss: f64, seed: u64, config: AgentConfig) -> Team {
         let tasks = scores[0].len();
         let agents = (0..scores.len())
             .map(|i| {
-                let mut a = Agent::new(i as u32, scores.len(), tasks, AgentConfig::default(), 0)
+                let mut a = Agent::new(i as u32, scores.len(), tasks, config.clone(), 0)
                     .expect("a valid agent");
                 a.set_scores(&scores[i]);
                 a
@@ -147,7 +151,14 @@ proptest! {
         loss in 0.0f64..0.4,
         seed in any::<u64>(),
     ) {
-        let mut team = Team::new(&scores, loss, seed);
+        // Nobody dies here: a loss timeout longer than the run keeps a live winner that loss
+        // silenced for a while from being taken for dead at the moment of the check (what
+        // the timeout does is the next test's).
+        let config = AgentConfig {
+            lost_after: std::time::Duration::from_secs(60),
+            ..AgentConfig::default()
+        };
+        let mut team = Team::with_config(&scores, loss, seed, config);
         team.run(20.0);
         let alive = vec![true; scores.len()];
         prop_assert_eq!(team.agreed(), Some(sequential_greedy(&scores, &alive)));
