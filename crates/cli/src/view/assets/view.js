@@ -74,7 +74,8 @@
     const beliefs = Array.from({ length: n }, () => []);
     const marks = [];
     for (const e of run.events) {
-      if (e.event === "allocation") allocations[e.robot].push(e);
+      // A released robot holds no allocation: its entry has no `to`.
+      if (e.event === "allocation" || e.event === "released") allocations[e.robot].push(e);
       else if (e.event === "neighbour_up" || e.event === "neighbour_down") hearing[e.robot].push(e);
       if (e.event in MARKS) marks.push({ t: e.t, kind: e.event, robot: e.robot });
     }
@@ -172,7 +173,7 @@
       // Allocations.
       for (let i = 0; i < n; i++) {
         const a = index.allocations[i][lastAt(index.allocations[i], t)];
-        if (!a || !frame.alive[i]) continue;
+        if (!a || !a.to || !frame.alive[i]) continue;
         const [ax, ay] = toPx(...a.to);
         line([posePx(frame.poses[i]), [ax, ay]], run.colors[i], 1, [2, 3]);
         ctx.strokeStyle = run.colors[i];
