@@ -12,8 +12,8 @@ pub const MAGIC: [u8; 4] = *b"CBBA";
 /// The version of the layout after the magic.
 pub const VERSION: u8 = 1;
 
-/// A sender's view of the auction.
-#[derive(Debug, Clone, PartialEq)]
+/// A sender's view of the auction, laid out on the wire field by field as here.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Bulletin {
     /// Who sent it.
     pub sender: u32,
@@ -71,25 +71,13 @@ pub enum BulletinError {
     },
 }
 
-#[derive(Serialize, Deserialize)]
-struct Wire {
-    sender: u32,
-    claims: Vec<(Option<u32>, f64)>,
-    heard_us: Vec<Option<u64>>,
-}
-
 impl Bulletin {
     /// The datagram.
     pub fn encode(&self) -> Vec<u8> {
-        let wire = Wire {
-            sender: self.sender,
-            claims: self.claims.iter().map(|c| (c.winner, c.bid)).collect(),
-            heard_us: self.heard_us.clone(),
-        };
         let mut bytes = MAGIC.to_vec();
         bytes.push(VERSION);
         // Serialising plain integers, floats and vectors into a Vec cannot fail.
-        bytes.extend(postcard::to_stdvec(&wire).expect("a bulletin serialises"));
+        bytes.extend(postcard::to_stdvec(self).expect("a bulletin serialises"));
         bytes
     }
 
@@ -106,43 +94,32 @@ impl Bulletin {
         if version != VERSION {
             return Err(BulletinError::Version(version));
         }
-        let wire: Wire =
+        let b: Bulletin =
             postcard::from_bytes(payload).map_err(|e| BulletinError::Malformed(e.to_string()))?;
-        if wire.sender != from || wire.sender as usize >= agents {
+        if b.sender != from || b.sender as usize >= agents {
             return Err(BulletinError::Sender {
-                named: wire.sender,
+                named: b.sender,
                 from,
             });
         }
-        if wire.claims.len() != tasks || wire.heard_us.len() != agents {
+        if b.claims.len() != tasks || b.heard_us.len() != agents {
             return Err(BulletinError::Shape {
-                claims: wire.claims.len(),
-                heard: wire.heard_us.len(),
+                claims: b.claims.len(),
+                heard: b.heard_us.len(),
                 tasks,
                 agents,
             });
         }
-        let claims = wire
-            .claims
-            .iter()
-            .enumerate()
-            .map(|(task, &(winner, bid))| {
-                let valid = match winner {
-                    Some(w) => (w as usize) < agents && bid.is_finite() && bid > 0.0,
-                    None => bid == 0.0,
-                };
-                if valid {
-                    Ok(Claim { winner, bid })
-                } else {
-                    Err(BulletinError::Claim { task, winner, bid })
-                }
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Bulletin {
-            sender: wire.sender,
-            claims,
-            heard_us: wire.heard_us,
-        })
+        for (task, &Claim { winner, bid }) in b.claims.iter().enumerate() {
+            let valid = match winner {
+                Some(w) => (w as usize) < agents && bid.is_finite() && bid > 0.0,
+                None => bid == 0.0,
+            };
+            if !valid {
+                return Err(BulletinError::Claim { task, winner, bid });
+            }
+        }
+        Ok(b)
     }
 }
 

@@ -18,7 +18,7 @@ pub enum Decision {
 }
 
 /// One side's entry for a task: its winner (`None`: unassigned) and the winning bid.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Claim {
     /// The agent that wins the task, as this side believes.
     pub winner: Option<u32>,
@@ -105,6 +105,7 @@ pub fn decide(i: u32, k: u32, theirs: Claim, mine: Claim, newer: impl Fn(u32) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use Decision::{Leave, Reset, Update};
 
     const I: u32 = 0;
     const K: u32 = 1;
@@ -126,135 +127,74 @@ mod tests {
         true
     }
 
+    /// One case: the sender's claim, the receiver's, whose news the sender has newer, and
+    /// the decision of receiver `I` on sender `K`'s claim.
+    type Case = (Claim, Claim, fn(u32) -> bool, Decision);
+
+    fn check(cases: &[Case]) {
+        for (n, &(theirs, mine, newer, expected)) in cases.iter().enumerate() {
+            assert_eq!(decide(I, K, theirs, mine, newer), expected, "case {n}");
+        }
+    }
+
     #[test]
     fn a_sender_claiming_for_itself_wins_on_the_higher_bid() {
-        assert_eq!(
-            decide(I, K, claim(K, 2.0), claim(I, 1.0), never),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(K, 1.0), claim(I, 2.0), never),
-            Decision::Leave
-        );
-        // Equal bids: the lower id wins, and the receiver (0) is lower.
-        assert_eq!(
-            decide(I, K, claim(K, 1.0), claim(I, 1.0), never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(K, 1.0), Claim::NONE, never),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(K, 0.5), claim(K, 3.0), never),
-            Decision::Update
-        );
+        check(&[
+            (claim(K, 2.0), claim(I, 1.0), never, Update),
+            (claim(K, 1.0), claim(I, 2.0), never, Leave),
+            // Equal bids: the lower id wins, and the receiver (0) is lower.
+            (claim(K, 1.0), claim(I, 1.0), never, Leave),
+            (claim(K, 1.0), Claim::NONE, never, Update),
+            (claim(K, 0.5), claim(K, 3.0), never, Update),
+        ]);
     }
 
     #[test]
     fn a_claim_for_a_third_agent_needs_newer_news_of_it() {
-        assert_eq!(
-            decide(I, K, claim(K, 1.0), claim(M, 2.0), never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(K, 1.0), claim(M, 2.0), always),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(M, 2.0), never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(M, 2.0), always),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), Claim::NONE, never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(K, 1.0), never),
-            Decision::Reset
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 3.0), claim(I, 1.0), always),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 3.0), claim(I, 1.0), never),
-            Decision::Leave
-        );
+        check(&[
+            (claim(K, 1.0), claim(M, 2.0), never, Leave),
+            (claim(K, 1.0), claim(M, 2.0), always, Update),
+            (claim(M, 1.0), claim(M, 2.0), never, Leave),
+            (claim(M, 1.0), claim(M, 2.0), always, Update),
+            (claim(M, 1.0), Claim::NONE, never, Leave),
+            (claim(M, 1.0), claim(K, 1.0), never, Reset),
+            (claim(M, 3.0), claim(I, 1.0), always, Update),
+            (claim(M, 3.0), claim(I, 1.0), never, Leave),
+        ]);
     }
 
     #[test]
     fn two_different_third_agents_are_settled_by_whose_news_is_newer() {
-        let newer_n = |a: u32| a == N;
-        let newer_m = |a: u32| a == M;
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(N, 2.0), newer_n),
-            Decision::Reset
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 3.0), claim(N, 2.0), newer_m),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(N, 2.0), newer_m),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(M, 1.0), claim(N, 2.0), always),
-            Decision::Update
-        );
+        let newer_n: fn(u32) -> bool = |a| a == N;
+        let newer_m: fn(u32) -> bool = |a| a == M;
+        check(&[
+            (claim(M, 1.0), claim(N, 2.0), newer_n, Reset),
+            (claim(M, 3.0), claim(N, 2.0), newer_m, Update),
+            (claim(M, 1.0), claim(N, 2.0), newer_m, Leave),
+            (claim(M, 1.0), claim(N, 2.0), always, Update),
+        ]);
     }
 
     #[test]
     fn a_sender_that_says_the_receiver_wins_never_overrules_it() {
-        assert_eq!(
-            decide(I, K, claim(I, 1.0), claim(I, 1.0), always),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(I, 1.0), claim(K, 1.0), never),
-            Decision::Reset
-        );
-        assert_eq!(
-            decide(I, K, claim(I, 1.0), claim(M, 1.0), always),
-            Decision::Reset
-        );
-        assert_eq!(
-            decide(I, K, claim(I, 1.0), claim(M, 1.0), never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, claim(I, 1.0), Claim::NONE, always),
-            Decision::Leave
-        );
+        check(&[
+            (claim(I, 1.0), claim(I, 1.0), always, Leave),
+            (claim(I, 1.0), claim(K, 1.0), never, Reset),
+            (claim(I, 1.0), claim(M, 1.0), always, Reset),
+            (claim(I, 1.0), claim(M, 1.0), never, Leave),
+            (claim(I, 1.0), Claim::NONE, always, Leave),
+        ]);
     }
 
     #[test]
     fn an_unassigned_claim_releases_only_what_the_sender_held() {
-        assert_eq!(
-            decide(I, K, Claim::NONE, claim(I, 1.0), always),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, Claim::NONE, claim(K, 1.0), never),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, Claim::NONE, claim(M, 1.0), always),
-            Decision::Update
-        );
-        assert_eq!(
-            decide(I, K, Claim::NONE, claim(M, 1.0), never),
-            Decision::Leave
-        );
-        assert_eq!(
-            decide(I, K, Claim::NONE, Claim::NONE, always),
-            Decision::Leave
-        );
+        check(&[
+            (Claim::NONE, claim(I, 1.0), always, Leave),
+            (Claim::NONE, claim(K, 1.0), never, Update),
+            (Claim::NONE, claim(M, 1.0), always, Update),
+            (Claim::NONE, claim(M, 1.0), never, Leave),
+            (Claim::NONE, Claim::NONE, always, Leave),
+        ]);
     }
 
     #[test]

@@ -85,8 +85,7 @@ impl Team {
             .filter(|&i| self.alive[i])
             .map(|i| &self.agents[i])
             .collect();
-        conflict_free(live.iter().copied())
-            .then(|| live[0].claims().iter().map(|c| c.winner).collect())
+        conflict_free(&live).then(|| live[0].claims().iter().map(|c| c.winner).collect())
     }
 }
 

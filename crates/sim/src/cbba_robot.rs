@@ -41,6 +41,8 @@ pub struct CbbaRobot {
     model: Arc<ChainOfSight>,
     observe_period_us: u64,
     next_observe_us: u64,
+    /// Where the scores were last computed from: a robot that has not moved has the same.
+    scored_at: Option<Point>,
 }
 
 impl CbbaRobot {
@@ -61,6 +63,7 @@ impl CbbaRobot {
             model,
             observe_period_us: (observe_period_s * 1e6).round() as u64,
             next_observe_us: now.as_micros(),
+            scored_at: None,
         })
     }
 
@@ -71,6 +74,12 @@ impl CbbaRobot {
             return;
         }
         self.next_observe_us = now_us.saturating_add(self.observe_period_us);
+        // The agent bids again whenever its claims change, with the scores it holds: the
+        // same scores handed again change nothing.
+        if self.scored_at == Some(position) {
+            return;
+        }
+        self.scored_at = Some(position);
         let m = &self.model;
         let d = m
             .lattice_graph()

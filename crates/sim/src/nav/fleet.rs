@@ -171,7 +171,7 @@ const GIVE_WAY_ASK_M: f64 = 4.0;
 
 /// The bits a scan depends on besides the map: the robot's pose and every robot's position.
 fn scan_inputs(pose: Pose, positions: &[Point]) -> Vec<u64> {
-    let mut bits = vec![pose.x.to_bits(), pose.y.to_bits(), pose.theta.to_bits()];
+    let mut bits = pose.bits().to_vec();
     bits.extend(
         positions
             .iter()

@@ -35,11 +35,14 @@ use crate::world::{LaserScan, Pose};
 /// range changed (those on a moving robot). One per robot, kept by whoever scans.
 #[derive(Debug, Clone, Default)]
 pub struct SeenCache {
-    /// The pose and the scan's first angle and increment, as bits.
-    from: Option<[u64; 5]>,
-    /// Per beam: its range as bits, and its hit with the map's verdict past it.
-    beams: Vec<(u32, Option<(Point, bool)>)>,
+    /// The pose, and the scan's first angle and increment, as bits.
+    from: Option<([u64; 3], [u64; 2])>,
+    /// Per beam: the range it was read with, as bits (none yet), and its hit.
+    beams: Vec<(Option<u32>, Option<BeamHit>)>,
 }
+
+/// Where a beam hit, and whether the map is free just past the hit.
+type BeamHit = (Point, bool);
 
 /// The centres of the bodies the map does not have that `scan`, taken at `pose`, hits, for
 /// bodies of `radius_m`; in beam order.
@@ -58,20 +61,14 @@ pub fn robots_seen_reusing(
     cache: &mut SeenCache,
 ) -> Vec<Point> {
     let beyond = 0.5 * map.resolution();
-    let key = [
-        pose.x.to_bits(),
-        pose.y.to_bits(),
-        pose.theta.to_bits(),
-        scan.angle_min.to_bits(),
-        scan.angle_increment.to_bits(),
-    ];
+    let key = (
+        pose.bits(),
+        [scan.angle_min.to_bits(), scan.angle_increment.to_bits()],
+    );
     if cache.from != Some(key) || cache.beams.len() != scan.ranges.len() {
         cache.from = Some(key);
         cache.beams.clear();
-        // No range is NaN's bits from a fresh scan: every beam is computed below.
-        cache
-            .beams
-            .resize(scan.ranges.len(), (f32::NAN.to_bits(), None));
+        cache.beams.resize(scan.ranges.len(), (None, None));
     }
     let mut bodies = Vec::new();
     // The hits of the body being gathered: its first hit, the sum of its hits and their count.
@@ -91,14 +88,14 @@ pub fn robots_seen_reusing(
     let mut last_beam = None;
     for (k, (&reading, kept)) in scan.ranges.iter().zip(&mut cache.beams).enumerate() {
         let range = f64::from(reading);
-        if kept.0 != reading.to_bits() {
+        if kept.0 != Some(reading.to_bits()) {
             let hit = (range.is_finite() && range < scan.range_max).then(|| {
                 let (s, c) = (pose.theta + scan.angle(k)).sin_cos();
                 let hit = Point::new(own.x + range * c, own.y + range * s);
                 let past = Point::new(hit.x + beyond * c, hit.y + beyond * s);
                 (hit, map.is_free_point(past))
             });
-            *kept = (reading.to_bits(), hit);
+            *kept = (Some(reading.to_bits()), hit);
         }
         let hit = kept.1;
         match hit {

@@ -320,12 +320,11 @@ impl<'a> Trial<'a> {
             }
         }
         if !self.bidders.is_empty() && self.agreed_at.is_none() {
-            let world = &self.world;
-            let live = self.bidders.iter().enumerate();
-            let live = live
-                .filter(|(i, _)| world.alive(*i))
-                .map(|(_, b)| b.agent());
-            if mrbp_cbba::conflict_free(live) {
+            let live: Vec<_> = (self.bidders.iter().enumerate())
+                .filter(|(i, _)| self.world.alive(*i))
+                .map(|(_, b)| b.agent())
+                .collect();
+            if mrbp_cbba::conflict_free(&live) {
                 self.agreed_at = Some(self.messages);
             }
         }

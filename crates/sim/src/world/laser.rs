@@ -94,7 +94,7 @@ pub fn sweep_reusing(
         })
         .take(beams)
     };
-    let bits = [pose.x.to_bits(), pose.y.to_bits(), pose.theta.to_bits()];
+    let bits = pose.bits();
     if cache.from != Some(bits) || cache.map_ranges.len() != beams {
         cache.map_ranges.clear();
         cache.map_ranges.extend(directions().map(|dir| {

@@ -30,6 +30,12 @@ impl Pose {
         Point::new(self.x, self.y)
     }
 
+    /// The pose as bits: the key of whatever is cached for exactly this pose (a sweep of
+    /// the map, the beams read from it).
+    pub fn bits(self) -> [u64; 3] {
+        [self.x.to_bits(), self.y.to_bits(), self.theta.to_bits()]
+    }
+
     /// Whether every component is a finite number.
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
