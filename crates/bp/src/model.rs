@@ -70,4 +70,12 @@ pub trait AllocationModel {
     fn root_rank(&self, _state: usize) -> f32 {
         0.0
     }
+
+    /// Whether a root with `observation` competes with a neighbouring root allocated to
+    /// `theirs` (then the lower [`root_rank`](Self::root_rank) stays root): for a structure
+    /// with several anchors (chain-of-sight with several goals), only roots of the same
+    /// anchor compete. Every pair competes by default.
+    fn roots_compete(&self, _observation: &Self::Observation, _theirs: usize) -> bool {
+        true
+    }
 }

@@ -55,7 +55,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     let mut json = serde_json::to_value(&result.report)?;
     if let Some(Baseline::Optimal) = args.baseline {
         let robots: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
-        let assignment = optimal_assignment(&model, scenario.goal, &robots)?;
+        let assignment = optimal_assignment(&model, &scenario.goals, &robots)?;
         json["baseline"] = baseline_json(&model, &assignment);
     }
     dir.write("scenario.toml", scenario.to_toml().as_bytes())?;
@@ -73,7 +73,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         let picture = render_plan(
             &scenario.map,
             scenario.start,
-            scenario.goal,
+            &scenario.goals,
             &robots,
             &allocations,
             result.report.chain_valid.then_some(&chain[..]),

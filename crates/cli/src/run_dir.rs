@@ -73,7 +73,7 @@ impl RunDir {
         let alive: Vec<bool> = robots.iter().map(|r| r.alive).collect();
         let picture = crate::render::RunPicture {
             start: scenario.start,
-            goal: scenario.goal,
+            goals: &scenario.goals,
             trajectories: &records.trajectories,
             alive: &alive,
             end_chain: records.final_chain.as_deref(),

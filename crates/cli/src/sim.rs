@@ -249,7 +249,7 @@ fn render(
     let mut gif = GifRecorder::new(
         &scenario.map,
         scenario.start,
-        scenario.goal,
+        &scenario.goals,
         Duration::from_millis(100),
     )?;
     for frame in outcome.records.frames.iter().step_by(gif_every) {

@@ -209,7 +209,7 @@ fn launch_run_folder_on_paper_3_looks_like_sim_and_its_chain_check_agrees_with_f
     let chain = mrbp_cos::chain(
         &s.map,
         s.start,
-        s.goal,
+        &s.goals,
         &live_positions(&run),
         s.mrbp.sight_range,
     );

@@ -70,7 +70,7 @@ fn lattice_geodesic(c: &mut Criterion) {
     let model = ChainOfSight::build(floor(), Point::new(2.0, 10.0), CosParams::default(), None)
         .expect("the floor's start is valid");
     c.bench_function("observe (lattice geodesic, floor)", |b| {
-        b.iter(|| model.observe(black_box(Point::new(20.0, 10.0)), false, Vec::new()))
+        b.iter(|| model.observe(black_box(Point::new(20.0, 10.0)), None, Vec::new()))
     });
 }
 

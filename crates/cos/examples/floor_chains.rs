@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ];
     for (x, y) in goals {
         let g = Point::new(x, y);
-        let chain = minimal_chain(&model, g);
+        let chain = minimal_chain(&model, &[g]);
         let text = chain.map(|c| {
             let pts: Vec<String> = c
                 .iter()

@@ -1,6 +1,7 @@
-//! Centralised baselines: a minimal chain's locations assigned to robots optimally (Hungarian
-//! method on geodesic travel distance) or greedily (each chain location, from the start side,
-//! takes the nearest robot still free). Robots left over stay where they are.
+//! Centralised baselines: a minimal chain's locations (with several goals, the tree's)
+//! assigned to robots optimally (Hungarian method on geodesic travel distance) or greedily
+//! (each chain location, from the start side, takes the nearest robot still free). Robots
+//! left over stay where they are.
 
 use pathfinding::kuhn_munkres::kuhn_munkres;
 use pathfinding::matrix::Matrix;
@@ -14,13 +15,11 @@ const UNREACHABLE_CM: i64 = 1 << 40;
 /// No assignment could be made.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum AssignmentError {
-    /// No chain of sight through the lattice reaches the goal.
-    #[error("no chain of sight through the locations reaches the goal ({x}, {y})")]
+    /// No chain of sight through the lattice links the start to every goal.
+    #[error("no chain of sight through the locations links the start to every goal of {goals:?}")]
     NoChain {
-        /// Goal x, metres.
-        x: f64,
-        /// Goal y, metres.
-        y: f64,
+        /// The goals `[x, y]`, metres.
+        goals: Vec<[f64; 2]>,
     },
     /// The minimal chain needs more robots than there are.
     #[error("the minimal chain needs {needed} robots, the team has {have}")]
@@ -55,10 +54,10 @@ pub struct Assignment {
 /// geodesic travel (lattice geodesic, integer centimetres), by the Hungarian method.
 pub fn optimal_assignment(
     model: &ChainOfSight,
-    goal: Point,
+    goals: &[Point],
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, margin_m, costs) = prepare(model, goal, robots)?;
+    let (chain, margin_m, costs) = prepare(model, goals, robots)?;
     if chain.is_empty() {
         return finish(chain, margin_m, robots.len(), &[], &costs).check();
     }
@@ -80,10 +79,10 @@ pub fn optimal_assignment(
 /// (geodesic) robot not yet taken, ties to the lower index.
 pub fn greedy_assignment(
     model: &ChainOfSight,
-    goal: Point,
+    goals: &[Point],
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, margin_m, costs) = prepare(model, goal, robots)?;
+    let (chain, margin_m, costs) = prepare(model, goals, robots)?;
     let mut taken = vec![false; robots.len()];
     let mut robot_of = Vec::with_capacity(chain.len());
     for (k, _) in chain.iter().enumerate() {
@@ -107,10 +106,10 @@ type Prepared = (Vec<LocationId>, f64, Vec<Vec<i64>>);
 /// The minimal chain and each robot's cost in centimetres to each chain location.
 fn prepare(
     model: &ChainOfSight,
-    goal: Point,
+    goals: &[Point],
     robots: &[Point],
 ) -> Result<Prepared, AssignmentError> {
-    let (chain, margin_m) = chain_the_team_spans(model, goal, robots.len())?;
+    let (chain, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
     let costs = robots
         .iter()
         .map(|&p| {
@@ -139,13 +138,13 @@ fn prepare(
 /// CBBA's robots bid for them.
 pub fn chain_the_team_spans(
     model: &ChainOfSight,
-    goal: Point,
+    goals: &[Point],
     robots: usize,
 ) -> Result<(Vec<LocationId>, f64), AssignmentError> {
     let full = model.params().link_margin_m;
     let mut shortest = None;
     for margin in [full, full / 2.0, 0.0] {
-        if let Some(chain) = minimal_chain_with_margin(model, goal, margin) {
+        if let Some(chain) = minimal_chain_with_margin(model, goals, margin) {
             if chain.len() <= robots {
                 return Ok((chain, margin));
             }
@@ -161,8 +160,7 @@ pub fn chain_the_team_spans(
             have: robots,
         }),
         None => Err(AssignmentError::NoChain {
-            x: goal.x,
-            y: goal.y,
+            goals: goals.iter().map(|g| [g.x, g.y]).collect(),
         }),
     }
 }

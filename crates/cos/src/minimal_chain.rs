@@ -1,4 +1,8 @@
-//! The minimal chain: the fewest robots on lattice locations that link start and goal.
+//! The minimal chain: the fewest robots on lattice locations that link start and goal; with
+//! several goals, a tree of sight found by the shortest-path heuristic for Steiner trees
+//! (Takahashi and Matsuyama 1980): grow the tree from the start by the shortest chain to the
+//! nearest goal not linked yet, until every goal is linked. The heuristic's tree has at most
+//! twice the fewest robots.
 //!
 //! Every link is a planning link with a margin ([`ChainOfSight::links_with`]); a link to
 //! the start or the goal loses one margin of range, not two, since only the robot may stand
@@ -17,14 +21,14 @@ use crate::{ChainOfSight, LocationId, Point};
 /// Goals and margins a model remembers the minimal chain of, at most.
 const REMEMBERED: usize = 64;
 
-/// The minimal chains a model has found, by goal and margin. A chain depends on nothing
+/// The minimal chains a model has found, by goals and margin. A chain depends on nothing
 /// else, and every trial of a scenario asks for the same one (its report, a baseline, CBBA's
 /// tasks): the search, a ray walk per candidate link, runs once per model.
 #[derive(Debug, Default)]
 pub(crate) struct ChainMemo(Mutex<Vec<(ChainKey, Option<Vec<LocationId>>)>>);
 
-/// A goal's coordinates and a margin, as bits.
-type ChainKey = [u64; 3];
+/// The goals' coordinates and a margin, as bits.
+type ChainKey = Vec<u64>;
 
 impl ChainMemo {
     fn get_or_find(
@@ -62,29 +66,68 @@ impl Clone for ChainMemo {
 }
 
 /// The locations of a minimal chain from the start side to the goal side with the model's
-/// link margin; an empty chain when the start sees the goal, `None` when no chain through
-/// `L` reaches the goal.
-pub fn minimal_chain(model: &ChainOfSight, goal: Point) -> Option<Vec<LocationId>> {
-    minimal_chain_with_margin(model, goal, model.params().link_margin_m)
+/// link margin (with several goals, a tree: each branch from the start side in the order the
+/// tree grew); an empty chain when the start sees every goal, `None` when some goal cannot
+/// be linked through `L`.
+pub fn minimal_chain(model: &ChainOfSight, goals: &[Point]) -> Option<Vec<LocationId>> {
+    minimal_chain_with_margin(model, goals, model.params().link_margin_m)
 }
 
 /// [`minimal_chain`] with links planned with `margin_m` instead of the model's margin.
 pub fn minimal_chain_with_margin(
     model: &ChainOfSight,
-    goal: Point,
+    goals: &[Point],
     margin_m: f64,
 ) -> Option<Vec<LocationId>> {
-    let key = [goal.x.to_bits(), goal.y.to_bits(), margin_m.to_bits()];
+    let key = goals
+        .iter()
+        .flat_map(|g| [g.x.to_bits(), g.y.to_bits()])
+        .chain([margin_m.to_bits()])
+        .collect();
     model
         .chain_memo()
-        .get_or_find(key, || search(model, goal, margin_m))
+        .get_or_find(key, || tree(model, goals, margin_m))
 }
 
-/// The breadth-first search of [`minimal_chain_with_margin`].
-fn search(model: &ChainOfSight, goal: Point, margin_m: f64) -> Option<Vec<LocationId>> {
+/// The tree of [`minimal_chain_with_margin`]: chains from the tree so far to the nearest
+/// unlinked goal until none is left.
+fn tree(model: &ChainOfSight, goals: &[Point], margin_m: f64) -> Option<Vec<LocationId>> {
+    let mut unlinked: Vec<Point> = goals
+        .iter()
+        .copied()
+        .filter(|&g| !model.sees(model.start(), g))
+        .collect();
+    let mut placed: Vec<LocationId> = Vec::new();
+    while !unlinked.is_empty() {
+        let branch = search(model, &placed, &unlinked, margin_m)?;
+        placed.extend(&branch);
+        let lattice = model.lattice();
+        unlinked.retain(|&g| {
+            !placed
+                .iter()
+                .any(|&id| model.links_to_fixed(lattice.point(id), g, margin_m))
+        });
+    }
+    Some(placed)
+}
+
+/// The locations of a shortest chain from the start or a `placed` location to a location
+/// that sees one of `goals`, not counting the placed one it starts from: empty when a placed
+/// location sees a goal already.
+fn search(
+    model: &ChainOfSight,
+    placed: &[LocationId],
+    goals: &[Point],
+    margin_m: f64,
+) -> Option<Vec<LocationId>> {
     let lattice = model.lattice();
     let range = model.params().sight_range_m;
-    if model.sees(model.start(), goal) {
+    let sees_goal = |id: LocationId| {
+        goals
+            .iter()
+            .any(|&g| model.links_to_fixed(lattice.point(id), g, margin_m))
+    };
+    if placed.iter().any(|&id| sees_goal(id)) {
         return Some(Vec::new());
     }
     let n = lattice.len();
@@ -105,12 +148,22 @@ fn search(model: &ChainOfSight, goal: Point, margin_m: f64) -> Option<Vec<Locati
             })
             .collect()
     };
-    let sees_goal = |id: LocationId| model.links_to_fixed(lattice.point(id), goal, margin_m);
+    // A placed location is a root: it is seen, and a chain from it stops before it.
     let mut parent: Vec<u32> = vec![u32::MAX; n];
     let mut seen = vec![false; n];
-    let mut frontier = linked_unseen(model.start(), &seen, true);
-    for id in &frontier {
+    for id in placed {
         seen[id.index()] = true;
+    }
+    let mut frontier = Vec::new();
+    let roots = std::iter::once((model.start(), true))
+        .chain(placed.iter().map(|&id| (lattice.point(id), false)));
+    for (root, fixed) in roots {
+        for id in linked_unseen(root, &seen, fixed) {
+            if !seen[id.index()] {
+                seen[id.index()] = true;
+                frontier.push(id);
+            }
+        }
     }
     while !frontier.is_empty() {
         if let Some(&end) = frontier.iter().find(|&&id| sees_goal(id)) {

@@ -252,19 +252,20 @@ impl ChainOfSight {
         )
     }
 
-    /// A robot's observation: its position, whether it sees the goal and the locations its
-    /// laser finds blocked. Computes the geodesic distance from the position to every
-    /// location once (on the lattice graph) and keeps it in the observation.
+    /// A robot's observation: its position, where the goal it sees stands (`None`: it sees
+    /// none) and the locations its laser finds blocked. Computes the geodesic distance from
+    /// the position to every location once (on the lattice graph) and keeps it in the
+    /// observation.
     pub fn observe(
         &self,
         position: Point,
-        sees_goal: bool,
+        goal_seen: Option<Point>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         let distance = self.graph.from_point(&self.lattice, &self.free, position);
         CosObservation::new(
             position,
-            sees_goal,
+            goal_seen,
             blocked,
             distance,
             self.params.distance_floor,
@@ -278,12 +279,12 @@ impl ChainOfSight {
         &self,
         previous: Option<&CosObservation>,
         position: Point,
-        sees_goal: bool,
+        goal_seen: Option<Point>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         match previous {
-            Some(p) if p.position() == position => p.with_sensing(sees_goal, blocked),
-            _ => self.observe(position, sees_goal, blocked),
+            Some(p) if p.position() == position => p.with_sensing(goal_seen, blocked),
+            _ => self.observe(position, goal_seen, blocked),
         }
     }
 }
@@ -323,6 +324,17 @@ impl AllocationModel for ChainOfSight {
                 .position()
                 .distance(self.lattice.point(LocationId(state as u32)))
                 <= self.lattice.spacing_m() / 2.0
+    }
+
+    /// Two roots compete only for the same goal: the other root's location must see the goal
+    /// this robot sees. Roots of different goals are branches of one tree.
+    fn roots_compete(&self, observation: &CosObservation, theirs: usize) -> bool {
+        match observation.goal_seen() {
+            Some(goal) if theirs < self.lattice.len() => {
+                self.sees(self.lattice.point(LocationId(theirs as u32)), goal)
+            }
+            _ => true,
+        }
     }
 
     fn root_rank(&self, state: usize) -> f32 {

@@ -14,7 +14,7 @@ use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
 #[derive(Debug, Clone)]
 pub struct CosObservation {
     position: Point,
-    sees_goal: bool,
+    goal_seen: Option<Point>,
     blocked: Vec<LocationId>,
     distance: Arc<[f32]>,
     distance_factor: Arc<[f32]>,
@@ -22,12 +22,12 @@ pub struct CosObservation {
     with_goal: Arc<OnceLock<Vec<f32>>>,
 }
 
-/// Equal perceptions: the position, the goal sighting, the blocked set and the distances
+/// Equal perceptions: the position, the goal seen, the blocked set and the distances
 /// (what is cached from them is not compared).
 impl PartialEq for CosObservation {
     fn eq(&self, other: &Self) -> bool {
         self.position == other.position
-            && self.sees_goal == other.sees_goal
+            && self.goal_seen == other.goal_seen
             && self.blocked == other.blocked
             && self.distance == other.distance
             && self.distance_factor == other.distance_factor
@@ -46,11 +46,12 @@ pub struct EvidenceParts {
 }
 
 impl CosObservation {
-    /// An observation from its parts; `distance` holds metres to every location
-    /// (`f32::INFINITY` unreachable) and `eps` is the distance factor's floor.
+    /// An observation from its parts: `goal_seen` is where the goal the robot sees stands
+    /// (`None`: it sees none), `distance` holds metres to every location (`f32::INFINITY`
+    /// unreachable) and `eps` is the distance factor's floor.
     pub fn new(
         position: Point,
-        sees_goal: bool,
+        goal_seen: Option<Point>,
         mut blocked: Vec<LocationId>,
         distance: Vec<f32>,
         eps: f64,
@@ -60,7 +61,7 @@ impl CosObservation {
         let distance_factor = distance_factor(&distance, eps as f32);
         CosObservation {
             position,
-            sees_goal,
+            goal_seen,
             blocked,
             distance: distance.into(),
             distance_factor: distance_factor.into(),
@@ -69,12 +70,16 @@ impl CosObservation {
     }
 
     /// The same position and distances with another goal sighting and blocked set.
-    pub fn with_sensing(&self, sees_goal: bool, mut blocked: Vec<LocationId>) -> CosObservation {
+    pub fn with_sensing(
+        &self,
+        goal_seen: Option<Point>,
+        mut blocked: Vec<LocationId>,
+    ) -> CosObservation {
         blocked.sort_unstable();
         blocked.dedup();
         CosObservation {
             position: self.position,
-            sees_goal,
+            goal_seen,
             blocked,
             distance: self.distance.clone(),
             distance_factor: self.distance_factor.clone(),
@@ -87,9 +92,14 @@ impl CosObservation {
         self.position
     }
 
-    /// Whether the robot sees the goal.
+    /// Whether the robot sees a goal.
     pub fn sees_goal(&self) -> bool {
-        self.sees_goal
+        self.goal_seen.is_some()
+    }
+
+    /// Where the goal the robot sees stands (with several goals, the one it saw first).
+    pub fn goal_seen(&self) -> Option<Point> {
+        self.goal_seen
     }
 
     /// Locations the robot found blocked, sorted.
@@ -116,7 +126,7 @@ impl CosObservation {
     ) -> EvidenceParts {
         let n = self.distance_factor.len();
         let mut goal = vec![1.0f32; n];
-        if self.sees_goal {
+        if self.sees_goal() {
             let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
             for (g, p) in goal.iter_mut().zip(lattice.points()) {
                 let d2 = p.distance(self.position).powi(2);
@@ -145,7 +155,7 @@ impl CosObservation {
         goal_term: bool,
         out: &mut [f32],
     ) {
-        let base: &[f32] = if self.sees_goal && goal_term {
+        let base: &[f32] = if self.sees_goal() && goal_term {
             self.with_goal.get_or_init(|| {
                 let s2 = 2.0 * params.sigma_goal_m * params.sigma_goal_m;
                 let goal = lattice.points().iter().map(|p| {
@@ -311,7 +321,7 @@ mod tests {
     fn occupancy_multiplies_one_minus_each_shared_belief_and_zeroes_blocked() {
         let obs = CosObservation::new(
             Point::default(),
-            false,
+            None,
             vec![LocationId(2)],
             vec![1.0; 3],
             0.01,
@@ -344,7 +354,7 @@ mod tests {
     #[test]
     fn sparse_beliefs_give_the_dense_occupancy_bit_for_bit_and_still_guard_underflow() {
         let n = 400;
-        let obs = CosObservation::new(Point::default(), false, vec![], vec![1.0; n], 0.01);
+        let obs = CosObservation::new(Point::default(), None, vec![], vec![1.0; n], 0.01);
         for rule in [OccupancyRule::Belief, OccupancyRule::Claim] {
             let dense: Vec<Distribution> =
                 (0..40).map(|k| peaked(n, 7 * k + 30, 12, false)).collect();
@@ -372,7 +382,7 @@ mod tests {
 
     #[test]
     fn the_claim_rule_rules_out_the_location_a_neighbour_most_believes_in() {
-        let obs = CosObservation::new(Point::default(), false, vec![], vec![1.0; 3], 0.01);
+        let obs = CosObservation::new(Point::default(), None, vec![], vec![1.0; 3], 0.01);
         let b = Distribution::from_weights(vec![0.5, 0.25, 0.25], None)
             .unwrap()
             .0;

@@ -31,11 +31,11 @@ fn minimal_chains_on_the_floor_need_two_to_five_robots() {
         ((38.5, 2.0), 5),
     ] {
         let goal = Point::new(goal.0, goal.1);
-        let c = minimal_chain(&m, goal).unwrap();
+        let c = minimal_chain(&m, &[goal]).unwrap();
         assert_eq!(c.len(), robots, "goal {goal:?}");
         // The locations really form a chain, and no shorter one exists among them.
         let pts: Vec<Point> = c.iter().map(|&id| m.lattice().point(id)).collect();
-        let found = chain(m.map(), START, goal, &pts, 8.0).unwrap();
+        let found = chain(m.map(), START, &[goal], &pts, 8.0).unwrap();
         assert_eq!(found.len(), robots);
     }
 }
@@ -50,18 +50,22 @@ fn baselines_assign_the_chain_and_the_optimum_is_no_worse_than_greedy() {
         Point::new(10.0, 9.0),
         Point::new(35.0, 15.0),
     ];
-    let best = optimal_assignment(&m, goal, &robots).unwrap();
-    let greedy = greedy_assignment(&m, goal, &robots).unwrap();
+    let best = optimal_assignment(&m, &[goal], &robots).unwrap();
+    let greedy = greedy_assignment(&m, &[goal], &robots).unwrap();
     assert_eq!(best.targets.iter().flatten().count(), 3);
     assert!(best.total_m <= greedy.total_m + 1e-9);
-    assert!(optimal_assignment(&m, goal, &robots[..2]).is_err());
+    assert!(optimal_assignment(&m, &[goal], &robots[..2]).is_err());
 }
 
 #[test]
 fn local_evidence_is_the_product_of_its_parts() {
     let m = model();
     let blocked = vec![LocationId(5)];
-    let obs = m.observe(Point::new(10.0, 10.0), true, blocked);
+    let obs = m.observe(
+        Point::new(10.0, 10.0),
+        Some(Point::new(12.0, 10.0)),
+        blocked,
+    );
     let b = Distribution::uniform(m.states());
     let mut out = vec![0.0; m.states()];
     m.local_evidence(&obs, &[&b], &mut out);
@@ -121,7 +125,8 @@ fn a_start_in_a_wall_or_off_the_map_is_an_error() {
 fn the_margin_costs_a_robot_only_where_a_link_grazes_the_edge() {
     let m = model();
     let len = |goal: (f64, f64), margin: f64| {
-        mrbp_cos::minimal_chain_with_margin(&m, Point::new(goal.0, goal.1), margin).map(|c| c.len())
+        mrbp_cos::minimal_chain_with_margin(&m, &[Point::new(goal.0, goal.1)], margin)
+            .map(|c| c.len())
     };
     for goal in [
         (13.0, 15.0),
@@ -142,8 +147,8 @@ fn a_robot_stands_at_the_location_within_half_a_spacing() {
     let m = model();
     let id = m.lattice().nearest(Point::new(10.0, 10.0)).unwrap();
     let at = m.lattice().point(id);
-    let near = m.observe(Point::new(at.x + 0.2, at.y), false, vec![]);
-    let off = m.observe(Point::new(at.x + 0.3, at.y), false, vec![]);
+    let near = m.observe(Point::new(at.x + 0.2, at.y), None, vec![]);
+    let off = m.observe(Point::new(at.x + 0.3, at.y), None, vec![]);
     assert!(m.stands_at(&near, id.index()));
     assert!(!m.stands_at(&off, id.index()));
     assert!(!m.stands_at(&near, m.states()));

@@ -143,7 +143,7 @@ fn following_fewest_links_targets_from_the_goal_builds_a_minimal_chain() {
         for gx in (3..31).step_by(4) {
             for gy in (3..21).step_by(3) {
                 let goal = Point::new(gx as f64 + 0.25, gy as f64 + 0.25);
-                let Some(chain) = minimal_chain(&fewest, goal) else {
+                let Some(chain) = minimal_chain(&fewest, &[goal]) else {
                     continue;
                 };
                 let Some(&end) = chain.last() else {

@@ -628,7 +628,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let keeps_stage = rules.recruits_keep_stage
             && matches!(self.role, Role::Recruit { .. })
             && predecessor.is_some();
-        let outranked = rules.single_root && self.outranked();
+        let outranked = rules.single_root && self.outranked(observation);
         if self.model.is_root(observation) && !keeps_stage && !outranked {
             return Role::Root;
         }
@@ -665,13 +665,15 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .unwrap_or(self.config.neighbour_timeout)
     }
 
-    /// Whether a neighbour that declares itself a root ranks better than this node would.
-    fn outranked(&self) -> bool {
+    /// Whether a neighbour that declares itself a root, and competes with this node's
+    /// `observation` for it, ranks better than this node would.
+    fn outranked(&self, observation: &M::Observation) -> bool {
         let rank = |state: Option<usize>| state.map_or(f32::INFINITY, |s| self.model.root_rank(s));
         let mine = (rank(self.allocation), self.id);
         self.neighbours.iter().any(|(&j, n)| {
             n.stage == Some(0)
-                && n.allocation.is_some()
+                && n.allocation
+                    .is_some_and(|s| self.model.roots_compete(observation, s))
                 && rank(n.allocation)
                     .total_cmp(&mine.0)
                     .then(j.cmp(&mine.1))

@@ -48,7 +48,7 @@ fn scene() -> &'static (Arc<ChainOfSight>, Vec<CosObservation>) {
         let goal = point(GOAL);
         let observations = POSITIONS
             .iter()
-            .map(|&p| model.observe(point(p), model.sees(point(p), goal), vec![]))
+            .map(|&p| model.observe(point(p), model.sees(point(p), goal).then_some(goal), vec![]))
             .collect();
         (Arc::new(model), observations)
     })
@@ -84,7 +84,7 @@ fn allocation_chain(allocations: &[Option<usize>]) -> Option<Vec<usize>> {
     let model = &scene().0;
     let (robots, points) = allocated(allocations);
     let range = model.params().sight_range_m;
-    chain(model.map(), point(START), point(GOAL), &points, range)
+    chain(model.map(), point(START), &[point(GOAL)], &points, range)
         .map(|c| c.into_iter().map(|k| robots[k]).collect())
 }
 
@@ -93,7 +93,7 @@ fn allocation_cuts(allocations: &[Option<usize>]) -> Vec<usize> {
     let model = &scene().0;
     let (robots, points) = allocated(allocations);
     let range = model.params().sight_range_m;
-    cut_vertices(model.map(), point(START), point(GOAL), &points, range)
+    cut_vertices(model.map(), point(START), &[point(GOAL)], &points, range)
         .into_iter()
         .map(|k| robots[k])
         .collect()

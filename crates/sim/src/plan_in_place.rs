@@ -153,8 +153,8 @@ impl<'a> Planner<'a> {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
                 let id = RobotId(i as u32);
                 let mut node = Node::new(id, params.node_config(seed), model.clone(), t0)?;
-                let sees_goal = model.sees(p, scenario.goal);
-                node.observe(t0, model.observe(p, sees_goal, Vec::new()));
+                let goal_seen = scenario.goals.iter().copied().find(|&g| model.sees(p, g));
+                node.observe(t0, model.observe(p, goal_seen, Vec::new()));
                 Ok(node)
             })
             .collect::<Result<Vec<_>, ConfigError>>()?;
@@ -239,7 +239,7 @@ impl<'a> Planner<'a> {
         chain(
             self.model.map(),
             s.start,
-            s.goal,
+            &s.goals,
             points,
             s.mrbp.sight_range,
         )
@@ -275,7 +275,7 @@ impl<'a> Planner<'a> {
                 self.later_held as f64 / self.later as f64
             },
             first_chain: self.first_chain,
-            minimal_chain_robots: minimal_chain(self.model, self.scenario.goal).map(|c| c.len()),
+            minimal_chain_robots: minimal_chain(self.model, &self.scenario.goals).map(|c| c.len()),
             degenerate_updates: self.degenerate_updates,
         };
         let beliefs = self.nodes.iter().map(snapshot).collect();

@@ -21,7 +21,7 @@
 //! let world = World::new(scenario.map.clone(), scenario.mrbp.world_config(), &scenario.poses)?;
 //! let config = scenario.mrbp.node_config(7);
 //! let mut robot: Robot<u32> = Robot::new(RobotId(0), config, model, Instant::ZERO, 0.5)?;
-//! robot.sense(Instant::ZERO, world.pose(0), world.sees(0, scenario.goal), &world.scan(0));
+//! robot.sense(Instant::ZERO, world.pose(0), world.goal_seen(0, &scenario.goals), &world.scan(0));
 //! // Its first observation gives it an allocation: a target to drive to.
 //! let mut targets = std::iter::from_fn(|| robot.poll_event())
 //!     .filter(|e| matches!(e, RobotEvent::Target(_)));
@@ -83,7 +83,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
 
     /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
     /// node gets an observation when one is due.
-    pub fn sense(&mut self, now: Instant, pose: Pose, sees_goal: bool, scan: &LaserScan) {
+    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<Point>, scan: &LaserScan) {
         let now_us = now.as_micros();
         if now_us < self.next_observe_us {
             return;
@@ -95,7 +95,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             &self.model,
             previous,
             pose,
-            sees_goal,
+            goal_seen,
             scan,
             &mut self.blocked,
             t,

@@ -86,8 +86,13 @@ pub struct ScenarioFile {
     pub map: PathBuf,
     /// The start location `[x, y]`, metres.
     pub start: [f64; 2],
-    /// The goal object `[x, y]`, metres.
-    pub goal: [f64; 2],
+    /// The goal object `[x, y]`, metres (give this or `goals`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<[f64; 2]>,
+    /// Several goal objects `[[x, y], ...]`, metres: the robots link the start to every one
+    /// of them (give this or `goal`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub goals: Vec<[f64; 2]>,
     /// Seed of every random choice of the run.
     #[serde(default)]
     pub seed: u64,
@@ -179,8 +184,8 @@ pub struct Scenario {
     pub radio: RadioConfig,
     /// The start location.
     pub start: Point,
-    /// The goal object.
-    pub goal: Point,
+    /// The goal objects (at least one), in the file's order.
+    pub goals: Vec<Point>,
     /// Every robot's initial pose, in id order.
     pub poses: Vec<Pose>,
     /// Checked faults.
@@ -264,7 +269,7 @@ impl Scenario {
             ));
         }
         let start = checked_point(&map, file.start, "start").map_err(|r| field("start", r))?;
-        let goal = checked_point(&map, file.goal, "goal").map_err(|r| field("goal", r))?;
+        let goals = checked_goals(&map, &file).map_err(|(name, reason)| field(&name, reason))?;
         if file.team.robots == 0 {
             return Err(field(
                 "team.robots",
@@ -300,7 +305,7 @@ impl Scenario {
             mrbp: file.mrbp,
             radio: file.radio,
             start,
-            goal,
+            goals,
             poses,
             faults,
         })
@@ -339,14 +344,20 @@ impl Scenario {
             cache_dir,
         )
         .map_err(|e| field("start", e.to_string()))?;
-        if minimal_chain(&model, self.goal).is_none() {
-            return Err(field(
-                "goal",
-                format!(
-                    "no chain of sight from the start can reach the goal ({}, {}) with sight range {} m",
-                    self.goal.x, self.goal.y, self.mrbp.sight_range
-                ),
-            ));
+        for (i, &goal) in self.goals.iter().enumerate() {
+            if minimal_chain(&model, &[goal]).is_none() {
+                let name = match self.goals.len() {
+                    1 => "goal".to_owned(),
+                    _ => format!("goals[{i}]"),
+                };
+                return Err(field(
+                    &name,
+                    format!(
+                        "no chain of sight from the start can reach the goal ({}, {}) with sight range {} m",
+                        goal.x, goal.y, self.mrbp.sight_range
+                    ),
+                ));
+            }
         }
         Ok(model)
     }
@@ -358,7 +369,14 @@ impl Scenario {
         let file = ScenarioFile {
             map: std::fs::canonicalize(&self.map_file).unwrap_or_else(|_| self.map_file.clone()),
             start: [self.start.x, self.start.y],
-            goal: [self.goal.x, self.goal.y],
+            goal: match self.goals.as_slice() {
+                [one] => Some([one.x, one.y]),
+                _ => None,
+            },
+            goals: match self.goals.as_slice() {
+                [_] => Vec::new(),
+                several => several.iter().map(|g| [g.x, g.y]).collect(),
+            },
             seed: self.seed,
             duration_s: self.duration_s,
             team: TeamFile {
@@ -371,6 +389,28 @@ impl Scenario {
         };
         // A ScenarioFile holds only strings, numbers, arrays and tables: it always serialises.
         toml::to_string_pretty(&file).unwrap_or_default()
+    }
+}
+
+/// The goals of `goal` or `goals`, each checked; an error names the field.
+fn checked_goals(map: &GridMap, file: &ScenarioFile) -> Result<Vec<Point>, (String, String)> {
+    match (file.goal, file.goals.as_slice()) {
+        (Some(_), [_, ..]) => Err(("goals".into(), "give `goal` or `goals`, not both".into())),
+        (None, []) => Err((
+            "goal".into(),
+            "missing: give `goal = [x, y]` or `goals = [[x, y], ...]`".into(),
+        )),
+        (Some(goal), []) => Ok(vec![
+            checked_point(map, goal, "goal").map_err(|r| ("goal".into(), r))?
+        ]),
+        (None, several) => several
+            .iter()
+            .enumerate()
+            .map(|(i, &g)| {
+                let name = format!("goals[{i}]");
+                checked_point(map, g, "goal").map_err(|r| (name, r))
+            })
+            .collect(),
     }
 }
 

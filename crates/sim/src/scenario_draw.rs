@@ -148,7 +148,7 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
         for _ in 0..GOALS_PER_START {
             tried += 1;
             let goal = map.center_of(map.cell_at(map_free[rng.random_range(0..map_free.len())]));
-            let Some(chain) = minimal_chain(&model, goal) else {
+            let Some(chain) = minimal_chain(&model, &[goal]) else {
                 continue;
             };
             if !accept(chain.len()) {

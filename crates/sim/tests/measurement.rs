@@ -16,7 +16,7 @@ fn a_standing_chain_forms_after_the_hold_time_and_the_cut_vertex_kill_breaks_it(
     let source = ScenarioSource::read(&path).unwrap();
     let mut scenario = source.resolve(source.file.clone()).unwrap();
     let model = Arc::new(scenario.model(None).unwrap());
-    let chain = minimal_chain(&model, scenario.goal).expect("paper-3 has a chain");
+    let chain = minimal_chain(&model, &scenario.goals).expect("paper-3 has a chain");
     assert!(chain.len() >= 2, "a chain with a cut vertex to kill");
     // The chain's robots at its locations, from the start side; one spare at the start.
     let mut file = source.file.clone();

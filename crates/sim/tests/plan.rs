@@ -26,7 +26,7 @@ fn a_plan_reports_allocations_whose_chain_check_it_can_back_up_and_repeats_itsel
         .iter()
         .map(|p| Point::new(p.allocated[0], p.allocated[1]))
         .collect();
-    let found = chain(&s.map, s.start, s.goal, &allocated, s.mrbp.sight_range);
+    let found = chain(&s.map, s.start, &s.goals, &allocated, s.mrbp.sight_range);
     assert_eq!(r.chain_valid, found.is_some());
     assert_eq!(
         r.chain,

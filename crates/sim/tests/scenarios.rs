@@ -44,10 +44,10 @@ fn the_paper_scenarios_load_and_their_first_robot_sees_the_goal() {
         assert_eq!(s.poses.len(), 5, "paper-{k}");
         let model = s.model(None).unwrap();
         assert!(
-            model.sees(s.poses[0].position(), s.goal),
+            model.sees(s.poses[0].position(), s.goals[0]),
             "paper-{k}: robot 0 must see the goal"
         );
-        let chain = minimal_chain(&model, s.goal).unwrap();
+        let chain = minimal_chain(&model, &s.goals).unwrap();
         assert_eq!(chain.len(), want, "paper-{k}: minimal chain");
     }
 }
@@ -227,7 +227,7 @@ fn the_resolved_scenario_reads_back_as_the_same_scenario_from_anywhere() {
     assert_eq!(again.poses, s.poses);
     assert_eq!(again.seed, 6);
     assert_eq!(again.mrbp, s.mrbp);
-    assert_eq!((again.start, again.goal), (s.start, s.goal));
+    assert_eq!((again.start, &again.goals), (s.start, &s.goals));
 }
 
 #[test]
@@ -258,11 +258,11 @@ fn a_scenario_drawn_on_a_generated_floor_loads_and_needs_the_chain_it_was_drawn_
         assert!((5..=8).contains(&scenario.poses.len()));
         assert!(scenario.poses.len() >= drawn.chain_robots);
         let model = scenario.model(None).unwrap();
-        let chain = minimal_chain(&model, scenario.goal).unwrap();
+        let chain = minimal_chain(&model, &scenario.goals).unwrap();
         assert_eq!(chain.len(), drawn.chain_robots);
         assert!((3..=5).contains(&chain.len()));
         let seer = scenario.poses[0];
-        assert!(model.sees(Point::new(seer.x, seer.y), scenario.goal));
+        assert!(model.sees(Point::new(seer.x, seer.y), scenario.goals[0]));
     }
 }
 

@@ -82,7 +82,7 @@ fn a_baseline_that_cannot_assign_says_why_instead_of_running_a_trial() {
 #[test]
 fn a_baseline_that_plans_with_a_smaller_margin_says_so() {
     let mut s = scenario(0, 5.0);
-    s.goal = mrbp_cos::Point::new(21.0, 15.0);
+    s.goals = vec![mrbp_cos::Point::new(21.0, 15.0)];
     s.poses.truncate(2);
     let model = Arc::new(s.model(None).unwrap());
     let options = TrialOptions {

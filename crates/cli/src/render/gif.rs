@@ -13,7 +13,7 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::MapFigure;
 use super::gif_palette::{Quantizer, TRANSPARENT};
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site, draw_time, label_robot};
+use super::markers::{chain_paths, draw_chain, draw_robot, draw_site, draw_time, label_robot};
 use super::style::Style;
 use super::view::MapView;
 
@@ -24,12 +24,12 @@ pub const GIF_MAX_HEIGHT: u32 = 480;
 
 /// Records the frames of a run and writes them as a looping GIF.
 pub struct GifRecorder {
-    /// The map with start and goal, painted once.
+    /// The map with start and goals, painted once.
     background: Canvas,
     view: MapView,
     style: Style,
     start: Point,
-    goal: Point,
+    goals: Vec<Point>,
     quantizer: Quantizer,
     /// Palette indices of the previous frame, for the difference.
     previous: Option<Vec<u8>>,
@@ -39,18 +39,20 @@ pub struct GifRecorder {
 }
 
 impl GifRecorder {
-    /// A recorder for runs on `map` from `start` to `goal`, showing each frame for
+    /// A recorder for runs on `map` from `start` to `goals`, showing each frame for
     /// `frame_delay` (rounded to GIF's hundredths of a second, at least one).
     pub fn new(
         map: &GridMap,
         start: Point,
-        goal: Point,
+        goals: &[Point],
         frame_delay: Duration,
     ) -> anyhow::Result<Self> {
         let mut fig = MapFigure::new(map, GIF_MAX_WIDTH, GIF_MAX_HEIGHT, false);
         let (view, style) = (fig.view, fig.style);
         draw_site(&mut fig.canvas, view.px(start), Rgb::START, "S", &style);
-        draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+        for &goal in goals {
+            draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+        }
         let background = fig.into_canvas();
         let quantizer = Quantizer::new();
         let (w, h) = gif_size(&background)?;
@@ -65,7 +67,7 @@ impl GifRecorder {
             view,
             style,
             start,
-            goal,
+            goals: goals.to_vec(),
             quantizer,
             previous: None,
             encoder,
@@ -132,11 +134,10 @@ impl GifRecorder {
         let mut canvas = self.background.clone();
         if let Some(chain) = chain {
             let positions: Vec<Point> = poses.iter().map(|&(p, _)| p).collect();
-            let points: Vec<_> = chain_points(self.start, self.goal, chain, &positions)
-                .into_iter()
-                .map(|p| view.px(p))
-                .collect();
-            draw_chain(&mut canvas, &points, style);
+            for line in chain_paths(self.start, &self.goals, chain, &positions) {
+                let points: Vec<_> = line.into_iter().map(|p| view.px(p)).collect();
+                draw_chain(&mut canvas, &points, style);
+            }
         }
         for (i, &(p, heading)) in poses.iter().enumerate() {
             let is_alive = alive.get(i).copied().unwrap_or(true);
@@ -262,7 +263,7 @@ mod tests {
     fn every_robot_is_labelled_with_its_number_beside_its_disc() {
         let map = floor();
         let delay = Duration::from_millis(100);
-        let gif = GifRecorder::new(&map, Point::new(2.0, 2.0), Point::new(60.0, 28.0), delay)
+        let gif = GifRecorder::new(&map, Point::new(2.0, 2.0), &[Point::new(60.0, 28.0)], delay)
             .expect("a recorder");
         let at = Point::new(30.0, 16.0);
         let (with, alone) = (
@@ -286,8 +287,9 @@ mod tests {
     fn record(frames: usize) -> (Vec<u8>, Vec<Vec<u8>>) {
         let map = floor();
         let delay = Duration::from_millis(100);
-        let mut gif = GifRecorder::new(&map, Point::new(2.0, 2.0), Point::new(60.0, 28.0), delay)
-            .expect("a recorder");
+        let mut gif =
+            GifRecorder::new(&map, Point::new(2.0, 2.0), &[Point::new(60.0, 28.0)], delay)
+                .expect("a recorder");
         let mut expected = Vec::new();
         for k in 0..frames {
             let t = k as f64 * 0.5;
@@ -333,7 +335,7 @@ mod tests {
     fn finishing_into_a_missing_directory_names_the_path() {
         let map = GridMap::new(4, 4, 1.0, Point::default(), vec![false; 16]).expect("a grid");
         let p = Point::new(1.0, 1.0);
-        let gif = GifRecorder::new(&map, p, p, Duration::from_millis(50)).expect("a recorder");
+        let gif = GifRecorder::new(&map, p, &[p], Duration::from_millis(50)).expect("a recorder");
         let err = gif.finish(Path::new("no-such-dir/run.gif")).unwrap_err();
         assert!(format!("{err:#}").contains("no-such-dir/run.gif"));
     }

@@ -87,13 +87,44 @@ pub fn label_robot(canvas: &mut Canvas, at: Px, index: usize, style: &Style) {
     canvas.label(x, y, &index.to_string(), 1, Rgb::CHAIN, Rgb::WHITE);
 }
 
-/// The chain's vertices: `start`, `positions[i]` for each robot index `i` of `chain` (indices
-/// without a position are skipped), then `goal`.
-pub fn chain_points(start: Point, goal: Point, chain: &[usize], positions: &[Point]) -> Vec<Point> {
-    let robots = chain.iter().filter_map(|&i| positions.get(i).copied());
-    std::iter::once(start)
-        .chain(robots)
-        .chain(std::iter::once(goal))
+/// The chain as polylines from the start, one per goal, through `positions[i]` for each
+/// robot index `i` of `chain` (indices without a position are skipped). With one goal the
+/// chain's own order is the line. With several, the chain lists a tree without its edges: a
+/// robot is drawn linked to the nearest of the start and the robots listed before it (the
+/// tree's breadth-first order puts its parent there, and the parent is most often the
+/// nearest), a goal to the nearest of them all.
+pub fn chain_paths(
+    start: Point,
+    goals: &[Point],
+    chain: &[usize],
+    positions: &[Point],
+) -> Vec<Vec<Point>> {
+    let vertices: Vec<Point> = std::iter::once(start)
+        .chain(chain.iter().filter_map(|&i| positions.get(i).copied()))
+        .collect();
+    if let [goal] = goals {
+        let mut line = vertices;
+        line.push(*goal);
+        return vec![line];
+    }
+    let nearest = |p: Point, among: &[Point]| {
+        (0..among.len()).min_by(|&a, &b| p.distance(among[a]).total_cmp(&p.distance(among[b])))
+    };
+    let parent: Vec<Option<usize>> = (0..vertices.len())
+        .map(|k| nearest(vertices[k], &vertices[..k]))
+        .collect();
+    goals
+        .iter()
+        .map(|&goal| {
+            let mut line = vec![goal];
+            let mut at = nearest(goal, &vertices);
+            while let Some(k) = at {
+                line.push(vertices[k]);
+                at = parent[k];
+            }
+            line.reverse();
+            line
+        })
         .collect()
 }
 
@@ -113,8 +144,27 @@ mod tests {
         let start = Point::new(0.0, 0.0);
         let goal = Point::new(9.0, 9.0);
         let robots = [Point::new(1.0, 1.0), Point::new(2.0, 2.0)];
-        let points = chain_points(start, goal, &[1, 7, 0], &robots);
-        assert_eq!(points, vec![start, robots[1], robots[0], goal]);
+        let lines = chain_paths(start, &[goal], &[1, 7, 0], &robots);
+        assert_eq!(lines, vec![vec![start, robots[1], robots[0], goal]]);
+    }
+
+    #[test]
+    fn a_tree_is_drawn_as_one_line_per_goal_through_the_nearest_earlier_robot() {
+        let start = Point::new(0.0, 0.0);
+        let robots = [
+            Point::new(4.0, 0.0),
+            Point::new(8.0, 0.0),
+            Point::new(4.0, 4.0),
+        ];
+        let (east, north) = (Point::new(12.0, 0.0), Point::new(4.0, 8.0));
+        let lines = chain_paths(start, &[east, north], &[0, 1, 2], &robots);
+        assert_eq!(
+            lines,
+            vec![
+                vec![start, robots[0], robots[1], east],
+                vec![start, robots[0], robots[2], north],
+            ]
+        );
     }
 
     #[test]

@@ -1,4 +1,4 @@
-//! `plan.png`: the map, the start and goal, the robots, where each is allocated, and the chain.
+//! `plan.png`: the map, the start and goals, the robots, where each is allocated, and the chain.
 
 use mrbp_cos::{GridMap, Point};
 
@@ -6,7 +6,7 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::{MapFigure, PNG_MAX_HEIGHT, PNG_MAX_WIDTH};
 use super::legend::LegendItem;
-use super::markers::{chain_points, draw_allocation, draw_chain, draw_robot, draw_site};
+use super::markers::{chain_paths, draw_allocation, draw_chain, draw_robot, draw_site};
 
 /// Draws a plan: robot `i` stands at `robots[i]` and is allocated to `allocations[i]` (a dashed
 /// line joins them); `chain` lists robot indices from start to goal and is drawn through the
@@ -14,7 +14,7 @@ use super::markers::{chain_points, draw_allocation, draw_chain, draw_robot, draw
 pub fn render_plan(
     map: &GridMap,
     start: Point,
-    goal: Point,
+    goals: &[Point],
     robots: &[Point],
     allocations: &[Point],
     chain: Option<&[usize]>,
@@ -25,11 +25,10 @@ pub fn render_plan(
         .map(|i| allocations.get(i).copied().unwrap_or(robots[i]))
         .collect();
     if let Some(chain) = chain {
-        let points: Vec<_> = chain_points(start, goal, chain, &targets)
-            .into_iter()
-            .map(|p| view.px(p))
-            .collect();
-        draw_chain(&mut fig.canvas, &points, &style);
+        for line in chain_paths(start, goals, chain, &targets) {
+            let points: Vec<_> = line.into_iter().map(|p| view.px(p)).collect();
+            draw_chain(&mut fig.canvas, &points, &style);
+        }
     }
     for (i, (&robot, &target)) in robots.iter().zip(allocations).enumerate() {
         let color = robot_color(i);
@@ -39,7 +38,9 @@ pub fn render_plan(
         draw_allocation(&mut fig.canvas, b, color, &style);
     }
     draw_site(&mut fig.canvas, view.px(start), Rgb::START, "S", &style);
-    draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+    for &goal in goals {
+        draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+    }
     for (i, &robot) in robots.iter().enumerate() {
         draw_robot(
             &mut fig.canvas,
@@ -72,7 +73,7 @@ mod tests {
         let (start, goal) = (Point::new(1.0, 1.0), Point::new(19.0, 9.0));
         let robots = [Point::new(5.0, 5.0), Point::new(15.0, 2.0)];
         let allocations = [Point::new(8.0, 6.0), Point::new(12.0, 7.0)];
-        let canvas = render_plan(&map, start, goal, &robots, &allocations, Some(&[0, 1]));
+        let canvas = render_plan(&map, start, &[goal], &robots, &allocations, Some(&[0, 1]));
         let view = MapFigure::new(&map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true).view;
         let at = |p: Point| {
             let (x, y) = view.px(p);
@@ -92,7 +93,7 @@ mod tests {
         let map =
             GridMap::new(30, 30, 0.1, Point::default(), vec![false; 900]).expect("a valid grid");
         let p = Point::new(1.5, 1.5);
-        let draw = || render_plan(&map, p, p, &[p], &[p], None);
+        let draw = || render_plan(&map, p, &[p], &[p], &[p], None);
         assert_eq!(draw().pixels(), draw().pixels());
     }
 }

@@ -8,7 +8,7 @@ use super::canvas::Canvas;
 use super::color::{robot_color, Rgb};
 use super::figure::{MapFigure, PNG_MAX_HEIGHT, PNG_MAX_WIDTH};
 use super::legend::LegendItem;
-use super::markers::{chain_points, draw_chain, draw_robot, draw_site, draw_time, label_robot};
+use super::markers::{chain_paths, draw_chain, draw_robot, draw_site, draw_time, label_robot};
 use super::shapes::Px;
 use super::style::Style;
 
@@ -17,8 +17,8 @@ use super::style::Style;
 pub struct RunPicture<'a> {
     /// The start.
     pub start: Point,
-    /// The goal.
-    pub goal: Point,
+    /// The goals.
+    pub goals: &'a [Point],
     /// `trajectories[i]` is robot `i`'s path, oldest first.
     pub trajectories: &'a [Vec<Point>],
     /// Whether each robot was alive at the end (missing entries count as alive).
@@ -45,17 +45,18 @@ pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
             canvas.ring(first, style.robot_r / 2.0, style.thin_w, color);
         }
     }
-    let chain_px = |chain: &[usize], positions: &[Point]| -> Vec<Px> {
-        chain_points(run.start, run.goal, chain, positions)
+    let chain_px = |chain: &[usize], positions: &[Point]| -> Vec<Vec<Px>> {
+        chain_paths(run.start, run.goals, chain, positions)
             .into_iter()
-            .map(|p| view.px(p))
+            .map(|line| line.into_iter().map(|p| view.px(p)).collect())
             .collect()
     };
     if let Some(formed) = run.formed {
-        let points = chain_px(&formed.robots, &formed.positions);
-        canvas.polyline(&points, formed_width(&style), Rgb::FORMED);
-        for p in &points[1..points.len() - 1] {
-            canvas.ring(*p, style.robot_r, style.thin_w + 1.0, Rgb::FORMED);
+        for points in chain_px(&formed.robots, &formed.positions) {
+            canvas.polyline(&points, formed_width(&style), Rgb::FORMED);
+            for p in &points[1..points.len() - 1] {
+                canvas.ring(*p, style.robot_r, style.thin_w + 1.0, Rgb::FORMED);
+            }
         }
     }
     let finals: Vec<Point> = run
@@ -64,10 +65,14 @@ pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
         .map(|path| path.last().copied().unwrap_or(run.start))
         .collect();
     if let Some(chain) = run.end_chain {
-        draw_chain(canvas, &chain_px(chain, &finals), &style);
+        for points in chain_px(chain, &finals) {
+            draw_chain(canvas, &points, &style);
+        }
     }
     draw_site(canvas, view.px(run.start), Rgb::START, "S", &style);
-    draw_site(canvas, view.px(run.goal), Rgb::GOAL, "G", &style);
+    for &goal in run.goals {
+        draw_site(canvas, view.px(goal), Rgb::GOAL, "G", &style);
+    }
     for (i, path) in run.trajectories.iter().enumerate() {
         if let Some(&last) = path.last() {
             let is_alive = run.alive.get(i).copied().unwrap_or(true);
@@ -128,7 +133,7 @@ mod tests {
         ];
         let run = RunPicture {
             start: Point::new(1.0, 1.0),
-            goal: Point::new(19.0, 9.0),
+            goals: &[Point::new(19.0, 9.0)],
             trajectories: &paths,
             alive: &[true, false],
             end_chain: None,
@@ -163,7 +168,7 @@ mod tests {
                 &map,
                 &RunPicture {
                     start,
-                    goal,
+                    goals: &[goal],
                     trajectories: &paths,
                     alive: &[true],
                     end_chain: Some(&[0]),

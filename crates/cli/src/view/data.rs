@@ -1,4 +1,4 @@
-//! The one JSON document the page draws from (`/data`): the [`Scene`] (map, start, goal,
+//! The one JSON document the page draws from (`/data`): the [`Scene`] (map, start, goals,
 //! ranges, lattice, colours) and the run's frames, events and belief samples. A replay reads them
 //! from a run folder; a live view sends the scene first and the rest in chunks of the same
 //! shape as they happen.
@@ -22,7 +22,7 @@ pub struct Scene {
     live: bool,
     map: MapLayer,
     start: [f64; 2],
-    goal: [f64; 2],
+    goals: Vec<[f64; 2]>,
     sight_range_m: f64,
     radio_range_m: Option<f64>,
     duration_s: f64,
@@ -71,7 +71,7 @@ impl Scene {
                 occupied: base64(&cells),
             },
             start: [scenario.start.x, scenario.start.y],
-            goal: [scenario.goal.x, scenario.goal.y],
+            goals: scenario.goals.iter().map(|g| [g.x, g.y]).collect(),
             sight_range_m: scenario.mrbp.sight_range,
             radio_range_m: scenario.radio.range_m,
             duration_s: scenario.duration_s,

@@ -75,7 +75,7 @@ struct RobotProcess {
     /// The map and the robots' radius, to tell robots from walls in a scan.
     map: GridMap,
     radius_m: f64,
-    sees_goal: bool,
+    goal_seen: Option<Point>,
     /// Where the world last put this robot, where its routes are planned from.
     position: Point,
     next_status_us: u64,
@@ -136,7 +136,7 @@ impl RobotProcess {
             seen_beams: SeenCache::default(),
             map: scenario.map.clone(),
             radius_m: world.radius_m,
-            sees_goal: false,
+            goal_seen: None,
             position: scenario
                 .poses
                 .get(config.id as usize)
@@ -266,12 +266,12 @@ impl RobotProcess {
                 time_us,
                 pose,
                 scan,
-                sees_goal,
+                goal_seen,
             } => self.sense(
                 time_us,
                 Pose::new(pose[0], pose[1], pose[2]),
                 scan,
-                sees_goal,
+                goal_seen.map(|[x, y]| Point::new(x, y)),
             ),
             ToRobot::Deliver { from, payload } => self.mrbp_datagram(Peer::Robot(from), &payload),
             ToRobot::Shutdown { token } => match (&self.config.control_token, token) {
@@ -287,7 +287,7 @@ impl RobotProcess {
         time_us: u64,
         pose: Pose,
         scan: Option<crate::protocol::Scan>,
-        sees_goal: bool,
+        goal_seen: Option<Point>,
     ) {
         if !self.phase.fresh(time_us) {
             // An older sensing overtaken by a newer one: the clock never goes back.
@@ -310,7 +310,7 @@ impl RobotProcess {
             let beams = &mut self.seen_beams;
             self.seen = robots_seen_reusing(&self.map, pose, &scan, self.radius_m, beams);
             self.scan = Some(scan);
-            self.sees_goal = sees_goal;
+            self.goal_seen = goal_seen;
         }
         let Some(scan) = self.scan.clone() else {
             self.tell_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
@@ -318,7 +318,7 @@ impl RobotProcess {
         };
         if let Phase::Running { robot, .. } = &mut self.phase {
             if robot.observation_due(now) {
-                robot.sense(now, pose, self.sees_goal, &scan);
+                robot.sense(now, pose, self.goal_seen, &scan);
                 self.drain();
             }
         }

@@ -377,7 +377,10 @@ impl<'a> WorldServer<'a> {
             let sense = ToRobot::Sense {
                 time_us: self.world.time_us(),
                 pose: [p.x, p.y, p.theta],
-                sees_goal: scan_due && self.world.sees(i, self.scenario.goal),
+                goal_seen: scan_due
+                    .then(|| self.world.goal_seen(i, &self.scenario.goals))
+                    .flatten()
+                    .map(|g| [g.x, g.y]),
                 scan,
             };
             let len = self.send(i, &sense);

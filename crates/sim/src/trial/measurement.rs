@@ -27,7 +27,7 @@ pub const SAMPLE_PERIOD_S: f64 = 0.1;
 pub struct Measurement {
     model: Arc<ChainOfSight>,
     start: Point,
-    goal: Point,
+    goals: Vec<Point>,
     sight_range_m: f64,
     sample_every: u64,
     frame_every: Option<u64>,
@@ -90,7 +90,7 @@ impl Measurement {
         Self {
             model,
             start: scenario.start,
-            goal: scenario.goal,
+            goals: scenario.goals.clone(),
             sight_range_m: scenario.mrbp.sight_range,
             sample_every: every(SAMPLE_PERIOD_S),
             frame_every: frame_period_s.map(every),
@@ -321,7 +321,7 @@ impl Measurement {
         chain(
             self.model.map(),
             self.start,
-            self.goal,
+            &self.goals,
             points,
             self.sight_range_m,
         )
@@ -351,7 +351,7 @@ impl Measurement {
         cut_vertex_victim(
             self.model.map(),
             self.start,
-            self.goal,
+            &self.goals,
             self.sight_range_m,
             &robots,
             &chain,

@@ -54,13 +54,13 @@ impl Method {
     pub fn baseline_targets(
         self,
         model: &ChainOfSight,
-        goal: Point,
+        goals: &[Point],
         positions: &[Point],
     ) -> Result<Option<BaselinePlan>, AssignmentError> {
         let assignment = match self {
             Method::Mrbp | Method::Cbba => return Ok(None),
-            Method::Optimal => optimal_assignment(model, goal, positions)?,
-            Method::Greedy => greedy_assignment(model, goal, positions)?,
+            Method::Optimal => optimal_assignment(model, goals, positions)?,
+            Method::Greedy => greedy_assignment(model, goals, positions)?,
         };
         Ok(Some(BaselinePlan {
             targets: assignment

@@ -167,7 +167,7 @@ impl<'a> Trial<'a> {
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
         let baseline = options
             .method
-            .baseline_targets(model, scenario.goal, &starts)?;
+            .baseline_targets(model, &scenario.goals, &starts)?;
         for (i, target) in baseline.iter().flat_map(|b| &b.targets).enumerate() {
             fleet.set_target(i, *target, 0.0);
         }
@@ -337,7 +337,7 @@ impl<'a> Trial<'a> {
             return;
         }
         let pose = self.world.pose(i);
-        let sees_goal = self.world.sees(i, self.scenario.goal);
+        let goal_seen = self.world.goal_seen(i, &self.scenario.goals);
         let fresh;
         let scan = match self.fleet.scan(i) {
             Some(scan) => scan,
@@ -346,7 +346,7 @@ impl<'a> Trial<'a> {
                 &fresh
             }
         };
-        self.robots[i].sense(now, pose, sees_goal, scan);
+        self.robots[i].sense(now, pose, goal_seen, scan);
     }
 
     fn handle_node_events(&mut self, t: f64) {
@@ -451,7 +451,7 @@ fn cbba_team(
     t0: Instant,
 ) -> Result<(Vec<CbbaRobot>, f64), TrialError> {
     let n = scenario.poses.len();
-    let (tasks, margin_m) = chain_the_team_spans(model, scenario.goal, n)?;
+    let (tasks, margin_m) = chain_the_team_spans(model, &scenario.goals, n)?;
     let period = options.observe_period_s;
     let bidders = (0..n)
         .map(|i| {

@@ -218,6 +218,11 @@ impl World {
         mrbp_cos::sees(&self.map, from, goal, self.config.sight_range_m)
     }
 
+    /// The first of `goals` robot `i` [`sees`](Self::sees), if any.
+    pub fn goal_seen(&self, i: usize, goals: &[Point]) -> Option<Point> {
+        goals.iter().copied().find(|&g| self.sees(i, g))
+    }
+
     // ---- commands ----
 
     /// Kill robot `i`: it stops at once and stays where it is, as an obstacle. Panics if

@@ -146,7 +146,7 @@
     // Before the first sample, the first one: the robots are where they start.
     const k = Math.max(0, lastAt(run.frames, t));
     const frame = run.frames.length ? run.frames[k] : null;
-    const start = toPx(...run.start), goal = toPx(...run.goal);
+    const start = toPx(...run.start), goals = run.goals.map((g) => toPx(...g));
     const drawn = [];
     if (frame) {
       const n = run.robots;
@@ -167,8 +167,7 @@
       }
       // The chain of sight of the positions.
       if (frame.chain) {
-        const links = [start, ...frame.chain.map((i) => posePx(frame.poses[i])), goal];
-        line(links, CHAIN, 4);
+        for (const links of chainLines(start, goals, frame.chain.map((i) => posePx(frame.poses[i])))) line(links, CHAIN, 4);
       }
       // Allocations.
       for (let i = 0; i < n; i++) {
@@ -189,12 +188,33 @@
       }
     }
     drawPlace(start, "#2e7d32", "start");
-    drawPlace(goal, "#c62828", "goal");
+    for (const goal of goals) drawPlace(goal, "#c62828", "goal");
     viewer.drawn = { t, frameT: frame ? frame.t : null, robots: drawn, chain: frame ? frame.chain : null };
     $("clock").textContent = `${t.toFixed(1)} s`;
     scrubber.value = String(t);
     drawRobotButtons(frame);
     drawMind(t, frame);
+  }
+
+  // One line per goal from the start through the chain's robots, as the pictures draw it:
+  // with several goals the chain is a tree listed without its edges, so a robot links to the
+  // nearest of the start and the robots before it, a goal to the nearest of them all.
+  function chainLines(start, goals, robots) {
+    const vertices = [start, ...robots];
+    if (goals.length === 1) return [[...vertices, goals[0]]];
+    const nearest = (p, count) => {
+      let best = -1;
+      for (let k = 0; k < count; k++) {
+        if (best < 0 || Math.hypot(p[0] - vertices[k][0], p[1] - vertices[k][1]) < Math.hypot(p[0] - vertices[best][0], p[1] - vertices[best][1])) best = k;
+      }
+      return best;
+    };
+    const parent = vertices.map((v, k) => nearest(v, k));
+    return goals.map((goal) => {
+      const links = [goal];
+      for (let at = nearest(goal, vertices.length); at >= 0; at = parent[at]) links.push(vertices[at]);
+      return links.reverse();
+    });
   }
 
   function drawRobot(i, px, py, theta, alive) {
