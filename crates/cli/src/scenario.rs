@@ -33,6 +33,10 @@ struct DrawArgs {
     /// Robots in the team, `LO-HI` or one number.
     #[arg(long, default_value = "5-8")]
     team: String,
+    /// Goals: each one's minimal chain needs `--chain` robots, robot `k` stands where goal
+    /// `k`'s chain meets it, and the team spans the tree to them all.
+    #[arg(long, default_value_t = 1)]
+    goals: usize,
     /// The seed of every choice, and the scenario's seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -67,18 +71,29 @@ pub fn run(args: ScenarioArgs) -> anyhow::Result<ExitCode> {
         map_file,
         chain_robots: range("chain", &d.chain)?,
         team: range("team", &d.team)?,
+        goals: d.goals,
         seed: d.seed,
         params: MrbpParams::default(),
     };
     let drawn = draw_scenario(&map, &draw).with_context(|| format!("{}", d.map.display()))?;
-    let comment = format!(
-        "Drawn by `mrbp scenario draw --map {} --chain {} --team {} --seed {}`:\nthe minimal chain needs {} robots; robot 0 stands where it meets the goal.",
-        d.map.display(),
-        d.chain,
-        d.team,
-        d.seed,
-        drawn.chain_robots
-    );
+    let comment = match d.goals {
+        1 => format!(
+            "Drawn by `mrbp scenario draw --map {} --chain {} --team {} --seed {}`:\nthe minimal chain needs {} robots; robot 0 stands where it meets the goal.",
+            d.map.display(),
+            d.chain,
+            d.team,
+            d.seed,
+            drawn.chain_robots
+        ),
+        goals => format!(
+            "Drawn by `mrbp scenario draw --map {} --chain {} --team {} --goals {goals} --seed {}`:\nthe tree to the {goals} goals needs {} robots; robot k stands where goal k's chain meets it.",
+            d.map.display(),
+            d.chain,
+            d.team,
+            d.seed,
+            drawn.chain_robots
+        ),
+    };
     if !out_dir.as_os_str().is_empty() {
         std::fs::create_dir_all(out_dir)
             .with_context(|| format!("cannot create {}", out_dir.display()))?;

@@ -2,7 +2,7 @@
 
 use mrbp_bp::Distribution;
 
-use crate::Instant;
+use crate::{Instant, RobotId};
 
 /// One entry of the neighbour table: where the robot is reached, when it was last heard, and
 /// the last advice and shared belief it sent.
@@ -23,6 +23,8 @@ pub(crate) struct Neighbour<A> {
     pub allocation: Option<usize>,
     /// The stage it declared in its last message.
     pub stage: Option<u32>,
+    /// The predecessor it declared in its last beacon.
+    pub predecessor: Option<RobotId>,
 }
 
 impl<A> Neighbour<A> {
@@ -36,6 +38,7 @@ impl<A> Neighbour<A> {
             belief: None,
             allocation: None,
             stage: None,
+            predecessor: None,
         }
     }
 }

@@ -303,10 +303,13 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             Message::Beacon(beacon) => {
                 self.counters.beacons_received += 1;
                 let allocation = beacon.allocation.map(|s| s as usize);
-                let news = (beacon.stage, allocation) != (neighbour.stage, neighbour.allocation);
+                let predecessor = beacon.predecessor.map(RobotId);
+                let news = (beacon.stage, allocation, predecessor)
+                    != (neighbour.stage, neighbour.allocation, neighbour.predecessor);
                 if self.config.rules.stages && news {
                     neighbour.stage = beacon.stage;
                     neighbour.allocation = allocation;
+                    neighbour.predecessor = predecessor;
                     self.refresh(now);
                 }
             }
@@ -437,8 +440,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         Some(expiry.map_or(next, |e| e.min(next)))
     }
 
-    /// What the beacon declares: under the stage rules the stage and the allocation, so that
-    /// every robot in range learns within a beacon period who is a root and where it stands;
+    /// What the beacon declares: under the stage rules the stage, the allocation and the
+    /// predecessor, so that every robot in range learns within a beacon period who is a root,
+    /// where it stands and whose recruit it is;
     /// under the paper's rules nothing but the id.
     fn declaration(&self) -> BeaconMessage {
         if !self.config.rules.stages {
@@ -447,6 +451,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         BeaconMessage {
             stage: self.role.stage(),
             allocation: self.allocation.and_then(|s| u32::try_from(s).ok()),
+            predecessor: self.role.predecessor().map(|p| p.0),
         }
     }
 
@@ -561,7 +566,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// node's advice points (its `psi` row), the current successor kept unless another scores
     /// [`SUCCESSOR_SWITCH`] times as much; a random candidate when nobody's belief reaches
     /// there. Under the stage rules only a staged node whose allocation advises something
-    /// has a successor, and candidates are of no stage or of the next one.
+    /// has a successor, and candidates are of no stage or of the next one (and, under
+    /// `unclaimed_successor`, declare no other predecessor).
     fn choose_successor(&mut self) -> Option<RobotId> {
         let stages = self.config.rules.stages;
         let state = self.allocation?;
@@ -571,6 +577,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         let predecessor = self.role.predecessor();
         let next = self.role.stage().map(|s| s + 1);
+        let unclaimed = |n: &Neighbour<A>| {
+            !self.config.rules.unclaimed_successor || n.predecessor.is_none_or(|p| p == self.id)
+        };
         let (columns, weights) = psi.row(state);
         let score = |n: &Neighbour<A>| -> f32 {
             n.belief.as_ref().map_or(0.0, |b| {
@@ -585,7 +594,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .neighbours
             .iter()
             .filter(|(&j, n)| {
-                Some(j) != predecessor && (!stages || n.stage.is_none() || n.stage == next)
+                Some(j) != predecessor
+                    && (!stages || n.stage.is_none() || n.stage == next)
+                    && unclaimed(n)
             })
             .map(|(&j, n)| (j, score(n)))
             .collect();

@@ -49,6 +49,11 @@ pub struct ChainRules {
     /// weighted by its cavity belief), so that a recipient that cannot stand on the row's
     /// places (a body stands there) still has others.
     pub advise_from_allocation: bool,
+    /// With `stages`: a robot that declares another predecessor is no candidate successor
+    /// (beacons declare the predecessor). Without it, two chains that need the same place
+    /// (two goals' chains near the start) advise the same recruit, and the one it does not
+    /// follow waits on it for ever instead of recruiting a free robot.
+    pub unclaimed_successor: bool,
 }
 
 /// How long a successor follows a lost root's last belief.
@@ -65,6 +70,7 @@ impl ChainRules {
         single_root: false,
         root_succession: false,
         advise_from_allocation: false,
+        unclaimed_successor: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -77,6 +83,7 @@ impl ChainRules {
         single_root: true,
         root_succession: true,
         advise_from_allocation: true,
+        unclaimed_successor: true,
     };
 }
 

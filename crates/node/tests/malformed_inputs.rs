@@ -300,14 +300,18 @@ fn trailing_garbage() {
 }
 
 #[test]
-fn version_2_datagrams_are_not_read_as_version_3() {
-    let mut bytes = plain(0);
-    bytes[2] = 2;
-    assert_eq!(VERSION, 3);
-    assert_eq!(
-        decode(&bytes, None, STATES),
-        Err(DecodeError::Header(HeaderError::WrongVersion { found: 2 }))
-    );
+fn older_datagrams_are_not_read_as_this_version() {
+    assert_eq!(VERSION, 4);
+    for old in [2, 3] {
+        let mut bytes = plain(0);
+        bytes[2] = old;
+        assert_eq!(
+            decode(&bytes, None, STATES),
+            Err(DecodeError::Header(HeaderError::WrongVersion {
+                found: old
+            }))
+        );
+    }
 }
 
 #[test]
@@ -330,6 +334,7 @@ fn beacon_declaring_an_allocation_beyond_l() {
     let beacon = BeaconMessage {
         stage: Some(0),
         allocation: Some(STATES as u32),
+        predecessor: None,
     };
     let bytes = encode(stamp, &Outgoing::Beacon(beacon), None, 1200)
         .expect("fits")

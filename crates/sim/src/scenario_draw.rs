@@ -1,6 +1,8 @@
 //! Scenarios drawn on a map from a seed, as the paper set up its own: a start and a goal
 //! whose minimal chain needs a given number of robots, robot 0 standing where the chain meets
-//! the goal (the robot the paper placed by hand), the rest of the team at random poses.
+//! the goal (the robot the paper placed by hand), the rest of the team at random poses. With
+//! several goals, each goal's own chain needs that many robots, robot `k` stands where goal
+//! `k`'s chain meets it, and the team can span the tree to them all.
 
 use std::ops::RangeInclusive;
 use std::path::PathBuf;
@@ -19,6 +21,8 @@ const STARTS: usize = 12;
 const GOALS_PER_START: usize = 300;
 /// The start stands at least this far from any wall, metres: a base point in the open.
 const START_CLEARANCE_M: f64 = 0.5;
+/// Two seers' bodies stand at least this far apart, metres.
+const SEER_GAP_M: f64 = 0.3;
 /// The start's region holds at least this share of the map's free space (not a pocket).
 const START_REGION_SHARE: f64 = 0.5;
 
@@ -31,6 +35,8 @@ pub struct ScenarioDraw {
     pub chain_robots: RangeInclusive<usize>,
     /// Robots in the team (at least the chain's).
     pub team: RangeInclusive<usize>,
+    /// Goals (at least one).
+    pub goals: usize,
     /// The seed of every choice, and the scenario's own seed.
     pub seed: u64,
     /// The model's parameters the minimal chain is planned with.
@@ -44,36 +50,46 @@ pub struct DrawnScenario {
     pub map_file: PathBuf,
     /// The start, metres.
     pub start: Point,
-    /// The goal, metres.
-    pub goal: Point,
+    /// The goals, metres.
+    pub goals: Vec<Point>,
     /// Robots in the team.
     pub robots: usize,
-    /// Robot 0's pose `[x, y, theta]`: the minimal chain's location that sees the goal,
-    /// facing it.
-    pub seer: [f64; 3],
+    /// Robot `k`'s pose `[x, y, theta]`, one per goal: the location of goal `k`'s minimal
+    /// chain that sees it, facing it.
+    pub seers: Vec<[f64; 3]>,
     /// The scenario's seed (the random poses of the other robots).
     pub seed: u64,
-    /// Robots in its minimal chain.
+    /// Robots in its minimal chain (with several goals, the tree's).
     pub chain_robots: usize,
 }
 
 impl DrawnScenario {
     /// The scenario file's text: the default MRBP parameters, no faults, 300 s.
     pub fn to_toml(&self, comment: &str) -> String {
-        let [x, y, theta] = self.seer;
         let mut text = String::new();
         for line in comment.lines() {
             text.push_str(&format!("# {line}\n"));
         }
+        let point = |p: &Point| format!("[{:.3}, {:.3}]", p.x, p.y);
+        let goals = match self.goals.as_slice() {
+            [one] => format!("goal = {}", point(one)),
+            several => format!(
+                "goals = [{}]",
+                several.iter().map(point).collect::<Vec<_>>().join(", ")
+            ),
+        };
+        let poses: Vec<String> = self
+            .seers
+            .iter()
+            .map(|[x, y, theta]| format!("[{x:.3}, {y:.3}, {theta:.3}]"))
+            .collect();
         text.push_str(&format!(
-            "map = {:?}\nstart = [{:.3}, {:.3}]\ngoal = [{:.3}, {:.3}]\nseed = {}\nduration_s = 300\n\n[team]\nrobots = {}\nposes = [[{x:.3}, {y:.3}, {theta:.3}]]\n",
+            "map = {:?}\nstart = {}\n{goals}\nseed = {}\nduration_s = 300\n\n[team]\nrobots = {}\nposes = [{}]\n",
             self.map_file.to_string_lossy(),
-            self.start.x,
-            self.start.y,
-            self.goal.x,
-            self.goal.y,
+            point(&self.start),
             self.seed,
             self.robots,
+            poses.join(", "),
         ));
         text
     }
@@ -145,6 +161,7 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
         };
         let model = ChainOfSight::build(map.clone(), start, draw.params.cos_params(), None)
             .map_err(|e| DrawError::Model(e.to_string()))?;
+        let mut goals: Vec<(Point, Point)> = Vec::new();
         for _ in 0..GOALS_PER_START {
             tried += 1;
             let goal = map.center_of(map.cell_at(map_free[rng.random_range(0..map_free.len())]));
@@ -156,23 +173,42 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
             }
             let seer = *chain.last().expect("a chain in range has a robot");
             let at = model.lattice().point(seer);
-            // Robot 0 stands there, written to the millimetre: the scenario's own check must
+            // The seer stands there, written to the millimetre: the scenario's own check must
             // accept that pose (a location of the inflated grid can lie a hair closer to a
             // wall than a body's radius; the soak found one).
             let at = Point::new((at.x * 1e3).round() / 1e3, (at.y * 1e3).round() / 1e3);
-            if !body_fits(map, at, radius) {
+            let apart = goals
+                .iter()
+                .all(|&(_, other)| other.distance(at) > 2.0 * radius + SEER_GAP_M);
+            if !body_fits(map, at, radius) || !apart {
                 continue;
             }
-            let lo = (*draw.team.start()).max(chain.len());
+            goals.push((goal, at));
+            if goals.len() < draw.goals {
+                continue;
+            }
+            let points: Vec<Point> = goals.iter().map(|&(g, _)| g).collect();
+            let needed = match points.as_slice() {
+                [_] => chain.len(),
+                _ => minimal_chain(&model, &points).map_or(usize::MAX, |t| t.len()),
+            };
+            if needed > *draw.team.end() {
+                goals.clear();
+                continue;
+            }
+            let lo = (*draw.team.start()).max(needed).max(points.len());
             let robots = rng.random_range(lo..=*draw.team.end());
             return Ok(DrawnScenario {
                 map_file: draw.map_file.clone(),
                 start,
-                goal,
                 robots,
-                seer: [at.x, at.y, heading(at, goal)],
+                seers: goals
+                    .iter()
+                    .map(|&(g, at)| [at.x, at.y, heading(at, g)])
+                    .collect(),
+                goals: points,
                 seed: draw.seed,
-                chain_robots: chain.len(),
+                chain_robots: needed,
             });
         }
     }
@@ -191,6 +227,11 @@ fn check_ranges(draw: &ScenarioDraw) -> Result<(), DrawError> {
     };
     if draw.chain_robots.is_empty() || draw.team.is_empty() || *draw.chain_robots.start() == 0 {
         return Err(ranges("a range is empty or allows a chain of none"));
+    }
+    if draw.goals == 0 || draw.goals > *draw.team.end() {
+        return Err(ranges(
+            "a team needs a robot for each goal, and one goal at least",
+        ));
     }
     if draw.team.end() < draw.chain_robots.start() {
         return Err(ranges(

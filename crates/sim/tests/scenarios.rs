@@ -243,6 +243,7 @@ fn a_scenario_drawn_on_a_generated_floor_loads_and_needs_the_chain_it_was_drawn_
             map_file: PathBuf::from("office.yaml"),
             chain_robots: 3..=5,
             team: 5..=8,
+            goals: 1,
             seed,
             params: MrbpParams::default(),
         };
@@ -267,6 +268,39 @@ fn a_scenario_drawn_on_a_generated_floor_loads_and_needs_the_chain_it_was_drawn_
 }
 
 #[test]
+fn a_draw_of_three_goals_places_a_seer_for_each_and_a_team_that_spans_the_tree() {
+    use mrbp_cos::{generate_floor, save_ros_as, FloorSpec, RosImage};
+    use mrbp_sim::{draw_scenario, MrbpParams, ScenarioDraw};
+
+    let dir = tempfile::tempdir().unwrap();
+    let map = generate_floor(&FloorSpec::office(36.0, 22.0, 5)).unwrap();
+    save_ros_as(&map, &dir.path().join("office.yaml"), RosImage::Png).unwrap();
+    let draw = ScenarioDraw {
+        map_file: PathBuf::from("office.yaml"),
+        chain_robots: 2..=4,
+        team: 6..=10,
+        goals: 3,
+        seed: 4,
+        params: MrbpParams::default(),
+    };
+    let drawn = draw_scenario(&map, &draw).unwrap();
+    let path = dir.path().join("three.toml");
+    std::fs::write(&path, drawn.to_toml("drawn")).unwrap();
+    let scenario = Scenario::load(&path, None).unwrap();
+    assert_eq!(scenario.goals.len(), 3);
+    let model = scenario.model(None).unwrap();
+    let tree = minimal_chain(&model, &scenario.goals).unwrap();
+    assert_eq!(tree.len(), drawn.chain_robots);
+    assert!(scenario.poses.len() >= tree.len() && scenario.poses.len() <= 10);
+    for (k, &goal) in scenario.goals.iter().enumerate() {
+        let chain = minimal_chain(&model, &[goal]).unwrap();
+        assert!((2..=4).contains(&chain.len()), "goal {k}: {}", chain.len());
+        let seer = scenario.poses[k].position();
+        assert!(model.sees(seer, goal), "robot {k} sees goal {k}");
+    }
+}
+
+#[test]
 fn a_draw_that_cannot_be_met_says_why() {
     use mrbp_cos::floor;
     use mrbp_sim::{draw_scenario, DrawError, MrbpParams, ScenarioDraw};
@@ -275,6 +309,7 @@ fn a_draw_that_cannot_be_met_says_why() {
         map_file: PathBuf::from("floor.yaml"),
         chain_robots: 4..=5,
         team: 2..=3,
+        goals: 1,
         seed: 0,
         params: MrbpParams::default(),
     };

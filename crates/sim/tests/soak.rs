@@ -40,6 +40,7 @@ fn soak_one(seed: u64, duration_s: f64) -> Option<f64> {
         map_file: PathBuf::from("soak.yaml"),
         chain_robots: 2..=3,
         team: 3..=6,
+        goals: 1,
         seed,
         params: MrbpParams::default(),
     };

@@ -48,7 +48,7 @@ pub enum Outgoing<'a> {
     },
 }
 
-/// What a beacon declares besides the sender's id. Both are `None` under the paper's rules,
+/// What a beacon declares besides the sender's id. All are `None` under the paper's rules,
 /// whose beacon says only "I am here".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct BeaconMessage {
@@ -56,6 +56,8 @@ pub struct BeaconMessage {
     pub stage: Option<u32>,
     /// The sender's allocation, a state of the model (below the model's state count).
     pub allocation: Option<u32>,
+    /// The robot whose advice the sender follows (a recruit's predecessor).
+    pub predecessor: Option<u32>,
 }
 
 /// A decoded message.
@@ -461,13 +463,14 @@ mod tests {
             Some(&key),
             1200,
         );
-        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 2 + TAG_LEN);
+        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 3 + TAG_LEN);
         let declared = BeaconMessage {
             stage: Some(2),
             allocation: Some(9),
+            predecessor: Some(3),
         };
         let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
-        assert_eq!(e.bytes.len(), HEADER_LEN + 4 + TAG_LEN);
+        assert_eq!(e.bytes.len(), HEADER_LEN + 6 + TAG_LEN);
         let d = decode(&e.bytes, Some(&key), 10).unwrap();
         assert_eq!(d.message, Message::Beacon(declared));
         assert_eq!(d.header.sequence, 9);
