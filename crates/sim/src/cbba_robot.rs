@@ -20,7 +20,7 @@
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper-1.toml");
 //! let scenario = Scenario::load(Path::new(path), None)?;
 //! let model = Arc::new(scenario.model(None)?);
-//! let (tasks, _margin) = chain_the_team_spans(&model, scenario.goal, 5)?;
+//! let (tasks, _margin) = chain_the_team_spans(&model, &scenario.goals, 5)?;
 //! let mut robot = CbbaRobot::new(0, 5, tasks, model, AgentConfig::default(), Instant::ZERO, 0.5)?;
 //! robot.sense(Instant::ZERO, scenario.poses[0].position());
 //! // Alone, it bids for the location it is nearest to and is told to drive there.

@@ -164,7 +164,8 @@ mod tests {
     #[test]
     fn every_message_round_trips_and_a_scan_fits_a_datagram() {
         let bytes = enc(&sense());
-        assert!(bytes.len() < 800, "{} bytes", bytes.len());
+        // One Ethernet frame's UDP payload: a sensing is never fragmented.
+        assert!(bytes.len() <= 1472, "{} bytes", bytes.len());
         assert_eq!(decode::<ToRobot>(&bytes, None), Ok((SEAL, sense())));
         for m in [
             ToWorld::Hello { id: 3 },
