@@ -71,11 +71,11 @@ pub trait AllocationModel {
         0.0
     }
 
-    /// Whether a root with `observation` competes with a neighbouring root allocated to
-    /// `theirs` (then the lower [`root_rank`](Self::root_rank) stays root): for a structure
-    /// with several anchors (chain-of-sight with several goals), only roots of the same
-    /// anchor compete. Every pair competes by default.
-    fn roots_compete(&self, _observation: &Self::Observation, _theirs: usize) -> bool {
-        true
+    /// What a root with `observation` is anchored to, when the structure has several anchors
+    /// (for chain-of-sight, the goal it sees): two roots compete (the lower
+    /// [`root_rank`](Self::root_rank) stays root) only when their anchors are equal. `None`
+    /// by default: every pair of roots competes.
+    fn root_anchor(&self, _observation: &Self::Observation) -> Option<u32> {
+        None
     }
 }

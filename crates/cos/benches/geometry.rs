@@ -130,6 +130,23 @@ fn psi(c: &mut Criterion) {
     group.bench_function("2000x2000 fine lattice", |b| {
         b.iter(|| build_psi(&big, &clearance, &lattice, start, &d, &fine))
     });
+    // Sparser blocks on the fine lattice: at least 100,000 locations.
+    let open = blocks(2000, 0.2, 3);
+    let inflated = FreeSpace::inflate(&open, fine.robot_radius_m);
+    let start = (0..open.len())
+        .map(|i| open.cell_at(i))
+        .find(|&c| inflated.is_free(c) && c.x >= 1000 && c.y >= 1000)
+        .map_or(start, |c| open.center_of(c));
+    let (lattice, d) = prep_with(&open, start, &fine);
+    eprintln!(
+        "2000x2000, sparser blocks, at {} m: {} locations",
+        fine.spacing_m,
+        lattice.len()
+    );
+    let clearance = Clearance::of(&open);
+    group.bench_function("2000x2000 fine lattice, 100k locations", |b| {
+        b.iter(|| build_psi(&open, &clearance, &lattice, start, &d, &fine))
+    });
     group.finish();
 }
 

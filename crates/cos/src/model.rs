@@ -252,14 +252,14 @@ impl ChainOfSight {
         )
     }
 
-    /// A robot's observation: its position, where the goal it sees stands (`None`: it sees
-    /// none) and the locations its laser finds blocked. Computes the geodesic distance from
+    /// A robot's observation: its position, which goal it sees (an index into the task's
+    /// goals; `None`: it sees none) and the locations its laser finds blocked. Computes the geodesic distance from
     /// the position to every location once (on the lattice graph) and keeps it in the
     /// observation.
     pub fn observe(
         &self,
         position: Point,
-        goal_seen: Option<Point>,
+        goal_seen: Option<u32>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         let distance = self.graph.from_point(&self.lattice, &self.free, position);
@@ -279,7 +279,7 @@ impl ChainOfSight {
         &self,
         previous: Option<&CosObservation>,
         position: Point,
-        goal_seen: Option<Point>,
+        goal_seen: Option<u32>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         match previous {
@@ -326,15 +326,10 @@ impl AllocationModel for ChainOfSight {
                 <= self.lattice.spacing_m() / 2.0
     }
 
-    /// Two roots compete only for the same goal: the other root's location must see the goal
-    /// this robot sees. Roots of different goals are branches of one tree.
-    fn roots_compete(&self, observation: &CosObservation, theirs: usize) -> bool {
-        match observation.goal_seen() {
-            Some(goal) if theirs < self.lattice.len() => {
-                self.sees(self.lattice.point(LocationId(theirs as u32)), goal)
-            }
-            _ => true,
-        }
+    /// A root's anchor is the goal it sees: roots of different goals are branches of one
+    /// tree, and only roots of the same goal compete.
+    fn root_anchor(&self, observation: &CosObservation) -> Option<u32> {
+        observation.goal_seen()
     }
 
     fn root_rank(&self, state: usize) -> f32 {

@@ -14,7 +14,7 @@ use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
 #[derive(Debug, Clone)]
 pub struct CosObservation {
     position: Point,
-    goal_seen: Option<Point>,
+    goal_seen: Option<u32>,
     blocked: Vec<LocationId>,
     distance: Arc<[f32]>,
     distance_factor: Arc<[f32]>,
@@ -46,12 +46,12 @@ pub struct EvidenceParts {
 }
 
 impl CosObservation {
-    /// An observation from its parts: `goal_seen` is where the goal the robot sees stands
-    /// (`None`: it sees none), `distance` holds metres to every location (`f32::INFINITY`
+    /// An observation from its parts: `goal_seen` is which goal the robot sees (its index
+    /// in the task's goals; `None`: it sees none), `distance` holds metres to every location (`f32::INFINITY`
     /// unreachable) and `eps` is the distance factor's floor.
     pub fn new(
         position: Point,
-        goal_seen: Option<Point>,
+        goal_seen: Option<u32>,
         mut blocked: Vec<LocationId>,
         distance: Vec<f32>,
         eps: f64,
@@ -72,7 +72,7 @@ impl CosObservation {
     /// The same position and distances with another goal sighting and blocked set.
     pub fn with_sensing(
         &self,
-        goal_seen: Option<Point>,
+        goal_seen: Option<u32>,
         mut blocked: Vec<LocationId>,
     ) -> CosObservation {
         blocked.sort_unstable();
@@ -97,8 +97,9 @@ impl CosObservation {
         self.goal_seen.is_some()
     }
 
-    /// Where the goal the robot sees stands (with several goals, the one it saw first).
-    pub fn goal_seen(&self) -> Option<Point> {
+    /// Which goal the robot sees: its index in the task's goals (with several in view, the
+    /// first).
+    pub fn goal_seen(&self) -> Option<u32> {
         self.goal_seen
     }
 

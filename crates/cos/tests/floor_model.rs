@@ -61,11 +61,7 @@ fn baselines_assign_the_chain_and_the_optimum_is_no_worse_than_greedy() {
 fn local_evidence_is_the_product_of_its_parts() {
     let m = model();
     let blocked = vec![LocationId(5)];
-    let obs = m.observe(
-        Point::new(10.0, 10.0),
-        Some(Point::new(12.0, 10.0)),
-        blocked,
-    );
+    let obs = m.observe(Point::new(10.0, 10.0), Some(0), blocked);
     let b = Distribution::uniform(m.states());
     let mut out = vec![0.0; m.states()];
     m.local_evidence(&obs, &[&b], &mut out);

@@ -2,7 +2,7 @@
 
 use mrbp_bp::Distribution;
 
-use crate::{Instant, RobotId};
+use crate::Instant;
 
 /// One entry of the neighbour table: where the robot is reached, when it was last heard, and
 /// the last advice and shared belief it sent.
@@ -23,8 +23,8 @@ pub(crate) struct Neighbour<A> {
     pub allocation: Option<usize>,
     /// The stage it declared in its last message.
     pub stage: Option<u32>,
-    /// The predecessor it declared in its last beacon.
-    pub predecessor: Option<RobotId>,
+    /// The anchor of its chain, as its last beacon declared it.
+    pub anchor: Option<u32>,
 }
 
 impl<A> Neighbour<A> {
@@ -38,7 +38,7 @@ impl<A> Neighbour<A> {
             belief: None,
             allocation: None,
             stage: None,
-            predecessor: None,
+            anchor: None,
         }
     }
 }

@@ -303,13 +303,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             Message::Beacon(beacon) => {
                 self.counters.beacons_received += 1;
                 let allocation = beacon.allocation.map(|s| s as usize);
-                let predecessor = beacon.predecessor.map(RobotId);
-                let news = (beacon.stage, allocation, predecessor)
-                    != (neighbour.stage, neighbour.allocation, neighbour.predecessor);
+                let news = (beacon.stage, allocation, beacon.anchor)
+                    != (neighbour.stage, neighbour.allocation, neighbour.anchor);
                 if self.config.rules.stages && news {
                     neighbour.stage = beacon.stage;
                     neighbour.allocation = allocation;
-                    neighbour.predecessor = predecessor;
+                    neighbour.anchor = beacon.anchor;
                     self.refresh(now);
                 }
             }
@@ -441,8 +440,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     }
 
     /// What the beacon declares: under the stage rules the stage, the allocation and the
-    /// predecessor, so that every robot in range learns within a beacon period who is a root,
-    /// where it stands and whose recruit it is;
+    /// anchor of the sender's chain, so that every robot in range learns within a beacon
+    /// period who is a root, where it stands and which goal's chain it is in;
     /// under the paper's rules nothing but the id.
     fn declaration(&self) -> BeaconMessage {
         if !self.config.rules.stages {
@@ -451,7 +450,22 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         BeaconMessage {
             stage: self.role.stage(),
             allocation: self.allocation.and_then(|s| u32::try_from(s).ok()),
-            predecessor: self.role.predecessor().map(|p| p.0),
+            anchor: self.anchor(),
+        }
+    }
+
+    /// The anchor of this node's chain: a root's own (the model's), a recruit's predecessor's
+    /// as it declared it, none for a free robot.
+    fn anchor(&self) -> Option<u32> {
+        match self.role {
+            Role::Root => self
+                .observation
+                .as_ref()
+                .and_then(|o| self.model.root_anchor(o)),
+            Role::Recruit { predecessor, .. } => {
+                self.neighbours.get(&predecessor).and_then(|n| n.anchor)
+            }
+            Role::Free => None,
         }
     }
 
@@ -567,7 +581,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// [`SUCCESSOR_SWITCH`] times as much; a random candidate when nobody's belief reaches
     /// there. Under the stage rules only a staged node whose allocation advises something
     /// has a successor, and candidates are of no stage or of the next one (and, under
-    /// `unclaimed_successor`, declare no other predecessor).
+    /// `anchored_successor`, are in no other anchor's chain).
     fn choose_successor(&mut self) -> Option<RobotId> {
         let stages = self.config.rules.stages;
         let state = self.allocation?;
@@ -577,8 +591,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         let predecessor = self.role.predecessor();
         let next = self.role.stage().map(|s| s + 1);
-        let unclaimed = |n: &Neighbour<A>| {
-            !self.config.rules.unclaimed_successor || n.predecessor.is_none_or(|p| p == self.id)
+        let anchor = self.anchor();
+        let same_chain = |n: &Neighbour<A>| {
+            // Only a known anchor other than this chain's excludes (an anchor not heard yet
+            // is no evidence of another chain).
+            !self.config.rules.anchored_successor
+                || !matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b)
         };
         let (columns, weights) = psi.row(state);
         let score = |n: &Neighbour<A>| -> f32 {
@@ -596,7 +614,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .filter(|(&j, n)| {
                 Some(j) != predecessor
                     && (!stages || n.stage.is_none() || n.stage == next)
-                    && unclaimed(n)
+                    && same_chain(n)
             })
             .map(|(&j, n)| (j, score(n)))
             .collect();
@@ -676,15 +694,16 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .unwrap_or(self.config.neighbour_timeout)
     }
 
-    /// Whether a neighbour that declares itself a root, and competes with this node's
-    /// `observation` for it, ranks better than this node would.
+    /// Whether a neighbour that declares itself a root of the same anchor as this node's
+    /// `observation` (or of an anchor not declared yet) ranks better than this node would.
     fn outranked(&self, observation: &M::Observation) -> bool {
         let rank = |state: Option<usize>| state.map_or(f32::INFINITY, |s| self.model.root_rank(s));
         let mine = (rank(self.allocation), self.id);
+        let anchor = self.model.root_anchor(observation);
         self.neighbours.iter().any(|(&j, n)| {
             n.stage == Some(0)
-                && n.allocation
-                    .is_some_and(|s| self.model.roots_compete(observation, s))
+                && n.anchor.is_none_or(|a| Some(a) == anchor)
+                && n.allocation.is_some()
                 && rank(n.allocation)
                     .total_cmp(&mine.0)
                     .then(j.cmp(&mine.1))

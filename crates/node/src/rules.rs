@@ -49,11 +49,12 @@ pub struct ChainRules {
     /// weighted by its cavity belief), so that a recipient that cannot stand on the row's
     /// places (a body stands there) still has others.
     pub advise_from_allocation: bool,
-    /// With `stages`: a robot that declares another predecessor is no candidate successor
-    /// (beacons declare the predecessor). Without it, two chains that need the same place
-    /// (two goals' chains near the start) advise the same recruit, and the one it does not
-    /// follow waits on it for ever instead of recruiting a free robot.
-    pub unclaimed_successor: bool,
+    /// With `stages`: a robot of another anchor's chain is no candidate successor (beacons
+    /// declare the anchor of the sender's chain: a root's own, a recruit's predecessor's).
+    /// Without it, two goals' chains that need the same place near the start advise the same
+    /// recruit, and the one it does not follow waits on it for ever instead of recruiting a
+    /// free robot. With one anchor (one goal) it changes nothing.
+    pub anchored_successor: bool,
 }
 
 /// How long a successor follows a lost root's last belief.
@@ -70,7 +71,7 @@ impl ChainRules {
         single_root: false,
         root_succession: false,
         advise_from_allocation: false,
-        unclaimed_successor: false,
+        anchored_successor: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -83,7 +84,7 @@ impl ChainRules {
         single_root: true,
         root_succession: true,
         advise_from_allocation: true,
-        unclaimed_successor: true,
+        anchored_successor: true,
     };
 }
 

@@ -60,10 +60,10 @@ proptest! {
         sequence in any::<u64>(),
         stage in prop::option::of(any::<u32>()),
         allocation in prop::option::of(0u32..7),
-        predecessor in prop::option::of(any::<u32>()),
+        anchor in prop::option::of(any::<u32>()),
     ) {
         let stamp = Stamp { sender: RobotId(sender), epoch, sequence };
-        let beacon = BeaconMessage { stage, allocation, predecessor };
+        let beacon = BeaconMessage { stage, allocation, anchor };
         let e = encode(stamp, &Outgoing::Beacon(beacon), None, 1200).expect("fits");
         let d = decode(&e.bytes, None, 7).expect("decodes");
         prop_assert_eq!(d.message, Message::Beacon(beacon));

@@ -334,7 +334,7 @@ fn beacon_declaring_an_allocation_beyond_l() {
     let beacon = BeaconMessage {
         stage: Some(0),
         allocation: Some(STATES as u32),
-        predecessor: None,
+        anchor: None,
     };
     let bytes = encode(stamp, &Outgoing::Beacon(beacon), None, 1200)
         .expect("fits")

@@ -48,7 +48,7 @@ fn scene() -> &'static (Arc<ChainOfSight>, Vec<CosObservation>) {
         let goal = point(GOAL);
         let observations = POSITIONS
             .iter()
-            .map(|&p| model.observe(point(p), model.sees(point(p), goal).then_some(goal), vec![]))
+            .map(|&p| model.observe(point(p), model.sees(point(p), goal).then_some(0), vec![]))
             .collect();
         (Arc::new(model), observations)
     })

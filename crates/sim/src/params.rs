@@ -152,9 +152,9 @@ pub struct MrbpParams {
     /// Half of each advice is the compatibility row of the sender's allocation
     /// ([`ChainRules::advise_from_allocation`]).
     pub advise_from_allocation: bool,
-    /// Chain rule: no candidate successor declares another predecessor
-    /// ([`ChainRules::unclaimed_successor`]).
-    pub unclaimed_successor: bool,
+    /// Chain rule: no candidate successor belongs to another anchor's chain
+    /// ([`ChainRules::anchored_successor`]).
+    pub anchored_successor: bool,
 }
 
 impl Default for MrbpParams {
@@ -194,7 +194,7 @@ impl MrbpParams {
             single_root: false,
             root_succession: false,
             advise_from_allocation: false,
-            unclaimed_successor: false,
+            anchored_successor: false,
         }
     }
 
@@ -226,7 +226,7 @@ impl MrbpParams {
             single_root: rules.single_root,
             root_succession: rules.root_succession,
             advise_from_allocation: rules.advise_from_allocation,
-            unclaimed_successor: rules.unclaimed_successor,
+            anchored_successor: rules.anchored_successor,
             ..Self::paper()
         }
     }
@@ -282,7 +282,7 @@ struct MrbpTable {
     single_root: Option<bool>,
     root_succession: Option<bool>,
     advise_from_allocation: Option<bool>,
-    unclaimed_successor: Option<bool>,
+    anchored_successor: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -316,7 +316,7 @@ impl From<MrbpTable> for MrbpParams {
             single_root: t.single_root.unwrap_or(d.single_root),
             root_succession: t.root_succession.unwrap_or(d.root_succession),
             advise_from_allocation: t.advise_from_allocation.unwrap_or(d.advise_from_allocation),
-            unclaimed_successor: t.unclaimed_successor.unwrap_or(d.unclaimed_successor),
+            anchored_successor: t.anchored_successor.unwrap_or(d.anchored_successor),
         }
     }
 }
@@ -514,7 +514,7 @@ impl MrbpParams {
             single_root: self.single_root,
             root_succession: self.root_succession,
             advise_from_allocation: self.advise_from_allocation,
-            unclaimed_successor: self.unclaimed_successor,
+            anchored_successor: self.anchored_successor,
         }
     }
 }

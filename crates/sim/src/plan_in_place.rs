@@ -153,7 +153,8 @@ impl<'a> Planner<'a> {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
                 let id = RobotId(i as u32);
                 let mut node = Node::new(id, params.node_config(seed), model.clone(), t0)?;
-                let goal_seen = scenario.goals.iter().copied().find(|&g| model.sees(p, g));
+                let goal_seen = (0..scenario.goals.len() as u32)
+                    .find(|&k| model.sees(p, scenario.goals[k as usize]));
                 node.observe(t0, model.observe(p, goal_seen, Vec::new()));
                 Ok(node)
             })

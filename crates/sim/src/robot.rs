@@ -83,7 +83,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
 
     /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
     /// node gets an observation when one is due.
-    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<Point>, scan: &LaserScan) {
+    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
         let now_us = now.as_micros();
         if now_us < self.next_observe_us {
             return;

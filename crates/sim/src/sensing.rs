@@ -25,7 +25,7 @@ const BODY_KEEP_OUT_M: f64 = 0.45;
 /// Seconds a location the laser ruled out stays ruled out ([`BlockedMemory`]).
 pub const BLOCKED_HOLD_S: f64 = 3.0;
 
-/// The node's observation: where the robot is, where the goal it sees stands, and the locations
+/// The node's observation: where the robot is, which goal it sees, and the locations
 /// its laser finds occupied now or found occupied in the last [`BLOCKED_HOLD_S`] (`memory`,
 /// one per robot, at time `t_s`). The geodesic distances of the `previous` observation are
 /// reused when the robot has not moved since.
@@ -33,7 +33,7 @@ pub fn observation(
     model: &ChainOfSight,
     previous: Option<&CosObservation>,
     pose: Pose,
-    goal_seen: Option<Point>,
+    goal_seen: Option<u32>,
     scan: &LaserScan,
     memory: &mut BlockedMemory,
     t_s: f64,

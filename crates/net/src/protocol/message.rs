@@ -68,9 +68,9 @@ pub enum ToRobot {
         pose: [f64; 3],
         /// A laser sweep, when one is due (10 Hz sim).
         scan: Option<Scan>,
-        /// Where the goal the robot sees stands, map frame `[x, y]` (judged with the scan;
-        /// `None`: it sees none).
-        goal_seen: Option<[f64; 2]>,
+        /// Which goal the robot sees, its index in the scenario's goals (judged with the
+        /// scan; `None`: it sees none).
+        goal_seen: Option<u32>,
     },
     /// Relay mode: an MRBP datagram the radio delivered.
     Deliver {
@@ -114,11 +114,6 @@ impl ToRobot {
             }
             ToRobot::Sense { pose, .. } if !pose.iter().all(|v| v.is_finite()) => {
                 Err(DecodeError::Invalid("pose not finite"))
-            }
-            ToRobot::Sense {
-                goal_seen: Some(g), ..
-            } if !g.iter().all(|v| v.is_finite()) => {
-                Err(DecodeError::Invalid("goal position not finite"))
             }
             ToRobot::Sense {
                 scan: Some(scan), ..

@@ -75,7 +75,7 @@ struct RobotProcess {
     /// The map and the robots' radius, to tell robots from walls in a scan.
     map: GridMap,
     radius_m: f64,
-    goal_seen: Option<Point>,
+    goal_seen: Option<u32>,
     /// Where the world last put this robot, where its routes are planned from.
     position: Point,
     next_status_us: u64,
@@ -271,7 +271,7 @@ impl RobotProcess {
                 time_us,
                 Pose::new(pose[0], pose[1], pose[2]),
                 scan,
-                goal_seen.map(|[x, y]| Point::new(x, y)),
+                goal_seen,
             ),
             ToRobot::Deliver { from, payload } => self.mrbp_datagram(Peer::Robot(from), &payload),
             ToRobot::Shutdown { token } => match (&self.config.control_token, token) {
@@ -287,7 +287,7 @@ impl RobotProcess {
         time_us: u64,
         pose: Pose,
         scan: Option<crate::protocol::Scan>,
-        goal_seen: Option<Point>,
+        goal_seen: Option<u32>,
     ) {
         if !self.phase.fresh(time_us) {
             // An older sensing overtaken by a newer one: the clock never goes back.

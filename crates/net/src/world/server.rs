@@ -379,8 +379,7 @@ impl<'a> WorldServer<'a> {
                 pose: [p.x, p.y, p.theta],
                 goal_seen: scan_due
                     .then(|| self.world.goal_seen(i, &self.scenario.goals))
-                    .flatten()
-                    .map(|g| [g.x, g.y]),
+                    .flatten(),
                 scan,
             };
             let len = self.send(i, &sense);

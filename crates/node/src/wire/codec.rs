@@ -56,8 +56,9 @@ pub struct BeaconMessage {
     pub stage: Option<u32>,
     /// The sender's allocation, a state of the model (below the model's state count).
     pub allocation: Option<u32>,
-    /// The robot whose advice the sender follows (a recruit's predecessor).
-    pub predecessor: Option<u32>,
+    /// The anchor of the sender's chain (for chain-of-sight, which goal its root sees): a
+    /// root's own, a recruit's predecessor's. Only roots of the same anchor compete.
+    pub anchor: Option<u32>,
 }
 
 /// A decoded message.
@@ -467,7 +468,7 @@ mod tests {
         let declared = BeaconMessage {
             stage: Some(2),
             allocation: Some(9),
-            predecessor: Some(3),
+            anchor: Some(3),
         };
         let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
         assert_eq!(e.bytes.len(), HEADER_LEN + 6 + TAG_LEN);

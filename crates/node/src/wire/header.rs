@@ -14,7 +14,7 @@ pub const MAGIC: [u8; 2] = *b"MR";
 /// The wire version this crate writes and accepts. Version 2 added the sender's stage to
 /// the advice message and made its advice optional (a message that only shares the belief);
 /// version 3 gave the beacon a payload, the sender's stage and allocation; version 4 added
-/// the sender's predecessor to the beacon. A datagram of another version is dropped as
+/// the anchor of the sender's chain to the beacon. A datagram of another version is dropped as
 /// [`HeaderError::WrongVersion`], never read as this one.
 pub const VERSION: u8 = 4;
 /// Bytes of the header.
@@ -23,7 +23,7 @@ pub const HEADER_LEN: usize = 22;
 /// What a datagram carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Kind {
-    /// "I am here": the sender's id, and the stage, allocation and predecessor it declares.
+    /// "I am here": the sender's id, and the stage, allocation and anchor it declares.
     Beacon,
     /// An advice message to one recipient, with the sender's own belief.
     Advice,

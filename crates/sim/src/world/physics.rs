@@ -218,9 +218,9 @@ impl World {
         mrbp_cos::sees(&self.map, from, goal, self.config.sight_range_m)
     }
 
-    /// The first of `goals` robot `i` [`sees`](Self::sees), if any.
-    pub fn goal_seen(&self, i: usize, goals: &[Point]) -> Option<Point> {
-        goals.iter().copied().find(|&g| self.sees(i, g))
+    /// The index of the first of `goals` robot `i` [`sees`](Self::sees), if any.
+    pub fn goal_seen(&self, i: usize, goals: &[Point]) -> Option<u32> {
+        (0..goals.len() as u32).find(|&k| self.sees(i, goals[k as usize]))
     }
 
     // ---- commands ----
