@@ -295,9 +295,9 @@ fn search(
     let ring_len = ring_len.next_power_of_two();
     let mask = ring_len - 1;
     let slot_of = |d: f32| (d * per_bucket) as usize & mask;
-    let mut ring: Vec<Bucket> = (0..ring_len).map(|_| Bucket::default()).collect();
+    let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
     pd[s] = 0.0;
-    ring[0].push_if(pack(0.0, s), true);
+    ring[0].push(pack(0.0, s));
     let mut live = 1usize;
     let mut current = 0usize;
     let mut limit = f32::INFINITY;
@@ -326,13 +326,12 @@ fn search(
             let free = |j: usize| pd[j] != BLOCKED;
             let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
             steps_out(i, pw, sides, (straight, diagonal), |j, step| {
-                // Whether a step improves its cell is a coin toss to the branch predictor:
-                // the minimum and the push are done without a branch on it.
                 let nd = d + step * entering(j);
-                let better = nd < pd[j];
-                pd[j] = if better { nd } else { pd[j] };
-                ring[slot_of(nd)].push_if(pack(nd, j), better);
-                live += usize::from(better);
+                if nd < pd[j] {
+                    pd[j] = nd;
+                    ring[slot_of(nd)].push(pack(nd, j));
+                    live += 1;
+                }
             });
         }
         current += 1;
@@ -377,31 +376,6 @@ fn steps_out(
         if right {
             step(i + pw + 1, diagonal);
         }
-    }
-}
-
-/// One bucket of the ring: a stack of queue entries whose storage always has room for one
-/// more, so that an entry is written unconditionally and kept or not by its length alone.
-#[derive(Default)]
-struct Bucket {
-    entries: Vec<u64>,
-    len: usize,
-}
-
-impl Bucket {
-    /// Pushes `entry` when `keep`, without branching on `keep`.
-    #[inline(always)]
-    fn push_if(&mut self, entry: u64, keep: bool) {
-        if self.len == self.entries.len() {
-            self.entries.resize((2 * self.len).max(64), 0);
-        }
-        self.entries[self.len] = entry;
-        self.len += usize::from(keep);
-    }
-
-    fn pop(&mut self) -> Option<u64> {
-        self.len = self.len.checked_sub(1)?;
-        Some(self.entries[self.len])
     }
 }
 
