@@ -151,36 +151,20 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
                 draw.chain_robots.contains(&n)
             }
         };
-        let Some(start) = (0..100).find_map(|_| {
-            let cell = map.cell_at(open_cells[rng.random_range(0..open_cells.len())]);
-            let region = body.reachable(&DistanceField::from_cell(&body, cell));
-            (region.free_count() as f64 >= START_REGION_SHARE * body.free_count() as f64)
-                .then(|| map.center_of(cell))
-        }) else {
-            return Err(DrawError::NoStart);
-        };
+        let start = draw_start(map, &open_cells, &body, &mut rng).ok_or(DrawError::NoStart)?;
         let model = ChainOfSight::build(map.clone(), start, draw.params.cos_params(), None)
             .map_err(|e| DrawError::Model(e.to_string()))?;
         let mut goals: Vec<(Point, Point)> = Vec::new();
         for _ in 0..GOALS_PER_START {
             tried += 1;
             let goal = map.center_of(map.cell_at(map_free[rng.random_range(0..map_free.len())]));
-            let Some(chain) = minimal_chain(&model, &[goal]) else {
+            let Some((chain_len, at)) = seer(&model, goal, radius) else {
                 continue;
             };
-            if !accept(chain.len()) {
-                continue;
-            }
-            let seer = *chain.last().expect("a chain in range has a robot");
-            let at = model.lattice().point(seer);
-            // The seer stands there, written to the millimetre: the scenario's own check must
-            // accept that pose (a location of the inflated grid can lie a hair closer to a
-            // wall than a body's radius; the soak found one).
-            let at = Point::new((at.x * 1e3).round() / 1e3, (at.y * 1e3).round() / 1e3);
             let apart = goals
                 .iter()
                 .all(|&(_, other)| other.distance(at) > 2.0 * radius + SEER_GAP_M);
-            if !body_fits(map, at, radius) || !apart {
+            if !accept(chain_len) || !apart {
                 continue;
             }
             goals.push((goal, at));
@@ -189,7 +173,7 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
             }
             let points: Vec<Point> = goals.iter().map(|&(g, _)| g).collect();
             let needed = match points.as_slice() {
-                [_] => chain.len(),
+                [_] => chain_len,
                 _ => minimal_chain(&model, &points).map_or(usize::MAX, |t| t.len()),
             };
             if needed > *draw.team.end() {
@@ -216,6 +200,34 @@ pub fn draw_scenario(map: &GridMap, draw: &ScenarioDraw) -> Result<DrawnScenario
         tried,
         chain: draw.chain_robots.clone(),
     })
+}
+
+/// A start: an open cell (of `open_cells`) whose region of `body` free space holds at least
+/// [`START_REGION_SHARE`] of it; `None` after 100 tries.
+fn draw_start(
+    map: &GridMap,
+    open_cells: &[usize],
+    body: &FreeSpace,
+    rng: &mut ChaCha8Rng,
+) -> Option<Point> {
+    (0..100).find_map(|_| {
+        let cell = map.cell_at(open_cells[rng.random_range(0..open_cells.len())]);
+        let region = body.reachable(&DistanceField::from_cell(body, cell));
+        (region.free_count() as f64 >= START_REGION_SHARE * body.free_count() as f64)
+            .then(|| map.center_of(cell))
+    })
+}
+
+/// The robots of `goal`'s minimal chain and where the one that sees the goal stands, when a
+/// body fits there.
+fn seer(model: &ChainOfSight, goal: Point, radius: f64) -> Option<(usize, Point)> {
+    let chain = minimal_chain(model, &[goal])?;
+    let at = model.lattice().point(*chain.last()?);
+    // Written to the millimetre: the scenario's own check must accept that pose (a location
+    // of the inflated grid can lie a hair closer to a wall than a body's radius; the soak
+    // found one).
+    let at = Point::new((at.x * 1e3).round() / 1e3, (at.y * 1e3).round() / 1e3);
+    body_fits(model.map(), at, radius).then_some((chain.len(), at))
 }
 
 /// Whether the chain and team ranges can make a scenario at all.
