@@ -1,8 +1,8 @@
 //! The minimal chain: the fewest robots on lattice locations that link start and goal; with
 //! several goals, a tree of sight found by the shortest-path heuristic for Steiner trees
 //! (Takahashi and Matsuyama 1980): grow the tree from the start by the shortest chain to the
-//! nearest goal not linked yet, until every goal is linked. The heuristic's tree has at most
-//! twice the fewest robots.
+//! nearest goal not linked yet, until every goal is linked. It is a heuristic: a tree with
+//! fewer robots may exist (with one goal the chain is the fewest).
 //!
 //! Every link is a planning link with a margin ([`ChainOfSight::links_with`]); a link to
 //! the start or the goal loses one margin of range, not two, since only the robot may stand
