@@ -42,6 +42,17 @@ pub fn cut_vertices(
     cuts
 }
 
+/// Who links a goal to the start in the breadth-first search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Seer {
+    /// Nobody reached so far sees it.
+    Nobody,
+    /// The start sees it itself.
+    Start,
+    /// This robot, the first in breadth-first order that sees it.
+    Robot(usize),
+}
+
 fn chain_without(
     map: &GridMap,
     start: Point,
@@ -50,12 +61,14 @@ fn chain_without(
     range: f64,
     skip: Option<usize>,
 ) -> Option<Vec<usize>> {
-    // Per goal: the robot that first saw it in breadth-first order (`Some(None)`: the start).
-    let mut seer: Vec<Option<Option<usize>>> = goals
+    let mut seer: Vec<Seer> = goals
         .iter()
-        .map(|&g| sees(map, start, g, range).then_some(None))
+        .map(|&g| match sees(map, start, g, range) {
+            true => Seer::Start,
+            false => Seer::Nobody,
+        })
         .collect();
-    let mut unlinked = seer.iter().filter(|s| s.is_none()).count();
+    let mut unlinked = seer.iter().filter(|&&s| s == Seer::Nobody).count();
     let n = positions.len();
     let mut parent: Vec<Option<usize>> = vec![None; n];
     let mut seen = vec![false; n];
@@ -70,8 +83,8 @@ fn chain_without(
     }
     while let Some(u) = queue.pop_front() {
         for (s, &g) in seer.iter_mut().zip(goals) {
-            if s.is_none() && sees(map, positions[u], g, range) {
-                *s = Some(Some(u));
+            if *s == Seer::Nobody && sees(map, positions[u], g, range) {
+                *s = Seer::Robot(u);
                 unlinked -= 1;
             }
         }
@@ -90,7 +103,11 @@ fn chain_without(
         return None;
     }
     let mut robots = Vec::new();
-    for end in seer.into_iter().flatten().flatten() {
+    let ends = seer.into_iter().filter_map(|s| match s {
+        Seer::Robot(r) => Some(r),
+        _ => None,
+    });
+    for end in ends {
         let mut path = vec![end];
         let mut at = end;
         while let Some(p) = parent[at] {
