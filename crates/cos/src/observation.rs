@@ -20,6 +20,8 @@ pub struct CosObservation {
     distance_factor: Arc<[f32]>,
     /// `D * G` for this position, once a robot that sees the goal has needed it.
     with_goal: Arc<OnceLock<Vec<f32>>>,
+    /// The exploration factor `E` of a robot searching for an unknown goal.
+    exploration: Option<Arc<Vec<f32>>>,
 }
 
 /// Equal perceptions: the position, the goal seen, the blocked set and the distances
@@ -31,6 +33,7 @@ impl PartialEq for CosObservation {
             && self.blocked == other.blocked
             && self.distance == other.distance
             && self.distance_factor == other.distance_factor
+            && self.exploration == other.exploration
     }
 }
 
@@ -43,6 +46,9 @@ pub struct EvidenceParts {
     pub goal: Vec<f32>,
     /// `O(x) = M(x) * prod_k (1 - b_k(x))`.
     pub occupancy: Vec<f32>,
+    /// `E(x)`: [`EXPLORED_FACTOR`](crate::EXPLORED_FACTOR) where a robot searching for the
+    /// goal has already looked, else 1 (1 everywhere for a robot that is not searching).
+    pub exploration: Vec<f32>,
 }
 
 impl CosObservation {
@@ -66,10 +72,29 @@ impl CosObservation {
             distance: distance.into(),
             distance_factor: distance_factor.into(),
             with_goal: Arc::default(),
+            exploration: None,
         }
     }
 
-    /// The same position and distances with another goal sighting and blocked set.
+    /// This observation of a robot searching for a goal nobody has seen: `factor` is its
+    /// exploration factor `E` (one entry per location, see [`Exploration`](crate::Exploration)).
+    /// A robot that sees a goal has nothing left to search: `E` is then ignored.
+    pub fn exploring(mut self, factor: Arc<Vec<f32>>) -> CosObservation {
+        self.exploration = Some(factor);
+        self
+    }
+
+    /// The exploration factor `E` the local evidence uses: `None` unless the robot searches
+    /// and sees no goal.
+    pub fn exploration(&self) -> Option<&[f32]> {
+        self.exploration
+            .as_deref()
+            .filter(|_| !self.sees_goal())
+            .map(Vec::as_slice)
+    }
+
+    /// The same position and distances with another goal sighting and blocked set (and no
+    /// exploration factor: [`exploring`](Self::exploring) adds one).
     pub fn with_sensing(
         &self,
         goal_seen: Option<u32>,
@@ -84,6 +109,7 @@ impl CosObservation {
             distance: self.distance.clone(),
             distance_factor: self.distance_factor.clone(),
             with_goal: self.with_goal.clone(),
+            exploration: None,
         }
     }
 
@@ -140,11 +166,14 @@ impl CosObservation {
             distance: self.distance_factor.to_vec(),
             goal,
             occupancy,
+            exploration: self
+                .exploration()
+                .map_or_else(|| vec![1.0; n], <[f32]>::to_vec),
         }
     }
 
     /// Writes `phi = D * G * O` into `out`, or `D * O` when `goal_term` is false (a recruit
-    /// that glimpses the goal is not pinned by it). `D * G` is computed once per position and
+    /// that glimpses the goal is not pinned by it), times `E` for a robot that searches. `D * G` is computed once per position and
     /// kept: an observation belongs to one model, whose `lattice` and `params` these are. Shared beliefs of another length are
     /// ignored; the product is rescaled as it goes so that many neighbours cannot underflow
     /// it.
@@ -172,8 +201,13 @@ impl CosObservation {
         } else {
             &self.distance_factor
         };
-        for (o, &b) in out.iter_mut().zip(base) {
-            *o = b;
+        match self.exploration() {
+            Some(e) => {
+                for ((o, &b), &e) in out.iter_mut().zip(base).zip(e) {
+                    *o = b * e;
+                }
+            }
+            None => out.iter_mut().zip(base).for_each(|(o, &b)| *o = b),
         }
         self.occupancy_into(params.occupancy, shared_beliefs, out);
     }
@@ -379,6 +413,35 @@ mod tests {
         );
         let max = out.iter().copied().fold(0.0f32, f32::max);
         assert!(max > 1e-20, "{out:?}");
+    }
+
+    #[test]
+    fn a_searching_robot_weighs_its_evidence_by_exploration_until_it_sees_a_goal() {
+        let params = CosParams::default();
+        let lattice_free = crate::FreeSpace::inflate(
+            &crate::GridMap::new(4, 1, 1.0, Point::default(), vec![false; 4]).unwrap(),
+            0.0,
+        );
+        let lattice = Lattice::new(&lattice_free, 1.0);
+        let n = lattice.len();
+        let distance: Vec<f32> = (0..n).map(|i| i as f32).collect();
+        let e: Arc<Vec<f32>> = Arc::new((0..n).map(|i| if i < 2 { 0.05 } else { 1.0 }).collect());
+        let plain = CosObservation::new(Point::default(), None, vec![], distance.clone(), 0.01);
+        let searching = plain.clone().exploring(e.clone());
+        let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+        plain.local_evidence(&lattice, &params, &[], true, &mut a);
+        searching.local_evidence(&lattice, &params, &[], true, &mut b);
+        for i in 0..n {
+            assert_eq!(b[i], a[i] * e[i], "state {i}");
+        }
+        assert_ne!(plain, searching);
+        // The nearest location it has not seen is its peak.
+        let peak = (0..n).max_by(|&i, &j| b[i].total_cmp(&b[j])).unwrap();
+        assert_eq!(peak, 2);
+        // Seeing a goal ends the search.
+        let seer =
+            CosObservation::new(Point::default(), Some(0), vec![], distance, 0.01).exploring(e);
+        assert!(seer.exploration().is_none());
     }
 
     #[test]

@@ -67,7 +67,7 @@ fn local_evidence_is_the_product_of_its_parts() {
     m.local_evidence(&obs, &[&b], &mut out);
     let parts = obs.local_evidence_parts(m.lattice(), m.params(), &[&b]);
     for (i, &o) in out.iter().enumerate() {
-        let p = parts.distance[i] * parts.goal[i] * parts.occupancy[i];
+        let p = parts.distance[i] * parts.goal[i] * parts.occupancy[i] * parts.exploration[i];
         assert!((o - p).abs() <= 1e-6 * p.max(1e-30), "state {i}");
     }
     assert_eq!(out[5], 0.0);

@@ -235,6 +235,20 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         self.successor
     }
 
+    /// Where neighbour `j` allocates itself, as its last shared belief declares (its argmax).
+    pub fn neighbour_allocation(&self, j: RobotId) -> Option<usize> {
+        self.neighbours.get(&j).and_then(|n| n.allocation)
+    }
+
+    /// Whether this node knows that a chain exists: it has a stage, searches a lost root's
+    /// place, or a neighbour declared a stage. A robot searching for an unknown goal stops
+    /// when it does (always `false` without the stage rules).
+    pub fn hears_a_chain(&self) -> bool {
+        self.role.stage().is_some()
+            || self.inherited.is_some()
+            || self.neighbours.values().any(|n| n.stage.is_some())
+    }
+
     /// The current neighbours, sorted by id.
     pub fn neighbours(&self) -> Vec<RobotId> {
         self.neighbours.keys().copied().collect()

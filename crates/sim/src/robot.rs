@@ -31,7 +31,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{ChainOfSight, CosObservation, LocationId, Point};
+use mrbp_cos::{ChainOfSight, CosObservation, Exploration, LocationId, Point};
 use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
 
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
@@ -48,6 +48,8 @@ pub struct Robot<P: Copy + Eq + Ord> {
     /// The last observation handed to the node, whose distances a robot that has not moved
     /// reuses.
     last: Option<CosObservation>,
+    /// What the robot has seen, when it searches for a goal nobody knows the place of.
+    exploration: Option<Exploration>,
 }
 
 /// What the node's events mean to a driver.
@@ -78,7 +80,21 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             observe_period_us: (observe_period_s * 1e6).round() as u64,
             next_observe_us: 0,
             last: None,
+            exploration: None,
         })
+    }
+
+    /// This robot searches for the goal (a scenario with `goal_known = false`): until it sees
+    /// a goal or hears of a chain, its observations carry the exploration factor of what it
+    /// has seen (docs/model.md, section 13).
+    pub fn searching(mut self) -> Self {
+        self.exploration = Some(Exploration::new(&self.model));
+        self
+    }
+
+    /// How many locations this robot has seen while searching (0 if it does not search).
+    pub fn explored(&self) -> usize {
+        self.exploration.as_ref().map_or(0, Exploration::explored)
     }
 
     /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
@@ -100,6 +116,20 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             &mut self.blocked,
             t,
         );
+        let o = match &mut self.exploration {
+            Some(e) if goal_seen.is_none() && !self.node.hears_a_chain() => {
+                e.look_from(&self.model, pose.position());
+                // Where lower-numbered neighbours are heading will be seen by them.
+                let me = self.node.id();
+                let others: Vec<LocationId> = (self.node.neighbours().into_iter())
+                    .filter(|&j| j < me)
+                    .filter_map(|j| self.node.neighbour_allocation(j))
+                    .map(|a| LocationId(a as u32))
+                    .collect();
+                o.exploring(e.factor_beside(&self.model, &others))
+            }
+            _ => o,
+        };
         self.last = Some(o.clone());
         self.node.observe(now, o);
     }

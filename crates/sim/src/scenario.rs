@@ -93,6 +93,11 @@ pub struct ScenarioFile {
     /// of them (give this or `goal`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub goals: Vec<[f64; 2]>,
+    /// Whether the robots know that the goal is in sight of someone: `false` starts a team
+    /// none of whose robots sees a goal, and each robot searches (docs/model.md, section
+    /// 13) until it sees one or hears of a chain.
+    #[serde(default = "known", skip_serializing_if = "is_true")]
+    pub goal_known: bool,
     /// Seed of every random choice of the run.
     #[serde(default)]
     pub seed: u64,
@@ -116,6 +121,14 @@ fn default_duration() -> f64 {
     300.0
 }
 
+fn known() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
 /// The `[team]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -125,6 +138,10 @@ pub struct TeamFile {
     /// Fixed poses `[x, y, theta]` of the first robots; the rest are drawn from the seed.
     #[serde(default)]
     pub poses: Vec<[f64; 3]>,
+    /// Random poses are drawn within this many metres of the start (anywhere on the floor
+    /// without it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub around_start_m: Option<f64>,
 }
 
 /// One `[[fault]]` table.
@@ -186,6 +203,8 @@ pub struct Scenario {
     pub start: Point,
     /// The goal objects (at least one), in the file's order.
     pub goals: Vec<Point>,
+    /// `false`: no robot sees a goal at the start, and the robots search for it.
+    pub goal_known: bool,
     /// Every robot's initial pose, in id order.
     pub poses: Vec<Pose>,
     /// Checked faults.
@@ -286,8 +305,8 @@ impl Scenario {
                 ),
             ));
         }
-        let poses =
-            team_poses(&file, &map, start).map_err(|(name, reason)| field(&name, reason))?;
+        let poses = team_poses(&file, &map, start, &goals)
+            .map_err(|(name, reason)| field(&name, reason))?;
         let faults = file
             .faults
             .iter()
@@ -306,6 +325,7 @@ impl Scenario {
             radio: file.radio,
             start,
             goals,
+            goal_known: file.goal_known,
             poses,
             faults,
         })
@@ -377,11 +397,13 @@ impl Scenario {
                 [_] => Vec::new(),
                 several => several.iter().map(|g| [g.x, g.y]).collect(),
             },
+            goal_known: self.goal_known,
             seed: self.seed,
             duration_s: self.duration_s,
             team: TeamFile {
                 robots: self.poses.len(),
                 poses: self.poses.iter().map(|p| [p.x, p.y, p.theta]).collect(),
+                around_start_m: None,
             },
             mrbp: self.mrbp.clone(),
             radio: self.radio.clone(),
@@ -448,8 +470,13 @@ type FieldError = (String, String);
 
 /// The team's poses: the fixed ones checked, then random ones drawn from the seed. Robots
 /// stand only where they can drive to the start's region from: a sealed pocket of free space
-/// is no place for a robot of the team.
-fn team_poses(file: &ScenarioFile, map: &GridMap, start: Point) -> Result<Vec<Pose>, FieldError> {
+/// is no place for a robot of the team. When the goal is not known, no robot may see one.
+fn team_poses(
+    file: &ScenarioFile,
+    map: &GridMap,
+    start: Point,
+    goals: &[Point],
+) -> Result<Vec<Pose>, FieldError> {
     let radius = file.mrbp.robot_radius_m;
     let inflated = FreeSpace::inflate(map, radius);
     let free = match map.cell_of(start) {
@@ -457,14 +484,46 @@ fn team_poses(file: &ScenarioFile, map: &GridMap, start: Point) -> Result<Vec<Po
         None => inflated,
     };
     let mut poses = fixed_poses(&file.team.poses, map, &free, radius)?;
+    let sees_a_goal = |p: Point| {
+        let range = file.mrbp.sight_range;
+        goals.iter().find(|&&g| mrbp_cos::sees(map, p, g, range))
+    };
+    if !file.goal_known {
+        for (i, pose) in poses.iter().enumerate() {
+            if let Some(g) = sees_a_goal(pose.position()) {
+                return Err((
+                    format!("team.poses[{i}]"),
+                    format!(
+                        "robot {i} sees the goal ({}, {}), but goal_known = false: no robot may see a goal at the start",
+                        g.x, g.y
+                    ),
+                ));
+            }
+        }
+    }
+    let near_start = match file.team.around_start_m {
+        Some(r) if !(r.is_finite() && r > 0.0) => {
+            return Err((
+                "team.around_start_m".into(),
+                "must be a positive number of metres".into(),
+            ))
+        }
+        Some(r) => r,
+        None => f64::INFINITY,
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(file.seed);
     let free_cells: Vec<usize> = (0..map.len())
         .filter(|&i| free.is_free(map.cell_at(i)))
+        .filter(|&i| map.center_of(map.cell_at(i)).distance(start) <= near_start)
         .collect();
     if free_cells.is_empty() {
+        let (name, within) = match file.team.around_start_m {
+            Some(r) => ("team.around_start_m", format!(" within {r} m of the start")),
+            None => ("map", String::new()),
+        };
         return Err((
-            "map".into(),
-            "the map has no free space a robot fits in".into(),
+            name.into(),
+            format!("the map has no free space a robot fits in{within}"),
         ));
     }
     while poses.len() < file.team.robots {
@@ -472,16 +531,23 @@ fn team_poses(file: &ScenarioFile, map: &GridMap, start: Point) -> Result<Vec<Po
             let cell = map.cell_at(free_cells[rng.random_range(0..free_cells.len())]);
             let position = map.center_of(cell);
             let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-            (body_fits(map, position, radius) && overlapping(&poses, position, radius).is_none())
-                .then(|| Pose::new(position.x, position.y, theta))
+            (body_fits(map, position, radius)
+                && overlapping(&poses, position, radius).is_none()
+                && (file.goal_known || sees_a_goal(position).is_none()))
+            .then(|| Pose::new(position.x, position.y, theta))
         });
         let Some(pose) = placed else {
             return Err((
                 "team.robots".into(),
                 format!(
-                    "no free pose left for robot {} of {}: more robots than free space",
+                    "no free pose left for robot {} of {}: more robots than free space{}",
                     poses.len(),
-                    file.team.robots
+                    file.team.robots,
+                    if file.goal_known {
+                        ""
+                    } else {
+                        " out of sight of the goal"
+                    }
                 ),
             ));
         };

@@ -91,12 +91,12 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
 fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
     let _ = writeln!(
         md,
-        "| group | grid point | method | trials | successes | messages (median, min-max) | conflict-free after, messages | radio, kB | time to chain, s | robots beyond minimal | distance, m | held | longest stuck, s (median, min-max) | contacts (median; with robots) | {} |",
+        "| group | grid point | method | trials | successes | messages (median, min-max) | conflict-free after, messages | radio, kB | goal seen, s | time to chain, s | robots beyond minimal | distance, m | held | longest stuck, s (median, min-max) | contacts (median; with robots) | {} |",
         if fault { "recovery, s" } else { "not completed" }
     );
     let _ = writeln!(
         md,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for g in groups {
         let f: &Figures = &g.figures;
@@ -107,7 +107,7 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {} | {} | {} | {}; {} | {last} |",
+            "| {} | {} | {} | {} | {}/{} ({:.0}%) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}; {} | {last} |",
             g.group,
             if g.overrides.is_empty() {
                 "-"
@@ -122,6 +122,7 @@ fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
             range(&f.messages_until_allocation_chain),
             range(&f.messages_until_agreement),
             median(&f.radio_kb, 0),
+            median(&f.time_to_sighting_s, 1),
             median(&f.time_to_chain_s, 1),
             median(&f.extra_robots, 1),
             median(&f.distance_m, 1),

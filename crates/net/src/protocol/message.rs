@@ -221,7 +221,7 @@ pub enum NetEvent {
 
 impl NetEvent {
     /// A robot's event as the wire carries it; `None` for what only the world knows
-    /// (formation, kills, margins).
+    /// (formation, kills, margins, first sightings).
     pub fn of(kind: EventKind) -> Option<Self> {
         Some(match kind {
             EventKind::Allocation { to } => NetEvent::Allocation(to),
@@ -235,6 +235,7 @@ impl NetEvent {
             EventKind::ChainFormed { .. }
             | EventKind::ChainRecovered { .. }
             | EventKind::Killed
+            | EventKind::GoalSighted { .. }
             | EventKind::Released
             | EventKind::ReducedMargin { .. } => return None,
         })

@@ -64,6 +64,8 @@ struct RobotProcess {
     /// fleet keeps them).
     routes: RouteCache,
     node_config: mrbp_node::NodeConfig,
+    /// The scenario's goal is not known: the node's robot searches for it.
+    searching: bool,
     /// Direct mode's medium (the scenario's loss and latency, applied by the sender).
     direct: Option<DirectRadio>,
     phase: Phase,
@@ -129,6 +131,7 @@ impl RobotProcess {
             socket,
             model,
             node_config,
+            searching: !scenario.goal_known,
             direct,
             phase: Phase::Joining,
             scan: None,
@@ -356,7 +359,8 @@ impl RobotProcess {
                 let id = RobotId(self.config.id);
                 let config = self.node_config.clone();
                 let period_s = OBSERVE_PERIOD_US as f64 * 1e-6;
-                self.phase = match Robot::new(id, config, self.model.clone(), now, period_s) {
+                let robot = Robot::new(id, config, self.model.clone(), now, period_s);
+                self.phase = match robot.map(|r| if self.searching { r.searching() } else { r }) {
                     Ok(robot) => Phase::Running {
                         clock,
                         robot: Box::new(robot),

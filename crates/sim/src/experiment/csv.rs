@@ -7,7 +7,7 @@ use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 31] = [
+pub const COLUMNS: [&str; 32] = [
     "id",
     "group",
     "method",
@@ -23,6 +23,7 @@ pub const COLUMNS: [&str; 31] = [
     "error",
     "success",
     "chain_formed_at_s",
+    "goal_sighted_at_s",
     "messages_until_allocation_chain",
     "messages_until_position_chain",
     "messages_until_agreement",

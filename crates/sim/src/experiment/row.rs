@@ -66,6 +66,8 @@ pub struct ResultRow {
     pub success: bool,
     /// When the positions' chain began to stand, seconds.
     pub chain_formed_at_s: Option<f64>,
+    /// When a robot first saw the goal (the last of several), seconds.
+    pub goal_sighted_at_s: Option<f64>,
     /// Advice messages until the allocations first formed a chain (the paper's measure).
     pub messages_until_allocation_chain: Option<u64>,
     /// Advice messages until the positions' chain began to stand.
@@ -124,6 +126,7 @@ impl ResultRow {
             error: error.to_owned(),
             success: false,
             chain_formed_at_s: None,
+            goal_sighted_at_s: None,
             messages_until_allocation_chain: None,
             messages_until_position_chain: None,
             messages_until_agreement: None,
@@ -160,6 +163,7 @@ impl ResultRow {
             error: String::new(),
             success,
             chain_formed_at_s: r.chain_formed_at_s,
+            goal_sighted_at_s: r.goal_sighted_at_s,
             messages_until_allocation_chain: r.messages_until_allocation_chain,
             messages_until_position_chain: r.messages_until_position_chain,
             messages_until_agreement: r.messages_until_agreement,

@@ -86,6 +86,8 @@ pub struct Figures {
     pub messages_until_agreement: Option<Stats>,
     /// Seconds until the positions' chain began to stand.
     pub time_to_chain_s: Option<Stats>,
+    /// Seconds until a robot first saw the goal (0 in a scenario whose goal is known).
+    pub time_to_sighting_s: Option<Stats>,
     /// Kilobytes the robots put on the radio in the whole run.
     pub radio_kb: Option<Stats>,
     /// Robots in the chain minus robots in the minimal chain.
@@ -129,6 +131,7 @@ impl Figures {
             }),
             messages_until_agreement: stat(&|r| r.messages_until_agreement.map(|m| m as f64)),
             time_to_chain_s: stat(&|r| r.chain_formed_at_s),
+            time_to_sighting_s: stat(&|r| r.goal_sighted_at_s),
             radio_kb: stat(&|r| r.bytes_sent.map(|b| b as f64 / 1000.0)),
             extra_robots: stat(&ResultRow::extra_robots),
             distance_m: stat(&|r| r.distance_m),

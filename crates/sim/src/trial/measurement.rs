@@ -51,6 +51,8 @@ pub struct Measurement {
     chain_changes: Vec<ChainChange>,
     trajectories: Vec<Vec<Point>>,
     formed_chain: Option<ChainAt>,
+    /// When each goal was first seen by a live robot, seconds.
+    goals_sighted_at: Vec<Option<f64>>,
 }
 
 /// What a finished run leaves for its folder besides the summary.
@@ -112,6 +114,7 @@ impl Measurement {
             chain_changes: Vec::new(),
             trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
             formed_chain: None,
+            goals_sighted_at: vec![None; scenario.goals.len()],
         }
     }
 
@@ -204,6 +207,7 @@ impl Measurement {
 
     fn sample(&mut self, world: &World, messages: u64) {
         let t = world.time();
+        self.sight_goals(world, t);
         let chain = self.position_chain(world);
         let last = self.chain_changes.last().and_then(|c| c.robots.as_ref());
         if last != chain.as_ref() {
@@ -247,6 +251,22 @@ impl Measurement {
                 alive: (0..world.len()).map(|i| world.alive(i)).collect(),
                 chain,
             });
+        }
+    }
+
+    /// Goals not seen yet: whether a live robot sees one now (logged once per goal).
+    fn sight_goals(&mut self, world: &World, t: f64) {
+        if self.goals_sighted_at.iter().all(Option::is_some) {
+            return;
+        }
+        for i in (0..world.len()).filter(|&i| world.alive(i)) {
+            for k in 0..self.goals.len() {
+                if self.goals_sighted_at[k].is_none() && world.sees(i, self.goals[k]) {
+                    self.goals_sighted_at[k] = Some(t);
+                    let what = EventKind::GoalSighted { goal: k as u32 };
+                    self.log(t, Some(i), what);
+                }
+            }
         }
     }
 
@@ -298,6 +318,7 @@ impl Measurement {
             messages_total,
             chain_at_end: final_chain.is_some(),
             stuck: &self.stuck,
+            goals_sighted_at: &self.goals_sighted_at,
         };
         let report = RunReport::new(scenario, &self.model, world, measured, counts);
         // Formation is logged when it is known, a hold time after it began, and a robot's

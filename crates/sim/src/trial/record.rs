@@ -104,6 +104,11 @@ pub enum EventKind {
         /// The chain's robots from start to goal.
         chain: Vec<u32>,
     },
+    /// The robot saw a goal, the first robot of the run to see it.
+    GoalSighted {
+        /// The goal's index in the scenario's goals.
+        goal: u32,
+    },
     /// A fault killed the robot.
     Killed,
     /// The baseline's team cannot span a chain with the model's link margin; it planned with

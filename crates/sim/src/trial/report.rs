@@ -25,6 +25,9 @@ pub struct RunReport {
     pub success: bool,
     /// Start of the first interval in which the positions' chain stood for the hold time.
     pub chain_formed_at_s: Option<f64>,
+    /// When a robot first saw the goal (the last goal to be seen, with several), seconds; 0
+    /// when one sees it from the start.
+    pub goal_sighted_at_s: Option<f64>,
     /// Advice messages sent until the allocations first formed a chain (the paper's measure).
     pub messages_until_allocation_chain: Option<u64>,
     /// Advice messages sent until the positions' chain began to stand.
@@ -123,6 +126,8 @@ pub struct RunMeasures<'a> {
     pub chain_at_end: bool,
     /// The robots' spells without progress.
     pub stuck: &'a StuckSpells,
+    /// When each goal was first seen.
+    pub goals_sighted_at: &'a [Option<f64>],
 }
 
 impl RunReport {
@@ -151,6 +156,10 @@ impl RunReport {
             duration_s: world.time(),
             success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
             chain_formed_at_s: formed.map(|f| f.at_s),
+            goal_sighted_at_s: measured
+                .goals_sighted_at
+                .iter()
+                .try_fold(0.0f64, |last, t| t.map(|t| last.max(t))),
             messages_until_allocation_chain: measured.messages_until_allocation_chain,
             messages_until_position_chain: formed.map(|f| f.messages),
             messages_until_agreement: None,

@@ -184,9 +184,14 @@ impl<'a> Trial<'a> {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
                 let config = params.node_config(seed);
                 let id = RobotId(i as u32);
-                Robot::new(id, config, model.clone(), t0, options.observe_period_s)
+                let robot = Robot::new(id, config, model.clone(), t0, options.observe_period_s)?;
+                Ok(if scenario.goal_known {
+                    robot
+                } else {
+                    robot.searching()
+                })
             })
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, ConfigError>>()?;
         let mut reduced_margin = baseline.as_ref().map(|plan| plan.margin_m);
         let mut bidders = Vec::new();
         if options.method == Method::Cbba {
