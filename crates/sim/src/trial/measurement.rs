@@ -89,7 +89,7 @@ impl Measurement {
         let dt = world.config().dt_s;
         let every = |period: f64| (period / dt).round().max(1.0) as u64;
         let n = world.len();
-        Self {
+        let mut measurement = Self {
             model,
             start: scenario.start,
             goals: scenario.goals.clone(),
@@ -115,7 +115,10 @@ impl Measurement {
             trajectories: (0..n).map(|i| vec![world.pose(i).position()]).collect(),
             formed_chain: None,
             goals_sighted_at: vec![None; scenario.goals.len()],
-        }
+        };
+        // A goal in sight of a robot as placed is seen at time 0.
+        measurement.sight_goals(world, world.time());
+        measurement
     }
 
     /// Records an event; a `Stuck` one also starts or extends the robot's stuck spell.
