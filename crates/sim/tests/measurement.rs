@@ -85,8 +85,13 @@ fn a_standing_chain_forms_after_the_hold_time_and_the_cut_vertex_kill_breaks_it(
         "{pose_lines} lines"
     );
     let whats: Vec<&EventKind> = records.events.iter().map(|e| &e.what).collect();
+    // The robot placed in sight of the goal sees it at once; then the chain forms.
     assert!(
-        matches!(whats[0], EventKind::ChainFormed { .. }),
+        matches!(whats[0], EventKind::GoalSighted { goal: 0 }),
+        "{whats:?}"
+    );
+    assert!(
+        matches!(whats[1], EventKind::ChainFormed { .. }),
         "{whats:?}"
     );
     assert!(whats.contains(&&EventKind::Killed));

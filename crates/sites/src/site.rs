@@ -1,0 +1,56 @@
+//! A task site: a place on the floor and how many robots it needs, and the lattice locations
+//! its robots stand on.
+
+use mrbp_cos::{ChainOfSight, LocationId, Point};
+use serde::{Deserialize, Serialize};
+
+/// One task site, as a scenario's `[[site]]` table gives it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Where it is, `[x, y]` metres.
+    pub at: [f64; 2],
+    /// How many robots it needs (at least one).
+    pub robots: u32,
+}
+
+impl Site {
+    /// The site's place.
+    pub fn point(&self) -> Point {
+        Point::new(self.at[0], self.at[1])
+    }
+}
+
+/// Robots standing at one site keep at least this far apart, centre to centre, metres:
+/// two robot diameters, so that a third can drive between them.
+pub const SLOT_SPACING_M: f64 = 0.8;
+
+/// The `site.robots` lattice locations its robots stand on: the nearest to the site first,
+/// each at least [`SLOT_SPACING_M`] from the others and reachable from the start. `None` when
+/// the lattice has fewer such locations within the sight range of the site.
+pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
+    let p = site.point();
+    let reachable = model.start_distance();
+    let mut near: Vec<(f64, LocationId)> = model
+        .lattice()
+        .ids()
+        .filter(|id| reachable[id.index()].is_finite())
+        .map(|id| (model.lattice().point(id).distance(p), id))
+        .filter(|&(d, _)| d <= model.params().sight_range_m)
+        .collect();
+    near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut chosen: Vec<LocationId> = Vec::new();
+    for (_, id) in near {
+        if chosen.len() == site.robots as usize {
+            break;
+        }
+        let q = model.lattice().point(id);
+        let apart = chosen
+            .iter()
+            .all(|&c| model.lattice().point(c).distance(q) >= SLOT_SPACING_M);
+        if apart && model.sees(p, q) {
+            chosen.push(id);
+        }
+    }
+    (chosen.len() == site.robots as usize).then_some(chosen)
+}
