@@ -37,7 +37,8 @@ pub enum AssignmentError {
 /// Robots assigned to a chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assignment {
-    /// The chain's locations from the start side.
+    /// The places assigned: the chain's locations from the start side, or the places given
+    /// to [`assign_optimally`] and [`assign_greedily`].
     pub chain: Vec<LocationId>,
     /// The link margin the chain was planned with: the model's, or the largest of its half
     /// and zero with which the team can span a chain when it cannot with the full margin.
@@ -57,9 +58,28 @@ pub fn optimal_assignment(
     goals: &[Point],
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, margin_m, costs) = prepare(model, goals, robots)?;
+    let (chain, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
+    assign_optimally(model, chain, margin_m, robots)
+}
+
+/// The Hungarian method on any places (for instance task sites' places, in order): each
+/// place gets one robot, the total geodesic travel least. `margin_m` is reported as given.
+pub fn assign_optimally(
+    model: &ChainOfSight,
+    places: Vec<LocationId>,
+    margin_m: f64,
+    robots: &[Point],
+) -> Result<Assignment, AssignmentError> {
+    let costs = travel_costs(model, &places, robots);
+    let chain = places;
     if chain.is_empty() {
         return finish(chain, margin_m, robots.len(), &[], &costs).check();
+    }
+    if chain.len() > robots.len() {
+        return Err(AssignmentError::TooFewRobots {
+            needed: chain.len(),
+            have: robots.len(),
+        });
     }
     // kuhn_munkres maximises: negate the costs. Rows are chain locations (<= robots).
     let negated: Vec<i64> = (0..chain.len())
@@ -82,11 +102,23 @@ pub fn greedy_assignment(
     goals: &[Point],
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, margin_m, costs) = prepare(model, goals, robots)?;
+    let (chain, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
+    assign_greedily(model, chain, margin_m, robots)
+}
+
+/// The greedy rule on any places, in their order: each takes the nearest robot not yet
+/// taken. `margin_m` is reported as given.
+pub fn assign_greedily(
+    model: &ChainOfSight,
+    places: Vec<LocationId>,
+    margin_m: f64,
+    robots: &[Point],
+) -> Result<Assignment, AssignmentError> {
+    let costs = travel_costs(model, &places, robots);
+    let chain = places;
     let mut taken = vec![false; robots.len()];
     let mut robot_of = Vec::with_capacity(chain.len());
     for (k, _) in chain.iter().enumerate() {
-        // There are at least as many robots as chain locations (checked in prepare).
         let r = (0..robots.len())
             .filter(|&r| !taken[r])
             .min_by_key(|&r| (costs[r][k], r))
@@ -100,23 +132,15 @@ pub fn greedy_assignment(
     finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
-/// A chain, the margin it was planned with, and each robot's cost to each of its locations.
-type Prepared = (Vec<LocationId>, f64, Vec<Vec<i64>>);
-
-/// The minimal chain and each robot's cost in centimetres to each chain location.
-fn prepare(
-    model: &ChainOfSight,
-    goals: &[Point],
-    robots: &[Point],
-) -> Result<Prepared, AssignmentError> {
-    let (chain, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
-    let costs = robots
+/// Each robot's geodesic cost in centimetres to each place.
+fn travel_costs(model: &ChainOfSight, places: &[LocationId], robots: &[Point]) -> Vec<Vec<i64>> {
+    robots
         .iter()
         .map(|&p| {
             let d = model
                 .lattice_graph()
                 .from_point(model.lattice(), model.free_space(), p);
-            chain
+            places
                 .iter()
                 .map(|id| {
                     let m = d[id.index()];
@@ -128,8 +152,7 @@ fn prepare(
                 })
                 .collect()
         })
-        .collect();
-    Ok((chain, margin_m, costs))
+        .collect()
 }
 
 /// The chain a team of `robots` robots is asked to form: the minimal chain with the model's

@@ -41,7 +41,8 @@ mod visibility;
 mod wall_cost;
 
 pub use baseline::{
-    chain_the_team_spans, greedy_assignment, optimal_assignment, Assignment, AssignmentError,
+    assign_greedily, assign_optimally, chain_the_team_spans, greedy_assignment, optimal_assignment,
+    Assignment, AssignmentError,
 };
 pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;

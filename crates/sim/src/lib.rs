@@ -28,6 +28,7 @@ mod scenario;
 mod scenario_draw;
 mod seed;
 pub mod sensing;
+pub mod site_robot;
 pub mod trial;
 pub mod world;
 

@@ -502,6 +502,20 @@ impl MrbpParams {
         }
     }
 
+    /// The node configuration of a robot staffing task sites: these parameters' timing and
+    /// damping, the paper's rules (the chain rules are about chains: a site has no root), and
+    /// the advice of a silent neighbour dropped after the advice expiry (5 s when it is off).
+    pub fn site_node_config(&self, seed: u64) -> NodeConfig {
+        let expiry = (self.advice_expiry_s > 0.0).then_some(self.advice_expiry_s);
+        NodeConfig {
+            rules: ChainRules {
+                advice_expiry: Some(Duration::from_secs_f64(expiry.unwrap_or(5.0))),
+                ..ChainRules::PAPER
+            },
+            ..self.node_config(seed)
+        }
+    }
+
     /// The chain rules these parameters switch on.
     pub fn chain_rules(&self) -> ChainRules {
         ChainRules {

@@ -55,8 +55,10 @@ pub struct Robot<P: Copy + Eq + Ord> {
 /// What the node's events mean to a driver.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RobotEvent {
-    /// The allocation moved: drive to this location.
-    Target(Point),
+    /// The allocation moved: drive to this location (`None`: hold no place, stay where it
+    /// is; a chain-of-sight robot always holds one, a robot of task sites staffing none
+    /// does not).
+    Target(Option<Point>),
     /// Something a run logs (a neighbour up or down, a new role).
     Log(EventKind),
     /// A belief or message fell back to uniform (counted, not logged).
@@ -145,7 +147,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
         let event = self.node.poll_event()?;
         Some(match event {
             Event::AllocationChanged { to, .. } => {
-                RobotEvent::Target(self.model.lattice().point(LocationId(to as u32)))
+                RobotEvent::Target(Some(self.model.lattice().point(LocationId(to as u32))))
             }
             Event::NeighbourUp(j) => RobotEvent::Log(EventKind::NeighbourUp { neighbour: j.0 }),
             Event::NeighbourDown(j) => RobotEvent::Log(EventKind::NeighbourDown { neighbour: j.0 }),

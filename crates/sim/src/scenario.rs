@@ -34,6 +34,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use std::sync::Arc;
+
+use mrbp_sites::{Site, SitesError, TaskSites};
+
 use crate::fault::Fault;
 use crate::params::MrbpParams;
 use crate::radio::RadioConfig;
@@ -93,6 +97,10 @@ pub struct ScenarioFile {
     /// of them (give this or `goal`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub goals: Vec<[f64; 2]>,
+    /// Task sites, `[[site]]` tables (`at = [x, y]`, `robots = k`): the robots staff them
+    /// instead of forming a chain (give these or a goal; docs/model.md, section 14).
+    #[serde(default, rename = "site", skip_serializing_if = "Vec::is_empty")]
+    pub sites: Vec<Site>,
     /// Whether the robots know that the goal is in sight of someone: `false` starts a team
     /// none of whose robots sees a goal, and each robot searches (docs/model.md, section
     /// 13) until it sees one or hears of a chain.
@@ -205,6 +213,9 @@ pub struct Scenario {
     pub goals: Vec<Point>,
     /// `false`: no robot sees a goal at the start, and the robots search for it.
     pub goal_known: bool,
+    /// The task sites, when the robots staff sites instead of forming a chain (then
+    /// `goals` is empty).
+    pub sites: Vec<Site>,
     /// Every robot's initial pose, in id order.
     pub poses: Vec<Pose>,
     /// Checked faults.
@@ -326,6 +337,7 @@ impl Scenario {
             start,
             goals,
             goal_known: file.goal_known,
+            sites: file.sites.clone(),
             poses,
             faults,
         })
@@ -382,6 +394,24 @@ impl Scenario {
         Ok(model)
     }
 
+    /// The task-site model of a scenario with `[[site]]` tables, on `geometry` (its
+    /// [`model`](Self::model)); an error names the site that has no room for its robots.
+    pub fn sites_model(&self, geometry: Arc<ChainOfSight>) -> Result<TaskSites, ScenarioError> {
+        TaskSites::new(geometry, self.sites.clone()).map_err(|e| {
+            let field = match e {
+                SitesError::NoRoom { site, .. } | SitesError::NoRobots { site } => {
+                    format!("site[{site}]")
+                }
+                SitesError::NoSites | SitesError::Kernel(_) => "site".to_owned(),
+            };
+            ScenarioError::Field {
+                file: self.path.clone(),
+                field,
+                reason: e.to_string(),
+            }
+        })
+    }
+
     /// The scenario as resolved, as TOML: the run folder keeps it, and `mrbp sim` on it
     /// repeats the run wherever the folder is. Every pose is fixed (the random ones as
     /// drawn), every parameter explicit, and the map's path absolute.
@@ -398,6 +428,7 @@ impl Scenario {
                 several => several.iter().map(|g| [g.x, g.y]).collect(),
             },
             goal_known: self.goal_known,
+            sites: self.sites.clone(),
             seed: self.seed,
             duration_s: self.duration_s,
             team: TeamFile {
@@ -414,8 +445,12 @@ impl Scenario {
     }
 }
 
-/// The goals of `goal` or `goals`, each checked; an error names the field.
+/// The goals of `goal` or `goals`, each checked (none for a scenario of task sites, whose
+/// sites are checked instead); an error names the field.
 fn checked_goals(map: &GridMap, file: &ScenarioFile) -> Result<Vec<Point>, (String, String)> {
+    if !file.sites.is_empty() {
+        return checked_sites(map, file).map(|()| Vec::new());
+    }
     match (file.goal, file.goals.as_slice()) {
         (Some(_), [_, ..]) => Err(("goals".into(), "give `goal` or `goals`, not both".into())),
         (None, []) => Err((
@@ -434,6 +469,38 @@ fn checked_goals(map: &GridMap, file: &ScenarioFile) -> Result<Vec<Point>, (Stri
             })
             .collect(),
     }
+}
+
+/// Task sites: no goal beside them, each on the map and free, each needing a robot, and no
+/// more robots needed than the team has.
+fn checked_sites(map: &GridMap, file: &ScenarioFile) -> Result<(), (String, String)> {
+    if file.goal.is_some() || !file.goals.is_empty() {
+        let field = if file.goal.is_some() { "goal" } else { "goals" };
+        return Err((
+            field.into(),
+            "a scenario of task sites ([[site]]) has no goal: give sites or a goal".into(),
+        ));
+    }
+    for (i, site) in file.sites.iter().enumerate() {
+        checked_point(map, site.at, "site").map_err(|r| (format!("site[{i}].at"), r))?;
+        if site.robots == 0 {
+            return Err((
+                format!("site[{i}].robots"),
+                "a site needs at least one robot".into(),
+            ));
+        }
+    }
+    let needed: u32 = file.sites.iter().map(|s| s.robots).sum();
+    if needed as usize > file.team.robots {
+        return Err((
+            "team.robots".into(),
+            format!(
+                "the sites need {needed} robots, the team has {}",
+                file.team.robots
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, String> {

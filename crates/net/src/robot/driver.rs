@@ -438,10 +438,13 @@ impl RobotProcess {
             match e {
                 RobotEvent::Target(target) => {
                     let from = self.position;
-                    let route = self.routes.route_from(self.navigator.space(), target, from);
+                    let space = self.navigator.space();
+                    let route = target.and_then(|t| self.routes.route_from(space, t, from));
                     self.navigator.set_route(route, time_us as f64 * 1e-6);
                     self.status.allocation_changes += 1;
-                    self.note(time_us, NetEvent::Allocation([target.x, target.y]));
+                    if let Some(t) = target {
+                        self.note(time_us, NetEvent::Allocation([t.x, t.y]));
+                    }
                 }
                 RobotEvent::Log(kind) => {
                     if let Some(event) = NetEvent::of(kind) {

@@ -11,6 +11,7 @@
 use std::sync::Arc;
 
 use mrbp_cos::{chain, ChainOfSight, Point};
+use mrbp_sites::{every_site_staffed, staff, Site};
 
 use super::{
     cut_vertex_victim, ChainAt, ChainChange, ChainWatch, Counts, EventKind, Frame, KillSchedule,
@@ -28,6 +29,9 @@ pub struct Measurement {
     model: Arc<ChainOfSight>,
     start: Point,
     goals: Vec<Point>,
+    /// Task sites: when given, the structure that must stand is every site staffed, not a
+    /// chain.
+    sites: Vec<Site>,
     sight_range_m: f64,
     sample_every: u64,
     frame_every: Option<u64>,
@@ -93,6 +97,7 @@ impl Measurement {
             model,
             start: scenario.start,
             goals: scenario.goals.clone(),
+            sites: scenario.sites.clone(),
             sight_range_m: scenario.mrbp.sight_range,
             sample_every: every(SAMPLE_PERIOD_S),
             frame_every: frame_period_s.map(every),
@@ -341,7 +346,13 @@ impl Measurement {
         (report, records)
     }
 
+    /// The robots (indices into `points`) of the structure the task asks for, if it stands:
+    /// the chain (or tree) of sight, or, for task sites, every site's staff, site by site.
     fn chain_of(&self, points: &[Point]) -> Option<Vec<usize>> {
+        if !self.sites.is_empty() {
+            return every_site_staffed(&self.sites, points)
+                .then(|| staff(&self.sites, points).concat());
+        }
         chain(
             self.model.map(),
             self.start,
@@ -367,6 +378,10 @@ impl Measurement {
     /// The robot whose loss breaks the standing chain ([`cut_vertex_victim`]), or, when no
     /// chain stands now, the first robot of the chain at formation.
     fn cut_vertex(&mut self, world: &World) -> Option<usize> {
+        if !self.sites.is_empty() {
+            // Every robot a site needs is a cut vertex of its staffing.
+            return self.chain_member(world, 0);
+        }
         let robots: Vec<(usize, Point)> = (0..world.len())
             .filter(|&i| world.alive(i))
             .map(|i| (i, world.pose(i).position()))

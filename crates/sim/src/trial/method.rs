@@ -11,7 +11,11 @@
 use std::fmt;
 use std::str::FromStr;
 
-use mrbp_cos::{greedy_assignment, optimal_assignment, AssignmentError, ChainOfSight, Point};
+use mrbp_cos::{
+    assign_greedily, assign_optimally, greedy_assignment, optimal_assignment, Assignment,
+    AssignmentError, ChainOfSight, Point,
+};
+use mrbp_sites::TaskSites;
 use serde::{Deserialize, Serialize};
 
 /// How the robots of a trial are allocated.
@@ -62,14 +66,25 @@ impl Method {
             Method::Optimal => optimal_assignment(model, goals, positions)?,
             Method::Greedy => greedy_assignment(model, goals, positions)?,
         };
-        Ok(Some(BaselinePlan {
-            targets: assignment
-                .targets
-                .iter()
-                .map(|t| t.map(|id| model.lattice().point(id)))
-                .collect(),
-            margin_m: assignment.margin_m,
-        }))
+        Ok(Some(BaselinePlan::of(model, &assignment)))
+    }
+
+    /// A centralised baseline's plan for task sites: every site's places assigned (the
+    /// Hungarian method, or greedily site by site); `None` for the distributed methods.
+    pub fn site_targets(
+        self,
+        sites: &TaskSites,
+        positions: &[Point],
+    ) -> Result<Option<BaselinePlan>, AssignmentError> {
+        let model = sites.geometry();
+        let margin_m = model.params().link_margin_m;
+        let places = sites.all_slots();
+        let assignment = match self {
+            Method::Mrbp | Method::Cbba => return Ok(None),
+            Method::Optimal => assign_optimally(model, places, margin_m, positions)?,
+            Method::Greedy => assign_greedily(model, places, margin_m, positions)?,
+        };
+        Ok(Some(BaselinePlan::of(model, &assignment)))
     }
 }
 
@@ -81,6 +96,17 @@ pub struct BaselinePlan {
     /// The link margin the chain was planned with: less than the model's when the team
     /// cannot span a chain with the full margin.
     pub margin_m: f64,
+}
+
+impl BaselinePlan {
+    fn of(model: &ChainOfSight, assignment: &Assignment) -> Self {
+        BaselinePlan {
+            targets: (assignment.targets.iter())
+                .map(|t| t.map(|id| model.lattice().point(id)))
+                .collect(),
+            margin_m: assignment.margin_m,
+        }
+    }
 }
 
 impl fmt::Display for Method {

@@ -17,6 +17,7 @@ mod chain_watch;
 mod kills;
 mod measurement;
 mod method;
+mod node_robot;
 mod record;
 mod report;
 mod runner;

@@ -167,7 +167,11 @@ impl RunReport {
             chain_at_end: measured.chain_at_end,
             chain_held_fraction: measured.watch.held_fraction(),
             chain: formed.map(|f| ids(&f.robots)).unwrap_or_default(),
-            minimal_chain_robots: minimal_chain(model, &scenario.goals).map(|c| c.len()),
+            minimal_chain_robots: if scenario.sites.is_empty() {
+                minimal_chain(model, &scenario.goals).map(|c| c.len())
+            } else {
+                Some(scenario.sites.iter().map(|s| s.robots as usize).sum())
+            },
             robots: (0..world.len())
                 .map(|i| {
                     let p = world.pose(i);

@@ -9,6 +9,7 @@ use mrbp_cos::{chain_the_team_spans, AssignmentError, ChainOfSight, Point};
 use mrbp_node::{ConfigError, Destination, Instant, RobotId};
 use thiserror::Error;
 
+use super::node_robot::NodeRobot;
 use super::{
     BeliefFrame, Counts, EventKind, Frame, Measurement, Method, Records, RunEvent, RunReport,
     SAMPLE_PERIOD_S,
@@ -16,12 +17,14 @@ use super::{
 
 use crate::cbba_robot::CbbaRobot;
 use crate::nav::Fleet;
-use crate::plan_in_place::{snapshot, BeliefSnapshot};
+use crate::plan_in_place::BeliefSnapshot;
 use crate::radio::{self, Radio, RadioError};
 use crate::robot::{Robot, RobotEvent};
 use crate::seed::derive_seed;
+use crate::site_robot::SiteRobot;
 use crate::world::{RayCaster, World, WorldError};
-use crate::Scenario;
+use crate::{Scenario, ScenarioError};
+use mrbp_sites::TaskSites;
 
 /// A trial could not be set up.
 #[derive(Debug, Error)]
@@ -39,6 +42,9 @@ pub enum TrialError {
     /// bid for.
     #[error("the baseline cannot assign the robots: {0}")]
     Assignment(#[from] AssignmentError),
+    /// The task sites cannot be set up on this floor.
+    #[error("cannot set up the task sites: {0}")]
+    Sites(#[from] ScenarioError),
     /// CBBA's agents cannot be configured.
     #[error("cannot configure the robots' CBBA agents")]
     Auction(#[from] mrbp_cbba::AgentConfigError),
@@ -139,7 +145,7 @@ struct Trial<'a> {
     fleet: Fleet,
     radio: Radio,
     /// Every robot's node and observation builder (none unless the method is MRBP).
-    robots: Vec<Robot<u32>>,
+    robots: Vec<NodeRobot>,
     /// Every robot's CBBA agent (none unless the method is CBBA).
     bidders: Vec<CbbaRobot>,
     messages: u64,
@@ -165,9 +171,16 @@ impl<'a> Trial<'a> {
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
-        let baseline = options
-            .method
-            .baseline_targets(model, &scenario.goals, &starts)?;
+        let sites = match scenario.sites.is_empty() {
+            true => None,
+            false => Some(Arc::new(scenario.sites_model(model.clone())?)),
+        };
+        let baseline = match &sites {
+            None => options
+                .method
+                .baseline_targets(model, &scenario.goals, &starts)?,
+            Some(sites) => options.method.site_targets(sites, &starts)?,
+        };
         for (i, target) in baseline.iter().flat_map(|b| &b.targets).enumerate() {
             fleet.set_target(i, *target, 0.0);
         }
@@ -179,24 +192,29 @@ impl<'a> Trial<'a> {
         let t0 = Instant::ZERO;
         // Only MRBP's robots run MRBP nodes: a baseline's drive to their assigned targets.
         let node_count = if options.method == Method::Mrbp { n } else { 0 };
+        let period = options.observe_period_s;
         let robots = (0..node_count)
             .map(|i| {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
-                let config = params.node_config(seed);
                 let id = RobotId(i as u32);
-                let robot = Robot::new(id, config, model.clone(), t0, options.observe_period_s)?;
-                Ok(if scenario.goal_known {
+                if let Some(sites) = &sites {
+                    let config = params.site_node_config(seed);
+                    let robot = SiteRobot::new(id, config, sites.clone(), t0, period)?;
+                    return Ok(NodeRobot::Sites(Box::new(robot)));
+                }
+                let robot = Robot::new(id, params.node_config(seed), model.clone(), t0, period)?;
+                Ok(NodeRobot::Chain(Box::new(if scenario.goal_known {
                     robot
                 } else {
                     robot.searching()
-                })
+                })))
             })
             .collect::<Result<Vec<_>, ConfigError>>()?;
         let mut reduced_margin = baseline.as_ref().map(|plan| plan.margin_m);
         let mut bidders = Vec::new();
         if options.method == Method::Cbba {
             let margin_m;
-            (bidders, margin_m) = cbba_team(scenario, model, options, t0)?;
+            (bidders, margin_m) = cbba_team(scenario, model, sites.as_deref(), options, t0)?;
             reduced_margin = Some(margin_m);
         }
         let measurement = Measurement::new(scenario, model.clone(), &world, options.frame_period_s);
@@ -248,9 +266,7 @@ impl<'a> Trial<'a> {
                 continue;
             }
             if let Some(robot) = self.robots.get_mut(d.to) {
-                robot
-                    .node_mut()
-                    .handle_datagram(now, d.from as u32, &d.payload);
+                robot.handle_datagram(now, d.from as u32, &d.payload);
             } else if let Some(bidder) = self.bidders.get_mut(d.to) {
                 // A refused datagram is counted by the agent and changes nothing.
                 let _ =
@@ -265,11 +281,8 @@ impl<'a> Trial<'a> {
                 continue;
             }
             self.sense(i, now);
-            let node = self.robots[i].node_mut();
-            if node.poll_timeout().is_some_and(|due| due <= now) {
-                node.handle_timeout(now);
-            }
-            while let Some(transmit) = self.robots[i].node_mut().poll_transmit(now) {
+            self.robots[i].handle_timeout_if_due(now);
+            while let Some(transmit) = self.robots[i].poll_transmit(now) {
                 let to = match transmit.destination {
                     Destination::Broadcast => {
                         self.counts.beacons_sent += 1;
@@ -360,8 +373,11 @@ impl<'a> Trial<'a> {
                 match event {
                     RobotEvent::Target(target) => {
                         self.counts.allocation_changes += 1;
-                        self.fleet.set_target(i, Some(target), t);
-                        self.measurement.allocation(t, i, target);
+                        self.fleet.set_target(i, target, t);
+                        match target {
+                            Some(p) => self.measurement.allocation(t, i, p),
+                            None => self.measurement.released(t, i),
+                        }
                     }
                     RobotEvent::Degenerate => self.counts.degenerate_updates += 1,
                     RobotEvent::Log(what) => self.measurement.log(t, Some(i), what),
@@ -377,9 +393,8 @@ impl<'a> Trial<'a> {
             return;
         }
         for (i, robot) in self.robots.iter().enumerate() {
-            if self.world.alive(i) {
-                self.beliefs
-                    .push(BeliefFrame::new(t, &snapshot(robot.node())));
+            if let Some(beliefs) = robot.beliefs().filter(|_| self.world.alive(i)) {
+                self.beliefs.push(BeliefFrame::new(t, &beliefs));
             }
         }
     }
@@ -412,7 +427,7 @@ impl<'a> Trial<'a> {
         self.counts.datagrams_dropped_by_nodes = self
             .robots
             .iter()
-            .map(|r| r.node().counters().dropped_total())
+            .map(NodeRobot::dropped_total)
             .chain(self.bidders.iter().map(|b| b.agent().counters().refused))
             .sum();
         let (mut report, records) = self.measurement.finish(
@@ -426,7 +441,7 @@ impl<'a> Trial<'a> {
         let belief = self
             .robots
             .get(self.options.belief_robot)
-            .map(|r| snapshot(r.node()));
+            .and_then(NodeRobot::beliefs);
         TrialOutcome {
             report,
             records,
@@ -447,16 +462,20 @@ fn ray_caster(scenario: &Scenario, model: &ChainOfSight) -> RayCaster {
     }
 }
 
-/// Every robot's CBBA agent, bidding for the chain the team spans, and the margin that
-/// chain was planned with.
+/// Every robot's CBBA agent, bidding for the chain the team spans (or every task site's
+/// places), and the margin that chain was planned with.
 fn cbba_team(
     scenario: &Scenario,
     model: &Arc<ChainOfSight>,
+    sites: Option<&TaskSites>,
     options: &TrialOptions,
     t0: Instant,
 ) -> Result<(Vec<CbbaRobot>, f64), TrialError> {
     let n = scenario.poses.len();
-    let (tasks, margin_m) = chain_the_team_spans(model, &scenario.goals, n)?;
+    let (tasks, margin_m) = match sites {
+        None => chain_the_team_spans(model, &scenario.goals, n)?,
+        Some(sites) => (sites.all_slots(), model.params().link_margin_m),
+    };
     let period = options.observe_period_s;
     let bidders = (0..n)
         .map(|i| {
