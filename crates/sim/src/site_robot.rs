@@ -9,14 +9,17 @@
 //! use mrbp_node::{Instant, NodeConfig, RobotId};
 //! use mrbp_sim::robot::RobotEvent;
 //! use mrbp_sim::site_robot::SiteRobot;
-//! use mrbp_sim::world::Pose;
+//! use mrbp_sim::world::{LaserScan, Pose};
 //! use mrbp_sites::{Site, TaskSites};
 //!
 //! let geometry = ChainOfSight::build(floor(), Point::new(2.0, 10.0), CosParams::default(), None)?;
 //! let sites = vec![Site { at: [10.0, 10.0], robots: 1 }];
 //! let model = Arc::new(TaskSites::new(Arc::new(geometry), sites)?);
 //! let mut robot = SiteRobot::new(RobotId(0), NodeConfig::default(), model, Instant::ZERO, 0.5)?;
-//! robot.sense(Instant::ZERO, Pose::new(4.0, 10.0, 0.0));
+//! let pose = Pose::new(4.0, 10.0, 0.0);
+//! // A scan of no beams: it sees nothing in the way.
+//! let scan = LaserScan { angle_min: 0.0, angle_increment: 0.0, range_max: 8.0, ranges: vec![] };
+//! robot.sense(Instant::ZERO, pose, &scan);
 //! // Alone, it takes the site: a place to drive to.
 //! let target = std::iter::from_fn(|| robot.poll_event())
 //!     .find_map(|e| match e { RobotEvent::Target(t) => t, _ => None });
@@ -31,8 +34,9 @@ use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
 use mrbp_sites::{SiteObservation, TaskSites};
 
 use crate::robot::RobotEvent;
+use crate::sensing::{blocked_locations, BlockedMemory, BLOCKED_HOLD_S};
 use crate::trial::EventKind;
-use crate::world::Pose;
+use crate::world::{LaserScan, Pose};
 
 /// One robot's node over the task sites, and the place it last drove to.
 pub struct SiteRobot {
@@ -44,6 +48,10 @@ pub struct SiteRobot {
     last: Option<(Point, SiteObservation)>,
     /// The place handed to the driver last (`None`: none, or no site).
     place: Option<LocationId>,
+    /// The places its laser found a body on, recently.
+    blocked: BlockedMemory,
+    /// What `blocked` remembers now, ascending.
+    bodies_at: Vec<LocationId>,
     events: std::collections::VecDeque<RobotEvent>,
 }
 
@@ -64,6 +72,8 @@ impl SiteRobot {
             next_observe_us: 0,
             last: None,
             place: None,
+            blocked: BlockedMemory::new(BLOCKED_HOLD_S),
+            bodies_at: Vec::new(),
             events: Default::default(),
         })
     }
@@ -73,8 +83,9 @@ impl SiteRobot {
         now.as_micros() >= self.next_observe_us
     }
 
-    /// The robot stands at `pose` at `now`: the node gets an observation when one is due.
-    pub fn sense(&mut self, now: Instant, pose: Pose) {
+    /// The robot stands at `pose` at `now` with its latest laser scan: the node gets an
+    /// observation when one is due, and the robot a place its laser finds no body on.
+    pub fn sense(&mut self, now: Instant, pose: Pose, scan: &LaserScan) {
         if !self.observation_due(now) {
             return;
         }
@@ -85,6 +96,8 @@ impl SiteRobot {
             _ => self.model.observe(position),
         };
         self.last = Some((position, observation.clone()));
+        let seen = blocked_locations(self.model.geometry(), pose, scan);
+        self.bodies_at = self.blocked.remember(now.as_micros() as f64 * 1e-6, seen);
         self.node.observe(now, observation);
         self.drain_node();
         // The neighbours at its site may have changed: its rank among them, and its place.
@@ -131,7 +144,7 @@ impl SiteRobot {
                     .filter(|&j| self.node.neighbour_allocation(j) == Some(site))
                     .map(|j| j.0)
                     .collect();
-                self.model.place_at(site, me.0, &others)
+                self.model.place_at(site, me.0, &others, &self.bodies_at)
             });
         if place != self.place {
             self.place = place;

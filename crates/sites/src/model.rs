@@ -9,12 +9,13 @@ use thiserror::Error;
 
 use crate::{slots, Site, SiteObservation};
 
-/// Metres over which the distance factor falls by `e`: a site twice as far as another is
-/// still chosen when the nearer one has its robots.
-pub const DISTANCE_DECAY_M: f32 = 20.0;
-/// The evidence for staffing no site: below any reachable site's on the floors we run
-/// (a site 100 m away has `exp(-5) = 0.0067`), above a site whose robots are all there.
-pub const IDLE_EVIDENCE: f32 = 1e-3;
+/// Metres over which the distance factor falls by `e`. Measured on thirty trials of ten
+/// generated floors (docs/model.md, section 14): 8 m staffed as many as 20 m and 50 m, 5%
+/// sooner and with 13% less driving; 4 m left far sites unstaffed.
+pub const DISTANCE_DECAY_M: f32 = 8.0;
+/// The evidence for staffing no site: below any reachable site's (a site 100 m away has
+/// `exp(-12.5) = 3.7e-6`), above a site whose robots are all there (0 under the claim rule).
+pub const IDLE_EVIDENCE: f32 = 1e-6;
 
 /// The task sites could not be set up.
 #[derive(Debug, Error)]
@@ -29,7 +30,7 @@ pub enum SitesError {
         site: usize,
     },
     /// The floor has too few locations near a site for its robots.
-    #[error("site {site} at ({x}, {y}): fewer than {robots} reachable places {spacing} m apart in its sight")]
+    #[error("site {site} at ({x}, {y}): fewer than {robots} reachable places {spacing} m apart within a metre of it")]
     NoRoom {
         /// The site's index.
         site: usize,
@@ -102,14 +103,19 @@ impl TaskSites {
         &self.geometry
     }
 
-    /// The places site `site`'s robots stand on, nearest the site first.
-    pub fn slots(&self, site: usize) -> &[LocationId] {
+    /// The places site `site`'s robots stand on, nearest the site first: as many as it
+    /// needs, then the spares.
+    pub fn places(&self, site: usize) -> &[LocationId] {
         &self.slots[site]
     }
 
-    /// Every site's places, site by site: the tasks of the auction and the baselines.
+    /// Every site's places without the spares, site by site: the tasks of the auction and
+    /// the baselines.
     pub fn all_slots(&self) -> Vec<LocationId> {
-        self.slots.iter().flatten().copied().collect()
+        (self.slots.iter().zip(&self.sites))
+            .flat_map(|(places, site)| &places[..site.robots as usize])
+            .copied()
+            .collect()
     }
 
     /// A robot's observation at `position`: geodesic metres to every site's first place.
@@ -122,11 +128,28 @@ impl TaskSites {
     }
 
     /// Where robot `me` stands at site `site`, among `others`, the robots it knows to staff
-    /// it too: the place of its rank by id, so that robots of one site spread over its
-    /// places without a word about it.
-    pub fn place_at(&self, site: usize, me: u32, others: &[u32]) -> LocationId {
+    /// it too: the free place of its rank by id, so that robots of one site spread over its
+    /// places without a word about it. Places in `blocked` (its laser finds a body there)
+    /// are skipped while another is left.
+    pub fn place_at(
+        &self,
+        site: usize,
+        me: u32,
+        others: &[u32],
+        blocked: &[LocationId],
+    ) -> LocationId {
         let rank = others.iter().filter(|&&o| o < me).count();
-        let places = &self.slots[site];
+        let all = &self.slots[site];
+        let free: Vec<LocationId> = all
+            .iter()
+            .copied()
+            .filter(|p| !blocked.contains(p))
+            .collect();
+        let places = if free.is_empty() {
+            all.as_slice()
+        } else {
+            &free
+        };
         places[rank % places.len()]
     }
 }

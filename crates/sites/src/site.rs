@@ -25,9 +25,14 @@ impl Site {
 /// two robot diameters, so that a third can drive between them.
 pub const SLOT_SPACING_M: f64 = 0.8;
 
-/// The `site.robots` lattice locations its robots stand on: the nearest to the site first,
-/// each at least [`SLOT_SPACING_M`] from the others and reachable from the start. `None` when
-/// the lattice has fewer such locations within the sight range of the site.
+/// Places beyond what a site needs, for when a body (a dead robot) stands on one.
+pub const SPARE_PLACES: usize = 2;
+
+/// The lattice locations a site's robots stand on: the nearest to the site first, each at
+/// least [`SLOT_SPACING_M`] from the others, in sight of the site, close enough to staff it
+/// (within [`STAFF_RADIUS_M`](crate::STAFF_RADIUS_M) less a robot's radius and a margin) and
+/// reachable from the start; `site.robots` of them and up to [`SPARE_PLACES`] more. `None`
+/// when there are fewer than `site.robots`.
 pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
     let p = site.point();
     let reachable = model.start_distance();
@@ -36,12 +41,12 @@ pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
         .ids()
         .filter(|id| reachable[id.index()].is_finite())
         .map(|id| (model.lattice().point(id).distance(p), id))
-        .filter(|&(d, _)| d <= model.params().sight_range_m)
+        .filter(|&(d, _)| d <= PLACE_RADIUS_M)
         .collect();
     near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut chosen: Vec<LocationId> = Vec::new();
     for (_, id) in near {
-        if chosen.len() == site.robots as usize {
+        if chosen.len() == site.robots as usize + SPARE_PLACES {
             break;
         }
         let q = model.lattice().point(id);
@@ -52,5 +57,9 @@ pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
             chosen.push(id);
         }
     }
-    (chosen.len() == site.robots as usize).then_some(chosen)
+    (chosen.len() >= site.robots as usize).then_some(chosen)
 }
+
+/// How far from its site a place may be: a robot parked within its navigator's arrival
+/// tolerance of it still staffs the site.
+const PLACE_RADIUS_M: f64 = crate::STAFF_RADIUS_M - 0.5;

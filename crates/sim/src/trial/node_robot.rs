@@ -40,11 +40,11 @@ impl NodeRobot {
         }
     }
 
-    /// What the robot senses at `now` (a task-site robot needs only its pose).
+    /// What the robot senses at `now` (a task-site robot needs no goal).
     pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
         match self {
             NodeRobot::Chain(r) => r.sense(now, pose, goal_seen, scan),
-            NodeRobot::Sites(r) => r.sense(now, pose),
+            NodeRobot::Sites(r) => r.sense(now, pose, scan),
         }
     }
 

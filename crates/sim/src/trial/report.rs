@@ -156,10 +156,12 @@ impl RunReport {
             duration_s: world.time(),
             success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
             chain_formed_at_s: formed.map(|f| f.at_s),
-            goal_sighted_at_s: measured
-                .goals_sighted_at
-                .iter()
-                .try_fold(0.0f64, |last, t| t.map(|t| last.max(t))),
+            goal_sighted_at_s: match measured.goals_sighted_at {
+                [] => None,
+                goals => goals
+                    .iter()
+                    .try_fold(0.0f64, |last, t| t.map(|t| last.max(t))),
+            },
             messages_until_allocation_chain: measured.messages_until_allocation_chain,
             messages_until_position_chain: formed.map(|f| f.messages),
             messages_until_agreement: None,
