@@ -218,13 +218,19 @@ fn summarise(r: &mrbp_sim::trial::RunReport, out: &Path) {
     let formed = r
         .chain_formed_at_s
         .map_or("never".to_owned(), |t| format!("at {t:.1} s"));
+    // Task sites report their staffing in the chain's fields.
+    let what = if r.task == "sites" {
+        "staffing"
+    } else {
+        "chain"
+    };
     let recovery = match (r.killed, r.recovered_at_s) {
-        (Some(k), Some(t)) => format!("; robot {k} killed, chain re-formed at {t:.1} s"),
-        (Some(k), None) => format!("; robot {k} killed, chain did not re-form"),
+        (Some(k), Some(t)) => format!("; robot {k} killed, {what} re-formed at {t:.1} s"),
+        (Some(k), None) => format!("; robot {k} killed, {what} did not re-form"),
         _ => String::new(),
     };
     eprintln!(
-        "{}: {} (seed {}): chain formed {formed}, after {} messages ({} until the allocations formed one); robots in chain {} (minimal {}); held {:.0}%, standing at end: {}{recovery}; wrote {}",
+        "{}: {} (seed {}): {what} formed {formed}, after {} messages ({} until the allocations formed one); robots in {what} {} (minimal {}); held {:.0}%, standing at end: {}{recovery}; wrote {}",
         if r.success { "success" } else { "failure" },
         r.scenario,
         r.seed,

@@ -18,6 +18,11 @@ pub struct RunReport {
     pub method: String,
     /// The set of MRBP parameters the run started from (`tuned` or `paper`).
     pub variant: String,
+    /// The task: `chain` (a chain or tree of sight from the start to the goals) or `sites`
+    /// (every task site staffed). For `sites`, the `chain` fields below are of the
+    /// staffing: formed when every site first had its robots, `chain` the robots staffing
+    /// them site by site, `minimal_chain_robots` the robots the sites need.
+    pub task: String,
     /// Simulated seconds run.
     pub duration_s: f64,
     /// The positions formed a chain that stood [`HOLD_S`](super::HOLD_S) seconds (and, in a
@@ -153,6 +158,12 @@ impl RunReport {
             seed: scenario.seed,
             method: measured.method.to_owned(),
             variant: scenario.mrbp.variant.name().to_owned(),
+            task: if scenario.sites.is_empty() {
+                "chain"
+            } else {
+                "sites"
+            }
+            .to_owned(),
             duration_s: world.time(),
             success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
             chain_formed_at_s: formed.map(|f| f.at_s),
