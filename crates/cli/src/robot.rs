@@ -12,6 +12,7 @@ use anyhow::Context as _;
 use mrbp_net::protocol::ControlToken;
 use mrbp_net::read_team_key;
 use mrbp_net::robot::{run_robot, RadioMode, RobotConfig};
+use mrbp_sim::trial::Method;
 use mrbp_sim::Scenario;
 
 use crate::world::RadioArg;
@@ -49,6 +50,10 @@ pub struct RobotArgs {
     /// Where `psi` is cached (default: `MRBP_CACHE_DIR`, else `.psi-cache`).
     #[arg(long)]
     pub cache_dir: Option<PathBuf>,
+    /// What allocates the robot: its MRBP node (`mrbp`) or a CBBA agent (`cbba`, relay
+    /// radio only).
+    #[arg(long, default_value = "mrbp")]
+    pub method: Method,
 }
 
 /// Runs `mrbp robot`.
@@ -88,6 +93,7 @@ pub fn run(args: RobotArgs) -> anyhow::Result<ExitCode> {
         team_key,
         epoch,
         control_token,
+        method: args.method,
     };
     let status =
         run_robot(&scenario, model, config).with_context(|| format!("robot {}", args.id))?;

@@ -13,7 +13,7 @@ use mrbp_net::progress::WorldLine;
 use mrbp_net::protocol::ControlToken;
 use mrbp_net::read_team_key;
 use mrbp_net::world::{Freeze, WorldConfig, WorldOutcome, WorldServer};
-use mrbp_sim::trial::SAMPLE_PERIOD_S;
+use mrbp_sim::trial::{Method, SAMPLE_PERIOD_S};
 use mrbp_sim::{Fault, Scenario};
 
 use crate::run_dir::RunDir;
@@ -78,6 +78,9 @@ pub struct WorldArgs {
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
+    /// What the robot processes allocate themselves with (`mrbp` or `cbba`), for the report.
+    #[arg(long, default_value = "mrbp")]
+    pub method: Method,
     /// Also write `run.mcap` (as `mrbp sim --mcap`, without beliefs).
     #[arg(long)]
     pub mcap: bool,
@@ -106,6 +109,7 @@ pub fn run(args: WorldArgs) -> anyhow::Result<ExitCode> {
         freezes: args.freeze.clone(),
         restarts: args.restart.clone(),
         frame_period_s: args.live.view.then_some(SAMPLE_PERIOD_S),
+        method: args.method,
     };
     let title = format!(
         "{} seed {} over UDP (live)",

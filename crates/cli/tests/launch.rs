@@ -449,3 +449,61 @@ fn a_restarted_robot_process_takes_over_its_id_is_heard_again_and_the_chain_stan
     );
     assert!(run["chain_at_end"] == Value::Bool(true), "{run:#}");
 }
+
+/// CBBA over real processes: every robot's agent bids over UDP through the world's relay, the
+/// chain the team spans forms, and after the cut vertex is killed the auction re-forms it.
+#[test]
+fn cbba_robot_processes_bid_over_udp_and_re_auction_a_killed_robots_place() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "paper-3.toml",
+        out.path(),
+        &[
+            "--method",
+            "cbba",
+            "--seed",
+            SEED,
+            "--time-scale",
+            "15",
+            "--duration",
+            "200",
+            "--kill",
+            "cut-vertex@5",
+        ],
+    );
+    assert_eq!(run["method"], "cbba", "{run:#}");
+    assert!(run["chain_formed_at_s"].is_number(), "no chain: {run:#}");
+    assert!(run["killed"].is_number(), "{run:#}");
+    assert!(
+        run["recovered_at_s"].is_number(),
+        "no re-formed chain: {run:#}"
+    );
+    // Bulletins are the messages: every robot sent some, and none is advice.
+    for r in run["robots"].as_array().expect("robots") {
+        let net = &r["net"];
+        assert!(net["shares_sent"].as_u64().unwrap_or(0) > 0, "{r}");
+        assert_eq!(net["advice_sent"].as_u64(), Some(0), "{r}");
+    }
+    assert!(run["messages_total"].as_u64().unwrap_or(0) > 0);
+}
+
+#[test]
+fn a_launch_a_robot_could_not_run_is_refused_before_any_process_starts() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let direct = scenario("paper-1.toml");
+    let path = direct.to_str().expect("utf-8 path");
+    let dir = out.path().join("x");
+    let dir = dir.to_str().expect("utf-8 path");
+    for extra in [
+        &["--method", "cbba", "--radio", "direct"][..],
+        &["--method", "optimal"][..],
+    ] {
+        let mut args = vec!["launch", path, "--out", dir];
+        args.extend_from_slice(extra);
+        assert!(!mrbp(&args, Duration::from_secs(30)), "{extra:?}");
+    }
+    let sites = scenario("sites/four-sites.toml");
+    let args = ["launch", sites.to_str().expect("utf-8 path"), "--out", dir];
+    assert!(!mrbp(&args, Duration::from_secs(30)));
+}

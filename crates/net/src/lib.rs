@@ -33,6 +33,7 @@
 //!     freezes: Vec::new(),
 //!     restarts: Vec::new(),
 //!     frame_period_s: None,
+//!     method: mrbp_sim::trial::Method::Mrbp,
 //! };
 //! let server = WorldServer::bind(&scenario, model, config)?;
 //! println!("robots: connect to {}", server.local_addr()?);

@@ -24,6 +24,7 @@ use mrbp_net::progress::WorldLine;
 use mrbp_net::protocol::{ControlToken, CONTROL_TOKEN_ENV};
 use mrbp_net::world::Freeze;
 use mrbp_net::Children;
+use mrbp_sim::trial::Method;
 use mrbp_sim::{Fault, Scenario};
 
 mod team;
@@ -81,6 +82,10 @@ pub struct LaunchArgs {
     /// Skip the picture (run.png).
     #[arg(long)]
     pub no_render: bool,
+    /// What the robots allocate themselves with: `mrbp` (their nodes) or `cbba` (the
+    /// auction; relay radio only).
+    #[arg(long, default_value = "mrbp")]
+    pub method: Method,
     /// Also write `run.mcap` (the world's record: map, robots, allocations, events).
     #[arg(long)]
     pub mcap: bool,
@@ -125,6 +130,25 @@ const EXIT_GRACE: Duration = Duration::from_secs(5);
 /// Runs `mrbp launch`.
 pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let mut scenario = Scenario::load(&args.scenario, args.seed)?;
+    // What every robot process would refuse, refused before any process starts.
+    match (args.method, args.radio) {
+        (Method::Optimal | Method::Greedy, _) => {
+            bail!(
+                "--method {}: a centralised baseline is no robot's own: run mrbp or cbba",
+                args.method
+            )
+        }
+        (Method::Cbba, RadioArg::Direct) => {
+            bail!("--method cbba: CBBA's bulletins name no sender: they travel through the world's relay (--radio relay)")
+        }
+        _ => {}
+    }
+    if !scenario.sites.is_empty() {
+        bail!(
+            "{}: task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
+            args.scenario.display()
+        );
+    }
     if !args.kill.is_empty() {
         // Checked here, before any process starts; the world checks them again.
         scenario.replace_faults(&args.kill)?;
@@ -213,6 +237,7 @@ fn world_command(exe: &Path, args: &LaunchArgs, launch: &Launch, cache: &Path) -
         .args(["--listen", "127.0.0.1:0", "--radio", radio_name(args.radio)])
         .arg("--time-scale")
         .arg(args.time_scale.to_string())
+        .args(["--method", args.method.name()])
         .arg("--out")
         .arg(&args.out)
         .arg("--cache-dir")
@@ -338,6 +363,7 @@ fn robot_command(
         .arg(&args.scenario)
         .args(["--id", &id.to_string(), "--world", &world_addr.to_string()])
         .args(["--radio", radio_name(args.radio)])
+        .args(["--method", args.method.name()])
         .arg("--cache-dir")
         .arg(cache);
     if let Some(s) = args.seed {

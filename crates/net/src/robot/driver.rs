@@ -4,14 +4,19 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
+use mrbp_cbba::AgentConfig;
+use mrbp_cos::chain_the_team_spans;
 use mrbp_cos::{ChainOfSight, GridMap, Point};
 use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
+use mrbp_sim::cbba_robot::CbbaRobot;
 use mrbp_sim::nav::{robots_seen_reusing, NavSpace, Navigator, Route, RouteCache, SeenCache};
 use mrbp_sim::robot::{Robot, RobotEvent};
+use mrbp_sim::trial::Method;
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
 
+use super::allocator::Allocator;
 use super::direct_radio::DirectRadio;
 use super::{RadioMode, RobotConfig, RobotError, JOIN_TIMEOUT, WORLD_SILENCE};
 use crate::clock::{time_scale_ok, SimClock};
@@ -41,6 +46,26 @@ pub fn run_robot(
             robots,
         });
     }
+    let refuse = |reason| RobotError::Method {
+        method: config.method,
+        reason,
+    };
+    match (config.method, &config.radio) {
+        (Method::Optimal | Method::Greedy, _) => {
+            return Err(refuse("a centralised baseline is no robot's own: run mrbp or cbba"))
+        }
+        (Method::Cbba, RadioMode::Direct { .. }) => {
+            return Err(refuse(
+                "CBBA's bulletins name no sender: they travel through the world's relay (--radio relay)",
+            ))
+        }
+        _ => {}
+    }
+    if !scenario.sites.is_empty() {
+        return Err(refuse(
+            "task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
+        ));
+    }
     let socket = UdpSocket::bind(config.bind).map_err(|source| RobotError::Bind {
         addr: config.bind,
         source,
@@ -66,6 +91,10 @@ struct RobotProcess {
     node_config: mrbp_node::NodeConfig,
     /// The scenario's goal is not known: the node's robot searches for it.
     searching: bool,
+    /// Robots in the team.
+    team: usize,
+    /// CBBA: the places the team bids for (the chain it spans); empty for MRBP.
+    cbba_tasks: Vec<mrbp_cos::LocationId>,
     /// Direct mode's medium (the scenario's loss and latency, applied by the sender).
     direct: Option<DirectRadio>,
     phase: Phase,
@@ -110,6 +139,10 @@ impl RobotProcess {
             ..params.node_config(seed)
         };
         node_config.validate()?;
+        let cbba_tasks = match config.method {
+            Method::Cbba => chain_the_team_spans(&model, &scenario.goals, scenario.poses.len())?.0,
+            _ => Vec::new(),
+        };
         let direct = match &config.radio {
             RadioMode::Relay => None,
             RadioMode::Direct { peers } => {
@@ -132,6 +165,8 @@ impl RobotProcess {
             model,
             node_config,
             searching: !scenario.goal_known,
+            team: scenario.poses.len(),
+            cbba_tasks,
             direct,
             phase: Phase::Joining,
             scan: None,
@@ -186,9 +221,11 @@ impl RobotProcess {
                 self.hello();
             }
             let wait = match &mut self.phase {
-                Phase::Running { robot, clock, .. } => {
+                Phase::Running {
+                    allocator, clock, ..
+                } => {
                     let radio_due = self.direct.as_ref().and_then(DirectRadio::next_due_us);
-                    let due = robot.node().poll_timeout().map(|d| d.as_micros());
+                    let due = allocator.poll_timeout().map(|d| d.as_micros());
                     let next = due.into_iter().chain(radio_due).min();
                     next.map_or(Duration::from_millis(50), |us| {
                         clock.wall_until(mrbp_node::Instant::from_micros(us))
@@ -319,11 +356,9 @@ impl RobotProcess {
             self.tell_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
             return;
         };
-        if let Phase::Running { robot, .. } = &mut self.phase {
-            if robot.observation_due(now) {
-                robot.sense(now, pose, self.goal_seen, &scan);
-                self.drain();
-            }
+        if let Phase::Running { allocator, .. } = &mut self.phase {
+            allocator.sense(now, pose, self.goal_seen, &scan);
+            self.drain();
         }
         let t = time_us as f64 * 1e-6;
         self.position = pose.position();
@@ -351,6 +386,44 @@ impl RobotProcess {
         }
     }
 
+    /// The allocator of this robot's method, started at `now`.
+    fn allocator(
+        &self,
+        id: RobotId,
+        config: mrbp_node::NodeConfig,
+        now: mrbp_node::Instant,
+        period_s: f64,
+    ) -> Result<Allocator, String> {
+        match self.config.method {
+            Method::Cbba => {
+                let bidder = CbbaRobot::new(
+                    id.0,
+                    self.team,
+                    self.cbba_tasks.clone(),
+                    self.model.clone(),
+                    AgentConfig::default(),
+                    now,
+                    period_s,
+                )
+                .map_err(|e| e.to_string())?;
+                Ok(Allocator::Cbba {
+                    bidder: Box::new(bidder),
+                    sent: 0,
+                })
+            }
+            _ => {
+                let robot = Robot::new(id, config, self.model.clone(), now, period_s)
+                    .map_err(|e| e.to_string())?;
+                let robot = if self.searching {
+                    robot.searching()
+                } else {
+                    robot
+                };
+                Ok(Allocator::Mrbp(Box::new(robot)))
+            }
+        }
+    }
+
     /// The first sensing starts the run: the node is built on the world's clock. Later
     /// sensings note their time.
     fn start_running(&mut self, now: mrbp_node::Instant, time_us: u64) {
@@ -359,11 +432,10 @@ impl RobotProcess {
                 let id = RobotId(self.config.id);
                 let config = self.node_config.clone();
                 let period_s = OBSERVE_PERIOD_US as f64 * 1e-6;
-                let robot = Robot::new(id, config, self.model.clone(), now, period_s);
-                self.phase = match robot.map(|r| if self.searching { r.searching() } else { r }) {
-                    Ok(robot) => Phase::Running {
+                self.phase = match self.allocator(id, config, now, period_s) {
+                    Ok(allocator) => Phase::Running {
                         clock,
-                        robot: Box::new(robot),
+                        allocator,
                         last_sense_us: time_us,
                     },
                     Err(e) => {
@@ -375,12 +447,12 @@ impl RobotProcess {
             }
             Phase::Running {
                 clock,
-                robot,
+                allocator,
                 last_sense_us,
             } => {
                 self.phase = Phase::Running {
                     clock,
-                    robot,
+                    allocator,
                     last_sense_us: last_sense_us.max(time_us),
                 }
             }
@@ -389,36 +461,41 @@ impl RobotProcess {
     }
 
     fn mrbp_datagram(&mut self, from: Peer, bytes: &[u8]) {
-        let Phase::Running { robot, clock, .. } = &mut self.phase else {
+        let Phase::Running {
+            allocator, clock, ..
+        } = &mut self.phase
+        else {
             return;
         };
-        robot.node_mut().handle_datagram(clock.now(), from, bytes);
+        allocator.handle_datagram(clock.now(), from, bytes);
         self.drain();
     }
 
     fn timers(&mut self) {
-        let Phase::Running { robot, clock, .. } = &mut self.phase else {
+        let Phase::Running {
+            allocator, clock, ..
+        } = &mut self.phase
+        else {
             return;
         };
-        let now = clock.now();
-        let node = robot.node_mut();
-        if node.poll_timeout().is_some_and(|due| due <= now) {
-            node.handle_timeout(now);
-        }
+        allocator.handle_timeout(clock.now());
         self.drain();
     }
 
     /// Sends what the node transmits and acts on its events.
     fn drain(&mut self) {
-        let Phase::Running { robot, clock, .. } = &mut self.phase else {
+        let Phase::Running {
+            allocator, clock, ..
+        } = &mut self.phase
+        else {
             return;
         };
         let now = clock.now();
         let mut out = Vec::new();
-        while let Some(t) = robot.node_mut().poll_transmit(now) {
+        while let Some(t) = allocator.poll_transmit(now) {
             out.push(t);
         }
-        let events: Vec<RobotEvent> = std::iter::from_fn(|| robot.poll_event()).collect();
+        let events: Vec<RobotEvent> = std::iter::from_fn(|| allocator.poll_event()).collect();
         for t in out {
             let len = t.payload.len() as u32;
             match t.destination {
@@ -516,8 +593,8 @@ impl RobotProcess {
     /// The status now: the node's counters, this process's CPU time.
     fn status(&self) -> RobotStatus {
         let mut s = self.status.clone();
-        if let Phase::Running { robot, .. } = &self.phase {
-            s.node = robot.node().counters().clone();
+        if let Phase::Running { allocator, .. } = &self.phase {
+            s.node = allocator.counters();
             if let Some(direct) = &self.direct {
                 s.radio_dropped = direct.counters().dropped_total();
             }
@@ -558,9 +635,9 @@ enum Phase {
     Running {
         /// The world's clock, anchored at every sensing.
         clock: SimClock,
-        /// The robot's MRBP node and observation builder, built at the first sensing
-        /// (boxed: the phases before are small).
-        robot: Box<Robot<Peer>>,
+        /// The robot's MRBP node and observation builder, or its CBBA agent, built at the
+        /// first sensing.
+        allocator: Allocator,
         /// Sim time of the last sensing accepted.
         last_sense_us: u64,
     },

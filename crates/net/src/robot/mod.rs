@@ -3,12 +3,14 @@
 //!
 //! The robot says hello to the world until it is welcomed, builds its
 //! [`Robot`](mrbp_sim::robot::Robot) (the node and observation builder the simulator runs
-//! too) at the first sensing, then answers every sensing with a velocity command from its
+//! too), or with `method = cbba` its [`CbbaRobot`](mrbp_sim::cbba_robot::CbbaRobot), at the
+//! first sensing, then answers every sensing with a velocity command from its
 //! navigator, hands its node an observation every 0.5 s sim, sends what the node transmits (through the world in
 //! relay mode, straight to the other robots' sockets in direct mode), and reports its
 //! counters. It exits when the world says the run is over, or when the world has been silent
 //! for [`WORLD_SILENCE`].
 
+mod allocator;
 mod direct_radio;
 mod driver;
 
@@ -16,6 +18,7 @@ use std::net::SocketAddr;
 use std::time::Duration;
 
 use mrbp_node::ConfigError;
+use mrbp_sim::trial::Method;
 
 use crate::protocol::ControlToken;
 use thiserror::Error;
@@ -61,6 +64,9 @@ pub struct RobotConfig {
     pub epoch: u32,
     /// The launcher's control token: when given, only a shutdown carrying it is obeyed.
     pub control_token: Option<ControlToken>,
+    /// What allocates the robot: its MRBP node, or a CBBA agent (`mrbp` or `cbba`; the
+    /// centralised baselines are no robot's own).
+    pub method: Method,
 }
 
 /// A robot process could not run.
@@ -96,6 +102,17 @@ pub enum RobotError {
         /// Team size.
         robots: usize,
     },
+    /// The method is not one a robot runs for itself, or cannot run here.
+    #[error("method {method}: {reason}")]
+    Method {
+        /// The method.
+        method: Method,
+        /// Why it cannot run.
+        reason: &'static str,
+    },
+    /// CBBA's team has no chain to bid for.
+    #[error("CBBA's tasks: {0}")]
+    Tasks(#[from] mrbp_cos::AssignmentError),
     /// The world never answered.
     #[error("no welcome from the world at {world} within {waited:?}")]
     NoWelcome {

@@ -61,6 +61,8 @@ pub struct WorldConfig {
     pub restarts: Vec<Fault>,
     /// Seconds between two frames the run's watcher sees (a live view); `None` records none.
     pub frame_period_s: Option<f64>,
+    /// What the robots allocate themselves with (`mrbp` or `cbba`): the report says it.
+    pub method: mrbp_sim::trial::Method,
 }
 
 /// The world server could not run.

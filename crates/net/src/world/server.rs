@@ -435,7 +435,7 @@ impl<'a> WorldServer<'a> {
         let (report, records) = self.measurement.finish(
             self.scenario,
             &self.world,
-            "mrbp",
+            self.config.method.name(),
             self.clients.messages(),
             counts,
         );
