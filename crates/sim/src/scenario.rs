@@ -556,17 +556,7 @@ fn team_poses(
         goals.iter().find(|&&g| mrbp_cos::sees(map, p, g, range))
     };
     if !file.goal_known {
-        for (i, pose) in poses.iter().enumerate() {
-            if let Some(g) = sees_a_goal(pose.position()) {
-                return Err((
-                    format!("team.poses[{i}]"),
-                    format!(
-                        "robot {i} sees the goal ({}, {}), but goal_known = false: no robot may see a goal at the start",
-                        g.x, g.y
-                    ),
-                ));
-            }
-        }
+        hidden_from_goals(&poses, sees_a_goal)?;
     }
     let near_start = match file.team.around_start_m {
         Some(r) if !(r.is_finite() && r > 0.0) => {
@@ -621,6 +611,25 @@ fn team_poses(
         poses.push(pose);
     }
     Ok(poses)
+}
+
+/// With `goal_known = false`: no fixed pose may see a goal.
+fn hidden_from_goals<'g>(
+    poses: &[Pose],
+    sees_a_goal: impl Fn(Point) -> Option<&'g Point>,
+) -> Result<(), FieldError> {
+    for (i, pose) in poses.iter().enumerate() {
+        if let Some(g) = sees_a_goal(pose.position()) {
+            return Err((
+                format!("team.poses[{i}]"),
+                format!(
+                    "robot {i} sees the goal ({}, {}), but goal_known = false: no robot may see a goal at the start",
+                    g.x, g.y
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The poses the file fixes, each on the map, clear of walls and of the others, and in

@@ -130,25 +130,7 @@ const EXIT_GRACE: Duration = Duration::from_secs(5);
 /// Runs `mrbp launch`.
 pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let mut scenario = Scenario::load(&args.scenario, args.seed)?;
-    // What every robot process would refuse, refused before any process starts.
-    match (args.method, args.radio) {
-        (Method::Optimal | Method::Greedy, _) => {
-            bail!(
-                "--method {}: a centralised baseline is no robot's own: run mrbp or cbba",
-                args.method
-            )
-        }
-        (Method::Cbba, RadioArg::Direct) => {
-            bail!("--method cbba: CBBA's bulletins name no sender: they travel through the world's relay (--radio relay)")
-        }
-        _ => {}
-    }
-    if !scenario.sites.is_empty() {
-        bail!(
-            "{}: task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
-            args.scenario.display()
-        );
-    }
+    refuse_what_no_robot_runs(&args, &scenario)?;
     if !args.kill.is_empty() {
         // Checked here, before any process starts; the world checks them again.
         scenario.replace_faults(&args.kill)?;
@@ -225,6 +207,29 @@ struct Launch {
     /// The world's epoch and the robots' first; a restarted robot's life `k` seals in
     /// `epoch + k`.
     epoch: u32,
+}
+
+/// What every robot process would refuse, refused before any process starts.
+fn refuse_what_no_robot_runs(args: &LaunchArgs, scenario: &Scenario) -> anyhow::Result<()> {
+    match (args.method, args.radio) {
+        (Method::Optimal | Method::Greedy, _) => {
+            bail!(
+                "--method {}: a centralised baseline is no robot's own: run mrbp or cbba",
+                args.method
+            )
+        }
+        (Method::Cbba, RadioArg::Direct) => {
+            bail!("--method cbba: CBBA's bulletins name no sender: they travel through the world's relay (--radio relay)")
+        }
+        _ => {}
+    }
+    if !scenario.sites.is_empty() {
+        bail!(
+            "{}: task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
+            args.scenario.display()
+        );
+    }
+    Ok(())
 }
 
 /// The world process's command line (its output and log are the caller's).

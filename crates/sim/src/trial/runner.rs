@@ -191,25 +191,10 @@ impl<'a> Trial<'a> {
         )?;
         let t0 = Instant::ZERO;
         // Only MRBP's robots run MRBP nodes: a baseline's drive to their assigned targets.
-        let node_count = if options.method == Method::Mrbp { n } else { 0 };
-        let period = options.observe_period_s;
-        let robots = (0..node_count)
-            .map(|i| {
-                let seed = derive_seed(scenario.seed, "node", i as u64);
-                let id = RobotId(i as u32);
-                if let Some(sites) = &sites {
-                    let config = params.site_node_config(seed);
-                    let robot = SiteRobot::new(id, config, sites.clone(), t0, period)?;
-                    return Ok(NodeRobot::Sites(Box::new(robot)));
-                }
-                let robot = Robot::new(id, params.node_config(seed), model.clone(), t0, period)?;
-                Ok(NodeRobot::Chain(Box::new(if scenario.goal_known {
-                    robot
-                } else {
-                    robot.searching()
-                })))
-            })
-            .collect::<Result<Vec<_>, ConfigError>>()?;
+        let robots = match options.method {
+            Method::Mrbp => node_robots(scenario, model, sites.as_ref(), options, t0)?,
+            _ => Vec::new(),
+        };
         let mut reduced_margin = baseline.as_ref().map(|plan| plan.margin_m);
         let mut bidders = Vec::new();
         if options.method == Method::Cbba {
@@ -449,6 +434,36 @@ impl<'a> Trial<'a> {
             beliefs: self.beliefs,
         }
     }
+}
+
+/// Every robot's MRBP side: a chain-of-sight robot (searching for the goal when it is not
+/// known), or a task-site robot when the scenario has sites.
+fn node_robots(
+    scenario: &Scenario,
+    model: &Arc<ChainOfSight>,
+    sites: Option<&Arc<TaskSites>>,
+    options: &TrialOptions,
+    t0: Instant,
+) -> Result<Vec<NodeRobot>, ConfigError> {
+    let params = &scenario.mrbp;
+    let period = options.observe_period_s;
+    (0..scenario.poses.len())
+        .map(|i| {
+            let seed = derive_seed(scenario.seed, "node", i as u64);
+            let id = RobotId(i as u32);
+            if let Some(sites) = sites {
+                let config = params.site_node_config(seed);
+                let robot = SiteRobot::new(id, config, sites.clone(), t0, period)?;
+                return Ok(NodeRobot::Sites(Box::new(robot)));
+            }
+            let robot = Robot::new(id, params.node_config(seed), model.clone(), t0, period)?;
+            Ok(NodeRobot::Chain(Box::new(if scenario.goal_known {
+                robot
+            } else {
+                robot.searching()
+            })))
+        })
+        .collect()
 }
 
 /// The laser's jump table for `scenario`'s map, made from the model's clearance when the
