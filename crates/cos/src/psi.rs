@@ -213,27 +213,43 @@ fn target_of(
         h => h - 1,
     };
     // Candidates come off a heap in rank order until one links: usually one of the first
-    // few, so a full sort of every candidate would be wasted.
+    // few, so a full sort of every candidate would be wasted. The distance from `l` only
+    // breaks ties of hops and distance to the start, so it is computed for the tied ones
+    // alone (a hypot per candidate was a tenth of the build).
     let mut ranked: BinaryHeap<Ranked> = in_range
         .iter()
         .filter(|&&x| hops(x) >= nearest_possible)
-        .map(|&x| {
-            let d = order.start_distance[x.index()];
-            Ranked(hops(x), d, lattice.point(x).distance(p), x)
-        })
+        .map(|&x| Ranked(hops(x), order.start_distance[x.index()], x))
         .collect();
-    while let Some(Ranked(_, _, _, x)) = ranked.pop() {
-        if sight.links(p, lattice.point(x)) {
+    let mut tied: Vec<(f64, LocationId)> = Vec::new();
+    while let Some(Ranked(h, d, x)) = ranked.pop() {
+        tied.clear();
+        tied.push((0.0, x));
+        while let Some(next) = ranked
+            .peek()
+            .filter(|n| n.0 == h && n.1.total_cmp(&d).is_eq())
+        {
+            tied.push((0.0, next.2));
+            ranked.pop();
+        }
+        if tied.len() > 1 {
+            for t in &mut tied {
+                t.0 = lattice.point(t.1).distance(p);
+            }
+            // Farther from `l` first, then the lower id.
+            tied.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        }
+        if let Some(&(_, x)) = tied.iter().find(|(_, x)| sight.links(p, lattice.point(*x))) {
             return x;
         }
     }
     lattice.nearest(p).unwrap_or(LocationId(0))
 }
 
-/// A candidate target: hops from the start, geodesic distance to the start, distance from
-/// the row's location, id. The heap's greatest is the first in rank: fewer hops, then
-/// nearer the start, then farther from the location, then the lower id.
-struct Ranked(u32, f32, f64, LocationId);
+/// A candidate target: hops from the start, geodesic distance to the start, id. The heap's
+/// greatest is the first in rank: fewer hops, then nearer the start, then the lower id (ties
+/// of the first two are ordered by the distance from the row's location by the caller).
+struct Ranked(u32, f32, LocationId);
 
 impl Ord for Ranked {
     fn cmp(&self, other: &Self) -> Ordering {
@@ -241,8 +257,7 @@ impl Ord for Ranked {
             .0
             .cmp(&self.0)
             .then(other.1.total_cmp(&self.1))
-            .then(self.2.total_cmp(&other.2))
-            .then(other.3.cmp(&self.3))
+            .then(other.2.cmp(&self.2))
     }
 }
 
