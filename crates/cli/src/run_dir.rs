@@ -71,9 +71,11 @@ impl RunDir {
             return Ok(());
         }
         let alive: Vec<bool> = robots.iter().map(|r| r.alive).collect();
+        let sites: Vec<mrbp_cos::Point> = scenario.sites.iter().map(|s| s.point()).collect();
         let picture = crate::render::RunPicture {
             start: scenario.start,
             goals: &scenario.goals,
+            sites: &sites,
             trajectories: &records.trajectories,
             alive: &alive,
             end_chain: records.final_chain.as_deref(),

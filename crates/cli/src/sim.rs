@@ -252,10 +252,12 @@ fn render(
     dir: &RunDir,
     gif_every: usize,
 ) -> anyhow::Result<()> {
+    let sites: Vec<Point> = scenario.sites.iter().map(|s| s.point()).collect();
     let mut gif = GifRecorder::new(
         &scenario.map,
         scenario.start,
         &scenario.goals,
+        &sites,
         Duration::from_millis(100),
     )?;
     for frame in outcome.records.frames.iter().step_by(gif_every) {

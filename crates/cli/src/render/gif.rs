@@ -39,12 +39,14 @@ pub struct GifRecorder {
 }
 
 impl GifRecorder {
-    /// A recorder for runs on `map` from `start` to `goals`, showing each frame for
-    /// `frame_delay` (rounded to GIF's hundredths of a second, at least one).
+    /// A recorder for runs on `map` from `start` to `goals` (or staffing task `sites`),
+    /// showing each frame for `frame_delay` (rounded to GIF's hundredths of a second, at
+    /// least one).
     pub fn new(
         map: &GridMap,
         start: Point,
         goals: &[Point],
+        sites: &[Point],
         frame_delay: Duration,
     ) -> anyhow::Result<Self> {
         let mut fig = MapFigure::new(map, GIF_MAX_WIDTH, GIF_MAX_HEIGHT, false);
@@ -52,6 +54,9 @@ impl GifRecorder {
         draw_site(&mut fig.canvas, view.px(start), Rgb::START, "S", &style);
         for &goal in goals {
             draw_site(&mut fig.canvas, view.px(goal), Rgb::GOAL, "G", &style);
+        }
+        for &site in sites {
+            draw_site(&mut fig.canvas, view.px(site), Rgb::GOAL, "T", &style);
         }
         let background = fig.into_canvas();
         let quantizer = Quantizer::new();
@@ -263,8 +268,14 @@ mod tests {
     fn every_robot_is_labelled_with_its_number_beside_its_disc() {
         let map = floor();
         let delay = Duration::from_millis(100);
-        let gif = GifRecorder::new(&map, Point::new(2.0, 2.0), &[Point::new(60.0, 28.0)], delay)
-            .expect("a recorder");
+        let gif = GifRecorder::new(
+            &map,
+            Point::new(2.0, 2.0),
+            &[Point::new(60.0, 28.0)],
+            &[],
+            delay,
+        )
+        .expect("a recorder");
         let at = Point::new(30.0, 16.0);
         let (with, alone) = (
             gif.paint(1.0, &[(at, 0.0)], &[true], None),
@@ -287,9 +298,14 @@ mod tests {
     fn record(frames: usize) -> (Vec<u8>, Vec<Vec<u8>>) {
         let map = floor();
         let delay = Duration::from_millis(100);
-        let mut gif =
-            GifRecorder::new(&map, Point::new(2.0, 2.0), &[Point::new(60.0, 28.0)], delay)
-                .expect("a recorder");
+        let mut gif = GifRecorder::new(
+            &map,
+            Point::new(2.0, 2.0),
+            &[Point::new(60.0, 28.0)],
+            &[],
+            delay,
+        )
+        .expect("a recorder");
         let mut expected = Vec::new();
         for k in 0..frames {
             let t = k as f64 * 0.5;
@@ -335,7 +351,8 @@ mod tests {
     fn finishing_into_a_missing_directory_names_the_path() {
         let map = GridMap::new(4, 4, 1.0, Point::default(), vec![false; 16]).expect("a grid");
         let p = Point::new(1.0, 1.0);
-        let gif = GifRecorder::new(&map, p, &[p], Duration::from_millis(50)).expect("a recorder");
+        let gif =
+            GifRecorder::new(&map, p, &[p], &[], Duration::from_millis(50)).expect("a recorder");
         let err = gif.finish(Path::new("no-such-dir/run.gif")).unwrap_err();
         assert!(format!("{err:#}").contains("no-such-dir/run.gif"));
     }

@@ -19,6 +19,8 @@ pub struct RunPicture<'a> {
     pub start: Point,
     /// The goals.
     pub goals: &'a [Point],
+    /// The task sites of a scenario that has them (drawn as `T` hexagons).
+    pub sites: &'a [Point],
     /// `trajectories[i]` is robot `i`'s path, oldest first.
     pub trajectories: &'a [Vec<Point>],
     /// Whether each robot was alive at the end (missing entries count as alive).
@@ -73,6 +75,9 @@ pub fn render_run(map: &GridMap, run: &RunPicture<'_>) -> Canvas {
     for &goal in run.goals {
         draw_site(canvas, view.px(goal), Rgb::GOAL, "G", &style);
     }
+    for &site in run.sites {
+        draw_site(canvas, view.px(site), Rgb::GOAL, "T", &style);
+    }
     for (i, path) in run.trajectories.iter().enumerate() {
         if let Some(&last) = path.last() {
             let is_alive = run.alive.get(i).copied().unwrap_or(true);
@@ -98,12 +103,19 @@ fn formed_width(style: &Style) -> f64 {
 fn legend(run: &RunPicture<'_>, style: &Style) -> Vec<LegendItem> {
     let mut items = vec![
         LegendItem::Site(Rgb::START, "S", "start".into()),
-        LegendItem::Site(Rgb::GOAL, "G", "goal".into()),
+        match run.sites {
+            [] => LegendItem::Site(Rgb::GOAL, "G", "goal".into()),
+            _ => LegendItem::Site(Rgb::GOAL, "T", "task site".into()),
+        },
         LegendItem::Line(robot_color(0), style.thin_w + 1.0, "path".into()),
         LegendItem::Robot(robot_color(0), "final pose".into()),
     ];
     if run.alive.iter().any(|a| !a) {
         items.push(LegendItem::Robot(Rgb::DEAD, "shut down".into()));
+    }
+    // Task sites have no chain lines to name.
+    if !run.sites.is_empty() {
+        return items;
     }
     if let Some(formed) = run.formed {
         let what = format!("chain {:.1} s", formed.t_s);
@@ -134,6 +146,7 @@ mod tests {
         let run = RunPicture {
             start: Point::new(1.0, 1.0),
             goals: &[Point::new(19.0, 9.0)],
+            sites: &[],
             trajectories: &paths,
             alive: &[true, false],
             end_chain: None,
@@ -153,6 +166,36 @@ mod tests {
     }
 
     #[test]
+    fn task_sites_are_drawn_as_hexagons_where_they_are() {
+        let map = map();
+        let paths = vec![vec![Point::new(2.0, 5.0), Point::new(10.0, 5.0)]];
+        let site = Point::new(15.0, 7.0);
+        let run = |sites: &'static [Point]| {
+            render_run(
+                &map,
+                &RunPicture {
+                    start: Point::new(1.0, 1.0),
+                    goals: &[],
+                    sites,
+                    trajectories: &paths,
+                    alive: &[true],
+                    end_chain: Some(&[0]),
+                    end_s: 60.0,
+                    formed: None,
+                },
+            )
+        };
+        static SITES: [Point; 1] = [Point { x: 15.0, y: 7.0 }];
+        let (with, without) = (run(&SITES), run(&[]));
+        let view = MapFigure::new(&map, PNG_MAX_WIDTH, PNG_MAX_HEIGHT, true).view;
+        // Beside the hexagon's letter, in its fill.
+        let (x, y) = view.px(site);
+        let near = (x as u32 + 4, y as u32 + 4);
+        assert_eq!(with.pixel(near.0, near.1), Some(Rgb::GOAL));
+        assert_ne!(without.pixel(near.0, near.1), Some(Rgb::GOAL));
+    }
+
+    #[test]
     fn the_chain_at_formation_is_drawn_through_the_positions_then_and_the_time_is_written() {
         let map = map();
         // Robot 0 stood at (10, 2) when the chain formed and ends at (10, 8).
@@ -169,6 +212,7 @@ mod tests {
                 &RunPicture {
                     start,
                     goals: &[goal],
+                    sites: &[],
                     trajectories: &paths,
                     alive: &[true],
                     end_chain: Some(&[0]),
