@@ -33,5 +33,5 @@ mod staffing;
 
 pub use model::{SitesError, TaskSites, DISTANCE_DECAY_M, IDLE_EVIDENCE};
 pub use observation::SiteObservation;
-pub use site::{slots, Site, SLOT_SPACING_M, SPARE_PLACES};
+pub use site::{places, Site, PLACE_SPACING_M, SPARE_PLACES};
 pub use staffing::{every_site_staffed, staff, STAFF_RADIUS_M};

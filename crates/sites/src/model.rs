@@ -7,7 +7,7 @@ use mrbp_bp::{AllocationModel, Distribution, KernelError, SparseKernel};
 use mrbp_cos::{ChainOfSight, LocationId, Point};
 use thiserror::Error;
 
-use crate::{slots, Site, SiteObservation};
+use crate::{places, Site, SiteObservation};
 
 /// Metres over which the distance factor falls by `e`. Measured on thirty trials of ten
 /// generated floors (docs/model.md, section 14): 8 m staffed as many as 20 m and 50 m, 5%
@@ -54,7 +54,7 @@ pub enum SitesError {
 pub struct TaskSites {
     geometry: Arc<ChainOfSight>,
     sites: Vec<Site>,
-    slots: Vec<Vec<LocationId>>,
+    places: Vec<Vec<LocationId>>,
     psi: SparseKernel,
 }
 
@@ -65,25 +65,25 @@ impl TaskSites {
         if sites.is_empty() {
             return Err(SitesError::NoSites);
         }
-        let mut all_slots = Vec::with_capacity(sites.len());
+        let mut all_places = Vec::with_capacity(sites.len());
         for (i, site) in sites.iter().enumerate() {
             if site.robots == 0 {
                 return Err(SitesError::NoRobots { site: i });
             }
-            let s = slots(&geometry, site).ok_or(SitesError::NoRoom {
+            let s = places(&geometry, site).ok_or(SitesError::NoRoom {
                 site: i,
                 x: site.at[0],
                 y: site.at[1],
                 robots: site.robots,
-                spacing: crate::SLOT_SPACING_M,
+                spacing: crate::PLACE_SPACING_M,
             })?;
-            all_slots.push(s);
+            all_places.push(s);
         }
         let psi = compatibility(&sites)?;
         Ok(Self {
             geometry,
             sites,
-            slots: all_slots,
+            places: all_places,
             psi,
         })
     }
@@ -106,13 +106,13 @@ impl TaskSites {
     /// The places site `site`'s robots stand on, nearest the site first: as many as it
     /// needs, then the spares.
     pub fn places(&self, site: usize) -> &[LocationId] {
-        &self.slots[site]
+        &self.places[site]
     }
 
     /// Every site's places without the spares, site by site: the tasks of the auction and
     /// the baselines.
-    pub fn all_slots(&self) -> Vec<LocationId> {
-        (self.slots.iter().zip(&self.sites))
+    pub fn staffing_places(&self) -> Vec<LocationId> {
+        (self.places.iter().zip(&self.sites))
             .flat_map(|(places, site)| &places[..site.robots as usize])
             .copied()
             .collect()
@@ -124,7 +124,7 @@ impl TaskSites {
         let d = g
             .lattice_graph()
             .from_point(g.lattice(), g.free_space(), position);
-        SiteObservation::new(self.slots.iter().map(|s| d[s[0].index()]).collect())
+        SiteObservation::new(self.places.iter().map(|s| d[s[0].index()]).collect())
     }
 
     /// Where robot `me` stands at site `site`, among `others`, the robots it knows to staff
@@ -139,7 +139,7 @@ impl TaskSites {
         blocked: &[LocationId],
     ) -> LocationId {
         let rank = others.iter().filter(|&&o| o < me).count();
-        let all = &self.slots[site];
+        let all = &self.places[site];
         let free: Vec<LocationId> = all
             .iter()
             .copied()

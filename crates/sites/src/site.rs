@@ -23,17 +23,17 @@ impl Site {
 
 /// Robots standing at one site keep at least this far apart, centre to centre, metres:
 /// two robot diameters, so that a third can drive between them.
-pub const SLOT_SPACING_M: f64 = 0.8;
+pub const PLACE_SPACING_M: f64 = 0.8;
 
 /// Places beyond what a site needs, for when a body (a dead robot) stands on one.
 pub const SPARE_PLACES: usize = 2;
 
 /// The lattice locations a site's robots stand on: the nearest to the site first, each at
-/// least [`SLOT_SPACING_M`] from the others, in sight of the site, close enough to staff it
+/// least [`PLACE_SPACING_M`] from the others, in sight of the site, close enough to staff it
 /// (within [`STAFF_RADIUS_M`](crate::STAFF_RADIUS_M) less a robot's radius and a margin) and
 /// reachable from the start; `site.robots` of them and up to [`SPARE_PLACES`] more. `None`
 /// when there are fewer than `site.robots`.
-pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
+pub fn places(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
     let p = site.point();
     let reachable = model.start_distance();
     let mut near: Vec<(f64, LocationId)> = model
@@ -52,7 +52,7 @@ pub fn slots(model: &ChainOfSight, site: &Site) -> Option<Vec<LocationId>> {
         let q = model.lattice().point(id);
         let apart = chosen
             .iter()
-            .all(|&c| model.lattice().point(c).distance(q) >= SLOT_SPACING_M);
+            .all(|&c| model.lattice().point(c).distance(q) >= PLACE_SPACING_M);
         if apart && model.sees(p, q) {
             chosen.push(id);
         }

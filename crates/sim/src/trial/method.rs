@@ -78,7 +78,7 @@ impl Method {
     ) -> Result<Option<BaselinePlan>, AssignmentError> {
         let model = sites.geometry();
         let margin_m = model.params().link_margin_m;
-        let places = sites.all_slots();
+        let places = sites.staffing_places();
         let assignment = match self {
             Method::Mrbp | Method::Cbba => return Ok(None),
             Method::Optimal => assign_optimally(model, places, margin_m, positions)?,

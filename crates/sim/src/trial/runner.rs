@@ -489,7 +489,7 @@ fn cbba_team(
     let n = scenario.poses.len();
     let (tasks, margin_m) = match sites {
         None => chain_the_team_spans(model, &scenario.goals, n)?,
-        Some(sites) => (sites.all_slots(), model.params().link_margin_m),
+        Some(sites) => (sites.staffing_places(), model.params().link_margin_m),
     };
     let period = options.observe_period_s;
     let bidders = (0..n)
