@@ -507,3 +507,21 @@ fn a_launch_a_robot_could_not_run_is_refused_before_any_process_starts() {
     let args = ["launch", sites.to_str().expect("utf-8 path"), "--out", dir];
     assert!(!mrbp(&args, Duration::from_secs(30)));
 }
+
+/// The goal to be found first, over real processes: each robot process searches with its own
+/// exploration factor until one sees the goal, and the chain forms after that.
+#[test]
+fn robot_processes_search_for_an_unknown_goal_and_then_form_the_chain() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "unknown/paper-3-unknown.toml",
+        out.path(),
+        &["--seed", SEED, "--time-scale", "15", "--duration", "250"],
+    );
+    let sighted = run["goal_sighted_at_s"]
+        .as_f64()
+        .expect("the goal was seen");
+    let formed = run["chain_formed_at_s"].as_f64().expect("a chain formed");
+    assert!(sighted > 0.0 && formed >= sighted, "{run:#}");
+}
