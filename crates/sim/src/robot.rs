@@ -94,11 +94,6 @@ impl<P: Copy + Eq + Ord> Robot<P> {
         self
     }
 
-    /// How many locations this robot has seen while searching (0 if it does not search).
-    pub fn explored(&self) -> usize {
-        self.exploration.as_ref().map_or(0, Exploration::explored)
-    }
-
     /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
     /// node gets an observation when one is due.
     pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
