@@ -71,39 +71,38 @@ pub fn assign_optimally(
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
     let costs = travel_costs(model, &places, robots);
-    let chain = places;
-    if chain.is_empty() {
-        return finish(chain, margin_m, robots.len(), &[], &costs).check();
+    if places.is_empty() {
+        return finish(places, margin_m, robots.len(), &[], &costs).check();
     }
-    if chain.len() > robots.len() {
+    if places.len() > robots.len() {
         return Err(AssignmentError::TooFewRobots {
-            needed: chain.len(),
+            needed: places.len(),
             have: robots.len(),
         });
     }
-    // kuhn_munkres maximises: negate the costs. Rows are chain locations (<= robots).
-    let negated: Vec<i64> = (0..chain.len())
+    // kuhn_munkres maximises: negate the costs. Rows are places (<= robots).
+    let negated: Vec<i64> = (0..places.len())
         .flat_map(|k| costs.iter().map(move |c| -c[k]))
         .collect();
-    let weights = Matrix::from_vec(chain.len(), robots.len(), negated).map_err(|_| {
+    let weights = Matrix::from_vec(places.len(), robots.len(), negated).map_err(|_| {
         AssignmentError::TooFewRobots {
-            needed: chain.len(),
+            needed: places.len(),
             have: robots.len(),
         }
     })?;
     let (_, robot_of) = kuhn_munkres(&weights);
-    finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
+    finish(places, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
-/// The greedy baseline: each chain location in order from the start side takes the nearest
+/// The greedy baseline: each places location in order from the start side takes the nearest
 /// (geodesic) robot not yet taken, ties to the lower index.
 pub fn greedy_assignment(
     model: &ChainOfSight,
     goals: &[Point],
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
-    let (chain, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
-    assign_greedily(model, chain, margin_m, robots)
+    let (places, margin_m) = chain_the_team_spans(model, goals, robots.len())?;
+    assign_greedily(model, places, margin_m, robots)
 }
 
 /// The greedy rule on any places, in their order: each takes the nearest robot not yet
@@ -115,21 +114,20 @@ pub fn assign_greedily(
     robots: &[Point],
 ) -> Result<Assignment, AssignmentError> {
     let costs = travel_costs(model, &places, robots);
-    let chain = places;
     let mut taken = vec![false; robots.len()];
-    let mut robot_of = Vec::with_capacity(chain.len());
-    for (k, _) in chain.iter().enumerate() {
+    let mut robot_of = Vec::with_capacity(places.len());
+    for (k, _) in places.iter().enumerate() {
         let r = (0..robots.len())
             .filter(|&r| !taken[r])
             .min_by_key(|&r| (costs[r][k], r))
             .ok_or(AssignmentError::TooFewRobots {
-                needed: chain.len(),
+                needed: places.len(),
                 have: robots.len(),
             })?;
         taken[r] = true;
         robot_of.push(r);
     }
-    finish(chain, margin_m, robots.len(), &robot_of, &costs).check()
+    finish(places, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
 /// Each robot's geodesic cost in centimetres to each place.

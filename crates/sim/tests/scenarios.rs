@@ -5,18 +5,12 @@ use std::path::{Path, PathBuf};
 use mrbp_cos::{minimal_chain, Point};
 use mrbp_sim::{Scenario, ScenarioError};
 
+#[path = "support/scenario_text.rs"]
+mod scenario_text;
+use scenario_text::{field_error, write_scenario};
+
 fn shipped(k: u32) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/paper-{k}.toml"))
-}
-
-/// A scenario file in a temporary folder next to a copy of the shipped floor's path.
-fn write_scenario(text: &str) -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let floor = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/floor.yaml");
-    let text = text.replace("FLOOR", &floor.display().to_string());
-    let path = dir.path().join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    (dir, path)
 }
 
 const VALID: &str = r#"
@@ -27,14 +21,6 @@ goal = [13.0, 15.0]
 robots = 3
 poses = [[12.28, 8.78, 1.46]]
 "#;
-
-fn field_error(text: &str) -> (String, String) {
-    let (_dir, path) = write_scenario(text);
-    match Scenario::load(&path, None) {
-        Err(ScenarioError::Field { field, reason, .. }) => (field, reason),
-        other => panic!("expected a field error, got {other:?}"),
-    }
-}
 
 #[test]
 fn the_paper_scenarios_load_and_their_first_robot_sees_the_goal() {

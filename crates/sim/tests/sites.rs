@@ -10,6 +10,10 @@ use mrbp_sim::trial::{run_trial, Method, TrialError, TrialOptions, TrialOutcome}
 use mrbp_sim::{Fault, Scenario, ScenarioError};
 use mrbp_sites::{every_site_staffed, staff};
 
+#[path = "support/scenario_text.rs"]
+mod scenario_text;
+use scenario_text::{field_error, write_scenario};
+
 fn shipped() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sites/four-sites.toml")
 }
@@ -81,26 +85,9 @@ fn the_hungarian_method_and_cbba_staff_the_same_sites() {
     assert!(driven(&optimal) <= driven(&cbba) + 1.0);
 }
 
-/// `sites` (TOML `[[site]]` tables) and `rest` written as a scenario on the shipped floor,
-/// then loaded.
-fn load_text(name: &str, rest: &str) -> Result<Scenario, ScenarioError> {
-    let dir = std::env::temp_dir().join(format!("mrbp-sites-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/floor.yaml");
-    let text = format!(
-        "map = \"{}\"\nstart = [2.0, 10.0]\n{rest}",
-        map.to_string_lossy()
-    );
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    Scenario::load(&path, None)
-}
-
-fn field_of(e: ScenarioError) -> String {
-    match e {
-        ScenarioError::Field { field, .. } => field,
-        other => panic!("not a field error: {other}"),
-    }
+/// A scenario of `rest` on the shipped floor, from the paper's start.
+fn text(rest: &str) -> String {
+    format!("map = \"FLOOR\"\nstart = [2.0, 10.0]\n{rest}")
 }
 
 #[test]
@@ -130,14 +117,16 @@ fn sites_that_cannot_work_are_refused_by_their_field() {
             "team.robots",
         ),
     ];
-    for (name, text, field) in cases {
-        let e = load_text(name, &text).unwrap_err();
-        assert_eq!(field_of(e), field, "{name}");
+    for (name, rest, field) in cases {
+        assert_eq!(field_error(&text(&rest)).0, field, "{name}");
     }
     // Five robots cannot stand 0.8 m apart within a metre of one point: the model says which
     // site has no room, naming its field.
-    let s = load_text("room.toml", &format!("{}{}", team(6), site(20.0, 10.0, 5))).unwrap();
+    let (_dir, path) = write_scenario(&text(&format!("{}{}", team(6), site(20.0, 10.0, 5))));
+    let s = Scenario::load(&path, None).unwrap();
     let geometry = Arc::new(s.model(None).unwrap());
-    let e = s.sites_model(geometry).unwrap_err();
-    assert_eq!(field_of(e), "site[0]");
+    match s.sites_model(geometry) {
+        Err(ScenarioError::Field { field, .. }) => assert_eq!(field, "site[0]"),
+        other => panic!("expected a field error, got {other:?}"),
+    }
 }

@@ -7,7 +7,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use mrbp_sim::trial::{run_trial, EventKind, TrialOptions};
-use mrbp_sim::{Scenario, ScenarioError};
+use mrbp_sim::Scenario;
+
+#[path = "support/scenario_text.rs"]
+mod scenario_text;
+use scenario_text::field_error;
 
 fn shipped(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -64,44 +68,19 @@ fn a_known_goal_is_seen_at_once_by_the_robot_placed_to_see_it() {
     assert_eq!(outcome.report.goal_sighted_at_s, Some(0.0));
 }
 
-/// `text` written as a scenario beside the shipped ones (so that its map path resolves),
-/// then loaded.
-fn load_text(name: &str, text: &str) -> Result<Scenario, ScenarioError> {
-    let dir = std::env::temp_dir().join(format!("mrbp-unknown-goal-{}", std::process::id()));
-    let scenarios = dir.join("scenarios");
-    std::fs::create_dir_all(&scenarios).unwrap();
-    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/floor.yaml");
-    let text = text.replace("MAP", &map.to_string_lossy());
-    let path = scenarios.join(name);
-    std::fs::write(&path, text).unwrap();
-    Scenario::load(&path, None)
-}
-
-fn field_of(e: ScenarioError) -> String {
-    match e {
-        ScenarioError::Field { field, .. } => field,
-        other => panic!("not a field error: {other}"),
-    }
-}
-
 #[test]
 fn a_goal_that_cannot_be_hidden_or_a_bad_radius_is_refused_by_its_field() {
-    let head = "map = \"MAP\"\nstart = [2.0, 10.0]\ngoal = [21.0, 2.0]\ngoal_known = false\n";
+    let head = "map = \"FLOOR\"\nstart = [2.0, 10.0]\ngoal = [21.0, 2.0]\ngoal_known = false\n";
     // Robot 0 placed where paper-3 puts its seer: it sees the goal.
     let seer = format!("{head}[team]\nrobots = 3\nposes = [[18.78, 9.28, -1.27]]\n");
-    let e = load_text("seer.toml", &seer).unwrap_err();
-    let message = e.to_string();
-    assert_eq!(field_of(e), "team.poses[0]");
-    assert!(message.contains("goal_known = false"), "{message}");
+    let (field, reason) = field_error(&seer);
+    assert_eq!(field, "team.poses[0]");
+    assert!(reason.contains("goal_known = false"), "{reason}");
     for bad in ["0.0", "-1.0", "nan"] {
         let text = format!("{head}[team]\nrobots = 3\naround_start_m = {bad}\n");
-        let e = load_text("radius.toml", &text).unwrap_err();
-        assert_eq!(field_of(e), "team.around_start_m", "{bad}");
+        assert_eq!(field_error(&text).0, "team.around_start_m", "{bad}");
     }
     // More robots than fit near the start.
     let crowd = format!("{head}[team]\nrobots = 40\naround_start_m = 0.5\n");
-    assert_eq!(
-        field_of(load_text("crowd.toml", &crowd).unwrap_err()),
-        "team.robots"
-    );
+    assert_eq!(field_error(&crowd).0, "team.robots");
 }
