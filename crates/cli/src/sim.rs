@@ -10,7 +10,7 @@ use std::time::Duration;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::Point;
-use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome, SAMPLE_PERIOD_S};
+use mrbp_sim::trial::{run_trial, Method, Task, TrialOptions, TrialOutcome, SAMPLE_PERIOD_S};
 use mrbp_sim::{Fault, Scenario};
 
 use crate::fig4::save_beliefs;
@@ -219,10 +219,9 @@ fn summarise(r: &mrbp_sim::trial::RunReport, out: &Path) {
         .chain_formed_at_s
         .map_or("never".to_owned(), |t| format!("at {t:.1} s"));
     // Task sites report their staffing in the chain's fields.
-    let what = if r.task == "sites" {
-        "staffing"
-    } else {
-        "chain"
+    let what = match r.task {
+        Task::Sites => "staffing",
+        Task::Chain => "chain",
     };
     let recovery = match (r.killed, r.recovered_at_s) {
         (Some(k), Some(t)) => format!("; robot {k} killed, {what} re-formed at {t:.1} s"),

@@ -30,7 +30,7 @@ pub use kills::{KillSchedule, Victim};
 pub use measurement::{Measurement, Records, SAMPLE_PERIOD_S};
 pub use method::{BaselinePlan, Method, UnknownMethod};
 pub use record::{ChainAt, ChainChange, EventKind, Frame, PoseLog, RunEvent};
-pub use report::{Counts, RobotReport, RunMeasures, RunReport};
+pub use report::{Counts, RobotReport, RunMeasures, RunReport, Task};
 pub use victim::cut_vertex_victim;
 
 pub use runner::{run_trial, Progress, TrialError, TrialOptions, TrialOutcome};

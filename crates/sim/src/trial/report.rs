@@ -22,7 +22,7 @@ pub struct RunReport {
     /// (every task site staffed). For `sites`, the `chain` fields below are of the
     /// staffing: formed when every site first had its robots, `chain` the robots staffing
     /// them site by site, `minimal_chain_robots` the robots the sites need.
-    pub task: String,
+    pub task: Task,
     /// Simulated seconds run.
     pub duration_s: f64,
     /// The positions formed a chain that stood [`HOLD_S`](super::HOLD_S) seconds (and, in a
@@ -65,6 +65,16 @@ pub struct RunReport {
     pub recovered_at_s: Option<f64>,
     /// Datagram and collision counts.
     pub counts: Counts,
+}
+
+/// What a run's robots were asked to do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    /// Link the start to the goals by a chain (or tree) of sight.
+    Chain,
+    /// Staff every task site.
+    Sites,
 }
 
 /// One robot's end of a run.
@@ -159,11 +169,10 @@ impl RunReport {
             method: measured.method.to_owned(),
             variant: scenario.mrbp.variant.name().to_owned(),
             task: if scenario.sites.is_empty() {
-                "chain"
+                Task::Chain
             } else {
-                "sites"
-            }
-            .to_owned(),
+                Task::Sites
+            },
             duration_s: world.time(),
             success: formed.is_some() && (measured.killed.is_none() || recovered.is_some()),
             chain_formed_at_s: formed.map(|f| f.at_s),
