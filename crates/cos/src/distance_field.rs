@@ -310,7 +310,11 @@ fn search(
             break;
         }
         let slot = current & mask;
-        while let Some(key) = ring[slot].pop() {
+        // Drained first in, first out: a bucket's cells then come in the order their
+        // parents did, which keeps neighbouring cells close in time (and in the cache).
+        let mut next = 0;
+        while let Some(&key) = ring[slot].get(next) {
+            next += 1;
             live -= 1;
             let d = f32::from_bits((key >> 32) as u32);
             let i = (key & 0xffff_ffff) as usize;
@@ -334,6 +338,7 @@ fn search(
                 }
             });
         }
+        ring[slot].clear();
         current += 1;
     }
     if live == 0 {
