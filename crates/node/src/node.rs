@@ -116,6 +116,12 @@ const SUCCESSOR_SWITCH: f32 = 2.0;
 ///   [`Event::DegenerateUpdate`].
 /// * Under the stage rules, the role is recomputed with the belief, from the observation and
 ///   the neighbour table; the successor is chosen when a message is due.
+/// * The belief, the allocation and the role are recomputed once for all the datagrams taken
+///   before the next [`poll_transmit`](Self::poll_transmit), [`poll_event`](Self::poll_event)
+///   or [`handle_timeout`](Self::handle_timeout), as of the latest of them; an observation
+///   recomputes them at once. A driver that feeds every datagram of an instant before draining
+///   the outputs pays for one refresh, not one per datagram; the getters show the state of the
+///   last refresh.
 pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     id: RobotId,
     config: NodeConfig,
@@ -146,6 +152,10 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     /// No neighbour times out and no advice expires before this: a node hearing hundreds of
     /// datagrams a second does not look over its whole neighbour table for each.
     next_expiry: Instant,
+    /// Datagrams arrived since the last refresh, the latest at this instant: the belief is
+    /// recomputed once before the next output, not once per datagram (a robot among hundreds
+    /// hears hundreds of them between two outputs).
+    refresh_due: Option<Instant>,
 }
 
 impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
@@ -194,6 +204,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             events: VecDeque::new(),
             counters: Counters::default(),
             next_expiry: Instant::ZERO,
+            refresh_due: None,
         })
     }
 
@@ -214,7 +225,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         &self.model
     }
 
-    /// The current belief `b_self` (uniform before the first observation).
+    /// The belief `b_self` (uniform before the first observation), as of the last refresh:
+    /// datagrams are taken into it when the node is next asked for an output or a timeout
+    /// (see the call order on [`Node`]).
     pub fn belief(&self) -> &Distribution {
         &self.belief
     }
@@ -323,7 +336,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                     neighbour.stage = beacon.stage;
                     neighbour.allocation = allocation;
                     neighbour.anchor = beacon.anchor;
-                    self.refresh(now);
+                    self.refresh_due = Some(now);
                 }
             }
             Message::Advice(m) => {
@@ -347,7 +360,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 neighbour.stage = m.stage;
                 neighbour.allocation = Some(m.belief.argmax());
                 neighbour.belief = Some(m.belief);
-                self.refresh(now);
+                self.refresh_due = Some(now);
             }
         }
     }
@@ -364,6 +377,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// beacon and the advice message whose time has come.
     pub fn handle_timeout(&mut self, now: Instant) {
         self.expire(now);
+        self.settle();
         while self.next_beacon <= now {
             self.pending.push_back(Pending::Beacon);
             let gap = if self.startup_beacons_left > 1 {
@@ -388,6 +402,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// The next datagram to send, encoded at `now` from the node's current state.
     pub fn poll_transmit(&mut self, now: Instant) -> Option<Transmit<A>> {
+        self.settle();
         while let Some(pending) = self.pending.pop_front() {
             let (destination, outgoing) = match pending {
                 Pending::Beacon => (Destination::Broadcast, None),
@@ -485,6 +500,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// The next event, oldest first.
     pub fn poll_event(&mut self) -> Option<Event> {
+        self.settle();
         self.events.pop_front()
     }
 
@@ -737,7 +753,16 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// Recomputes the local evidence, the belief and the allocation from the observation and
     /// what the neighbours sent (paper Eq. 1, 3, 4).
+    /// The refresh that the datagrams since the last one called for, at the time of the
+    /// latest of them.
+    fn settle(&mut self) {
+        if let Some(at) = self.refresh_due {
+            self.refresh(at);
+        }
+    }
+
     fn refresh(&mut self, now: Instant) {
+        self.refresh_due = None;
         let Some(observation) = &self.observation else {
             return;
         };
