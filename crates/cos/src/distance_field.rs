@@ -10,6 +10,7 @@
 //! the walls.
 
 use crate::{Cell, FreeSpace, Point, WallCost};
+use std::sync::Arc;
 
 /// Geodesic distances in metres from a source to every cell; `f32::INFINITY` where the
 /// source cannot reach. A [`bounded`](DistanceField::toward) field holds only the
@@ -74,15 +75,7 @@ impl DistanceField {
         source: Cell,
         bound: Option<SearchBound>,
     ) -> DistanceField {
-        let (w, h) = (free.width(), free.height());
-        if let Some(cost) = cost {
-            assert!(
-                cost.width() == w && cost.height() == h,
-                "a wall cost of {}x{} cells for a free space of {w}x{h}",
-                cost.width(),
-                cost.height()
-            );
-        }
+        check_cost(free, cost);
         dijkstra(free, cost, source, bound)
     }
 
@@ -158,6 +151,38 @@ fn dijkstra(
     source: Cell,
     bound: Option<SearchBound>,
 ) -> DistanceField {
+    let mut pd = padded_grid(free);
+    dijkstra_over(&mut pd, free, cost, source, bound).0
+}
+
+/// The padded grid of a search not begun: [`BLOCKED`] on the border and on every blocked
+/// cell, infinity on every free one.
+fn padded_grid(free: &FreeSpace) -> Vec<f32> {
+    let (w, h) = (free.width(), free.height());
+    let pw = w + 2;
+    let mut pd = Vec::with_capacity(pw * (h + 2));
+    pd.resize(pw + 1, BLOCKED);
+    for row in free.as_slice().chunks_exact(w) {
+        pd.extend(
+            row.iter()
+                .map(|&ok| if ok { f32::INFINITY } else { BLOCKED }),
+        );
+        // This row's right border and the next one's left.
+        pd.extend([BLOCKED, BLOCKED]);
+    }
+    pd.resize(pw * (h + 2), BLOCKED);
+    pd
+}
+
+/// The search over `pd`, a [`padded_grid`] of `free`, and the part of `pd` it wrote, to be
+/// restored before the grid serves again: `None` when nothing was.
+fn dijkstra_over(
+    pd: &mut [f32],
+    free: &FreeSpace,
+    cost: Option<&WallCost>,
+    source: Cell,
+    bound: Option<SearchBound>,
+) -> (DistanceField, Option<Written>) {
     let (w, h) = (free.width(), free.height());
     let whole = Window {
         x0: 0,
@@ -175,20 +200,9 @@ fn dijkstra(
     };
     if (source.x as usize) >= w || (source.y as usize) >= h {
         field.dist = vec![f32::INFINITY; w * h];
-        return field;
+        return (field, None);
     }
     let pw = w + 2;
-    let mut pd = Vec::with_capacity(pw * (h + 2));
-    pd.resize(pw + 1, BLOCKED);
-    for row in free.as_slice().chunks_exact(w) {
-        pd.extend(
-            row.iter()
-                .map(|&ok| if ok { f32::INFINITY } else { BLOCKED }),
-        );
-        // This row's right border and the next one's left.
-        pd.extend([BLOCKED, BLOCKED]);
-    }
-    pd.resize(pw * (h + 2), BLOCKED);
     let padded = |c: Cell| (c.y as usize + 1) * pw + c.x as usize + 1;
     let stop = bound
         .filter(|b| (b.reach.x as usize) < w && (b.reach.y as usize) < h)
@@ -197,35 +211,107 @@ fn dijkstra(
             factor: b.factor,
             slack: b.slack_m,
         });
+    let s = padded(source);
+    let source_was = pd[s];
     let searched = match cost {
-        None => search(
-            &mut pd,
-            pw,
-            free.resolution() as f32,
-            |_| 1.0,
-            4,
-            padded(source),
-            stop,
-        ),
+        None => search(pd, pw, free.resolution() as f32, |_| 1.0, 4, s, stop),
         Some(cost) => {
             let per_metre = cost.padded();
             let ring = (cost.max_multiplier() * std::f32::consts::SQRT_2).ceil() as usize + 3;
             let entering = |j: usize| per_metre[j];
             let resolution = free.resolution() as f32;
-            search(
-                &mut pd,
-                pw,
-                resolution,
-                entering,
-                ring,
-                padded(source),
-                stop,
-            )
+            search(pd, pw, resolution, entering, ring, s, stop)
         }
     };
     field.limit = searched.limit;
-    (field.window, field.dist) = kept(&pd, pw, &searched, whole);
-    field
+    (field.window, field.dist) = kept(pd, pw, &searched, whole);
+    let written = Written {
+        source: (s, source_was),
+        settled: searched.settled.filter(|_| searched.limit.is_finite()),
+    };
+    (field, Some(written))
+}
+
+/// What a search wrote into its padded grid: the source cell (padded index, and the value it
+/// held before), and every cell of the box of settled cells grown by one (the tentative cells
+/// are their neighbours); without a box (an unbounded search), every cell.
+struct Written {
+    source: (usize, f32),
+    settled: Option<(usize, usize)>,
+}
+
+impl Written {
+    /// Puts `pd` back as [`padded_grid`] made it.
+    fn restore(&self, pd: &mut [f32], pw: usize) {
+        let unreached = |p: &mut f32| {
+            if *p != BLOCKED {
+                *p = f32::INFINITY;
+            }
+        };
+        match self.settled {
+            Some((lo, hi)) => {
+                let (x0, x1) = (lo % pw - 1, hi % pw + 1);
+                for y in lo / pw - 1..=hi / pw + 1 {
+                    pd[y * pw + x0..=y * pw + x1].iter_mut().for_each(unreached);
+                }
+            }
+            None => pd.iter_mut().for_each(unreached),
+        }
+        let (s, was) = self.source;
+        pd[s] = was;
+    }
+}
+
+/// A padded grid kept between searches over one free space, so that a bounded search costs
+/// the region it searches, not the map: [`DistanceField::toward`] builds a grid of the whole
+/// map for each search, which on a map of millions of cells costs more than a search of a few
+/// rooms. Gives the same fields as [`DistanceField::toward`], bit for bit.
+#[derive(Debug)]
+pub struct SearchGrid {
+    free: Arc<FreeSpace>,
+    padded: Vec<f32>,
+}
+
+impl SearchGrid {
+    /// A grid for searches over `free` (one `f32` per cell, and a border).
+    pub fn new(free: Arc<FreeSpace>) -> SearchGrid {
+        let padded = padded_grid(&free);
+        SearchGrid { free, padded }
+    }
+
+    /// The free space searched.
+    pub fn free(&self) -> &Arc<FreeSpace> {
+        &self.free
+    }
+
+    /// [`DistanceField::toward`] over this grid's free space. Panics if `cost` was built for
+    /// a grid of another size.
+    pub fn toward(
+        &mut self,
+        cost: Option<&WallCost>,
+        source: Cell,
+        bound: Option<SearchBound>,
+    ) -> DistanceField {
+        check_cost(&self.free, cost);
+        let (field, written) = dijkstra_over(&mut self.padded, &self.free, cost, source, bound);
+        if let Some(written) = written {
+            written.restore(&mut self.padded, self.free.width() + 2);
+        }
+        field
+    }
+}
+
+/// Panics unless `cost` (when given) was built for a grid of `free`'s size.
+fn check_cost(free: &FreeSpace, cost: Option<&WallCost>) {
+    if let Some(cost) = cost {
+        let (w, h) = (free.width(), free.height());
+        assert!(
+            cost.width() == w && cost.height() == h,
+            "a wall cost of {}x{} cells for a free space of {w}x{h}",
+            cost.width(),
+            cost.height()
+        );
+    }
 }
 
 /// What a field keeps of a finished search over the padded grid `pd`: for a bounded one the
@@ -577,5 +663,35 @@ mod tests {
         let full = DistanceField::toward(&free, Some(&cost), source, Some(nowhere));
         assert_eq!(full, whole);
         assert!(full.covers(Cell::new(0, 0)));
+    }
+
+    #[test]
+    fn a_search_grid_serves_search_after_search_with_the_fields_of_fresh_ones() {
+        use rand::{Rng, SeedableRng};
+        use rand_chacha::ChaCha8Rng;
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (w, h) = (120, 90);
+        let cells = (0..w * h).map(|_| rng.random_bool(0.2)).collect();
+        let map = GridMap::new(w, h, 0.1, Point::default(), cells).unwrap();
+        let free = Arc::new(FreeSpace::inflate(&map, 0.0));
+        let cost = WallCost::of(&free, crate::WallCostParams::default());
+        let mut grid = SearchGrid::new(free.clone());
+        let fresh_grid = padded_grid(&free);
+        let cell = |rng: &mut ChaCha8Rng| {
+            Cell::new(rng.random_range(0..w as u32), rng.random_range(0..h as u32))
+        };
+        for k in 0..40 {
+            // Blocked sources and reaches too: a robot pushed into a wall plans from there.
+            let (source, reach) = (cell(&mut rng), cell(&mut rng));
+            let bound = (k % 4 != 0).then_some(SearchBound {
+                reach,
+                factor: 1.5,
+                slack_m: rng.random_range(0.0..3.0),
+            });
+            let cost = (k % 3 != 0).then_some(&cost);
+            let expected = DistanceField::toward(&free, cost, source, bound);
+            assert_eq!(grid.toward(cost, source, bound), expected, "search {k}");
+            assert_eq!(grid.padded, fresh_grid, "the grid after search {k}");
+        }
     }
 }

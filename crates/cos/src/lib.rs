@@ -46,7 +46,7 @@ pub use baseline::{
 };
 pub use chain::{chain, cut_vertices};
 pub use clearance::Clearance;
-pub use distance_field::{DistanceField, SearchBound};
+pub use distance_field::{DistanceField, SearchBound, SearchGrid};
 pub use exploration::{Exploration, EXPLORED_FACTOR};
 pub use floor::{floor, FLOOR_HEIGHT, FLOOR_RESOLUTION, FLOOR_WIDTH};
 pub use floorplan::{generate_floor, FloorKind, FloorSpec, FloorSpecError};

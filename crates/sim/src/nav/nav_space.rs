@@ -2,14 +2,16 @@
 //! Player-style wavefront is wanted, the cost of driving near its edge.
 
 use super::Route;
-use mrbp_cos::{FreeSpace, Point, WallCost, WallCostParams};
-use std::sync::Arc;
+use mrbp_cos::{FreeSpace, Point, SearchGrid, WallCost, WallCostParams};
+use std::sync::{Arc, Mutex};
 
 /// Free space and its wall cost, shared by every navigator of a team (cheap to clone).
 #[derive(Debug, Clone)]
 pub struct NavSpace {
     free: Arc<FreeSpace>,
     cost: Option<Arc<WallCost>>,
+    /// The grid bounded plans search in, made at the first one and shared by the clones.
+    grid: Arc<Mutex<Option<SearchGrid>>>,
 }
 
 impl NavSpace {
@@ -17,7 +19,11 @@ impl NavSpace {
     /// its length, the paper's wavefront).
     pub fn new(free: Arc<FreeSpace>, wall_cost: Option<WallCostParams>) -> Self {
         let cost = wall_cost.map(|p| Arc::new(WallCost::of(&free, p)));
-        Self { free, cost }
+        Self {
+            free,
+            cost,
+            grid: Arc::default(),
+        }
     }
 
     /// The free space.
@@ -38,7 +44,15 @@ impl NavSpace {
     /// A route to `target` for a robot at `from`, searched only as far beyond the robot as
     /// [`Route::plan_from`] says; `None` when the target is off the map.
     pub fn plan_from(&self, target: Point, from: Point) -> Option<Route> {
-        Route::plan_from(&self.free, self.cost.as_deref(), target, from)
+        let cost = self.cost.as_deref();
+        match self.grid.try_lock() {
+            Ok(mut grid) => {
+                let grid = grid.get_or_insert_with(|| SearchGrid::new(self.free.clone()));
+                Route::plan_from(grid, cost, target, from)
+            }
+            // Held by a clone on another thread (or left by a panic there): a grid of its own.
+            Err(_) => Route::plan_from(&mut SearchGrid::new(self.free.clone()), cost, target, from),
+        }
     }
 
     /// A route to `target` over `free`, a copy of this space with cells taken out (bodies

@@ -1,7 +1,9 @@
 //! The wavefront planner: a distance transform from the target over inflated free space, and
 //! the lookahead point found by descending it.
 
-use mrbp_cos::{Cell, DistanceField, FreeSpace, Point, SearchBound, WallCost, EIGHT_NEIGHBOURS};
+use mrbp_cos::{
+    Cell, DistanceField, FreeSpace, Point, SearchBound, SearchGrid, WallCost, EIGHT_NEIGHBOURS,
+};
 use std::sync::Arc;
 
 /// How far around a robot outside free space (in the inflation margin, say after a push) the
@@ -13,6 +15,27 @@ const REJOIN_CELLS: i64 = 8;
 /// ahead of it is all it reads; a robot pushed out of the searched region plans again.
 const BOUND_FACTOR: f32 = 1.5;
 const BOUND_SLACK_M: f32 = 10.0;
+
+/// The cell where a robot at `p` joins free space: its own, or (pushed into the inflation
+/// margin) the free cell nearest to it within [`REJOIN_CELLS`]. A bounded search must reach a
+/// free cell, or it searches the whole map.
+fn rejoin_cell(free: &FreeSpace, p: Point) -> Option<Cell> {
+    let here = free.cell_of(p)?;
+    if free.is_free(here) {
+        return Some(here);
+    }
+    let mut best: Option<(f64, Cell)> = None;
+    for c in free
+        .cells_around(here, REJOIN_CELLS)
+        .filter(|&c| free.is_free(c))
+    {
+        let d = p.distance(free.center_of(c));
+        if best.is_none_or(|(b, _)| d < b) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c).or(Some(here))
+}
 
 /// A plan to one target: the geodesic distance from the target to every free cell, or, for a
 /// route planned from a robot's position, to every cell up to a bound beyond the robot. Cheap
@@ -42,25 +65,26 @@ impl Route {
         })
     }
 
-    /// Plan to `target` over `free` (weighed by `cost` when given) for a robot at `from`:
-    /// searched until every cell up to 1.5 times the robot's distance plus 10 m is settled,
-    /// so that the plan costs the region between the two, not the whole map. `None` when the target
-    /// is off the map.
+    /// Plan to `target` over `grid`'s free space (weighed by `cost` when given) for a robot at
+    /// `from`: searched until every cell up to 1.5 times the robot's distance plus 10 m is
+    /// settled, so that the plan costs the region between the two, not the whole map. `None`
+    /// when the target is off the map.
     pub fn plan_from(
-        free: &FreeSpace,
+        grid: &mut SearchGrid,
         cost: Option<&WallCost>,
         target: Point,
         from: Point,
     ) -> Option<Route> {
+        let free = grid.free();
         let source = free.cell_of(target)?;
-        let bound = free.cell_of(from).map(|reach| SearchBound {
+        let bound = rejoin_cell(free, from).map(|reach| SearchBound {
             reach,
             factor: BOUND_FACTOR,
             slack_m: BOUND_SLACK_M,
         });
         Some(Route {
             target,
-            field: Arc::new(DistanceField::toward(free, cost, source, bound)),
+            field: Arc::new(grid.toward(cost, source, bound)),
         })
     }
 
@@ -181,5 +205,24 @@ mod tests {
         assert!(route.distance_at(&free, Point::new(1.0, 1.0)) > 4.0);
         let near = route.lookahead(&free, Point::new(2.9, 1.0), 6).unwrap();
         assert_eq!(near, Point::new(3.0, 1.0));
+    }
+
+    /// Regression: a robot pushed into the inflation margin stands on a cell no search
+    /// settles, and its plan searched the whole map (a tenth of a 500-robot run).
+    #[test]
+    fn a_robot_in_the_inflation_margin_gets_a_bounded_plan_that_covers_it() {
+        // 30 m x 4 m, 0.1 m cells, a wall along the bottom inflated by 0.3 m.
+        let (w, h) = (300, 40);
+        let cells = (0..w * h).map(|i| i / w == 0).collect();
+        let map = GridMap::new(w, h, 0.1, Point::new(0.0, 0.0), cells).unwrap();
+        let free = std::sync::Arc::new(FreeSpace::inflate(&map, 0.3));
+        let robot = Point::new(4.0, 0.25);
+        assert!(!free.is_free(free.cell_of(robot).unwrap()));
+        let mut grid = SearchGrid::new(free.clone());
+        let route = Route::plan_from(&mut grid, None, Point::new(2.0, 2.0), robot).unwrap();
+        assert!(route.field().limit().is_finite(), "bounded");
+        assert!(route.field().as_slice().len() < w * h / 2);
+        assert!(route.covers(&free, robot));
+        assert!(route.lookahead(&free, robot, 6).is_some());
     }
 }
