@@ -12,9 +12,6 @@
 //!
 //! [`DistanceField`]: crate::DistanceField
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use crate::visibility::segment_is_free;
 use crate::{FreeSpace, Lattice, LocationId, Point};
 
@@ -24,6 +21,10 @@ pub struct LatticeGraph {
     starts: Vec<u32>,
     targets: Vec<u32>,
     weights: Vec<f32>,
+    /// The shortest edge, the width of a bucket of the search's queue.
+    shortest: f32,
+    /// The longest edge.
+    longest: f32,
 }
 
 const NEIGHBOURS: [(i64, i64); 8] = [
@@ -57,10 +58,14 @@ impl LatticeGraph {
             }
             starts.push(targets.len() as u32);
         }
+        let shortest = weights.iter().copied().fold(f32::INFINITY, f32::min);
+        let longest = weights.iter().copied().fold(0.0, f32::max);
         LatticeGraph {
             starts,
             targets,
             weights,
+            shortest,
+            longest,
         }
     }
 
@@ -94,33 +99,90 @@ impl LatticeGraph {
         self.dijkstra(&seeds)
     }
 
+    /// Dijkstra with a bucket queue (Dial's algorithm), as for cells
+    /// ([`DistanceField`](crate::DistanceField)): bucket `k` holds the tentative distances in
+    /// `[k, k + 1)` shortest edges, so no node improves another of its own bucket and a ring
+    /// of `longest / shortest` buckets plus two holds every live entry; entries carry their
+    /// distance and are skipped once their node has improved. The distances are the heap
+    /// Dijkstra's bit for bit (the least fixed point of the relaxation).
     fn dijkstra(&self, seeds: &[(u32, f32)]) -> Vec<f32> {
         let n = self.starts.len() - 1;
         let mut dist = vec![f32::INFINITY; n];
-        let mut heap = BinaryHeap::new();
+        let mut seeded = Vec::new();
         for &(id, d) in seeds {
             if (id as usize) < n && d < dist[id as usize] {
                 dist[id as usize] = d;
-                heap.push(Reverse(((d.to_bits() as u64) << 32) | id as u64));
+                seeded.push(pack(d, id));
             }
         }
-        while let Some(Reverse(key)) = heap.pop() {
-            let d = f32::from_bits((key >> 32) as u32);
-            let u = (key & 0xffff_ffff) as usize;
-            if d > dist[u] {
+        if self.edges() == 0 || seeded.is_empty() {
+            return dist;
+        }
+        let per_bucket = 1.0 / self.shortest;
+        let bucket_of = |d: f32| (d * per_bucket) as usize;
+        // Seeds may lie several buckets apart: the search begins at the nearest, and a seed
+        // waits in a list of its own until its bucket comes.
+        seeded.sort_unstable();
+        let mut waiting = seeded.into_iter().rev().collect::<Vec<u64>>();
+        let ring_len = ((self.longest * per_bucket).ceil() as usize + 2).next_power_of_two();
+        let mask = ring_len - 1;
+        let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
+        let mut live = 0usize;
+        let mut current = waiting.last().map_or(0, |&k| bucket_of(unpack(k).0));
+        loop {
+            while let Some(&key) = waiting.last() {
+                if bucket_of(unpack(key).0) > current {
+                    break;
+                }
+                waiting.pop();
+                ring[current & mask].push(key);
+                live += 1;
+            }
+            if live == 0 {
+                match waiting.last() {
+                    Some(&key) => current = bucket_of(unpack(key).0),
+                    None => break,
+                }
                 continue;
             }
-            let (a, b) = (self.starts[u] as usize, self.starts[u + 1] as usize);
-            for (&v, &w) in self.targets[a..b].iter().zip(&self.weights[a..b]) {
-                let nd = d + w;
-                if nd < dist[v as usize] {
-                    dist[v as usize] = nd;
-                    heap.push(Reverse(((nd.to_bits() as u64) << 32) | v as u64));
+            let slot = current & mask;
+            let mut next = 0;
+            while let Some(&key) = ring[slot].get(next) {
+                next += 1;
+                live -= 1;
+                let (d, u) = unpack(key);
+                let u = u as usize;
+                if d > dist[u] {
+                    continue;
+                }
+                let (a, b) = (self.starts[u] as usize, self.starts[u + 1] as usize);
+                for (&v, &w) in self.targets[a..b].iter().zip(&self.weights[a..b]) {
+                    let nd = d + w;
+                    if nd < dist[v as usize] {
+                        dist[v as usize] = nd;
+                        ring[bucket_of(nd) & mask].push(pack(nd, v));
+                        live += 1;
+                    }
                 }
             }
+            ring[slot].clear();
+            current += 1;
         }
         dist
     }
+}
+
+/// A queue entry: the distance's `f32` bits above the node (the bits of non-negative
+/// floats order as the floats do).
+fn pack(d: f32, node: u32) -> u64 {
+    ((d.to_bits() as u64) << 32) | node as u64
+}
+
+fn unpack(key: u64) -> (f32, u32) {
+    (
+        f32::from_bits((key >> 32) as u32),
+        (key & 0xffff_ffff) as u32,
+    )
 }
 
 #[cfg(test)]
@@ -162,5 +224,82 @@ mod tests {
         }
         let beyond = lattice.nearest(Point::new(5.0, 1.0)).unwrap();
         assert!(d[beyond.index()] > 6.0, "the path goes around the wall");
+    }
+
+    /// The textbook search the bucket queue replaced: a binary heap, exact order.
+    fn heap_dijkstra(graph: &LatticeGraph, seeds: &[(u32, f32)]) -> Vec<f32> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let mut dist = vec![f32::INFINITY; graph.starts.len() - 1];
+        let mut heap = BinaryHeap::new();
+        for &(id, d) in seeds {
+            if d < dist[id as usize] {
+                dist[id as usize] = d;
+                heap.push(Reverse(pack(d, id)));
+            }
+        }
+        while let Some(Reverse(key)) = heap.pop() {
+            let (d, u) = unpack(key);
+            if d > dist[u as usize] {
+                continue;
+            }
+            let (a, b) = (
+                graph.starts[u as usize] as usize,
+                graph.starts[u as usize + 1] as usize,
+            );
+            for (&v, &w) in graph.targets[a..b].iter().zip(&graph.weights[a..b]) {
+                if d + w < dist[v as usize] {
+                    dist[v as usize] = d + w;
+                    heap.push(Reverse(pack(d + w, v)));
+                }
+            }
+        }
+        dist
+    }
+
+    #[test]
+    fn the_bucket_queue_gives_the_binary_heaps_distances_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        use rand_chacha::ChaCha8Rng;
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for (w, h, spacing) in [(200, 120, 0.5), (150, 150, 0.35)] {
+            let cells = (0..w * h).map(|_| rng.random_bool(0.002)).collect();
+            let map = GridMap::new(w, h, 0.05, Point::default(), cells).unwrap();
+            let free = FreeSpace::inflate(&map, 0.1);
+            let lattice = Lattice::new(&free, spacing);
+            let graph = LatticeGraph::new(&lattice, &free);
+            for _ in 0..8 {
+                let p = Point::new(
+                    rng.random_range(0.0..w as f64 * 0.05),
+                    rng.random_range(0.0..h as f64 * 0.05),
+                );
+                let fast = graph.from_point(&lattice, &free, p);
+                // Seeds far apart too: the search starts at the nearest and takes each in
+                // its turn.
+                let seeds: Vec<(u32, f32)> = (0..4)
+                    .map(|_| {
+                        (
+                            rng.random_range(0..lattice.len() as u32),
+                            rng.random_range(0.0..20.0),
+                        )
+                    })
+                    .collect();
+                let bits = |v: &[f32]| v.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&graph.dijkstra(&seeds)),
+                    bits(&heap_dijkstra(&graph, &seeds))
+                );
+                let around = lattice.around(lattice.coarse_near(p), 2);
+                let near: Vec<(u32, f32)> = around
+                    .iter()
+                    .filter(|&&id| crate::visibility::segment_is_free(&free, p, lattice.point(id)))
+                    .map(|&id| (id.0, p.distance(lattice.point(id)) as f32))
+                    .collect();
+                if !near.is_empty() {
+                    assert_eq!(bits(&fast), bits(&heap_dijkstra(&graph, &near)));
+                    assert!(fast.iter().filter(|d| d.is_finite()).count() > 100);
+                }
+            }
+        }
     }
 }
