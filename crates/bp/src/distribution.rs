@@ -272,16 +272,19 @@ impl Distribution {
             }
             return s.support.get(best).map_or(0, |&i| i as usize);
         }
+        // The largest value first, in sixteen lanes the vector unit runs side by side, then
+        // the first state that holds it: the first strictly greater, as one scan would find.
         let p = self.probabilities();
-        // The best value is kept in a register, not read back through its index: the same
-        // answer (the first strictly greater), without a load that depends on the last one.
-        let (mut best, mut best_w) = (0, p.first().copied().unwrap_or(0.0));
-        for (i, &w) in p.iter().enumerate() {
-            if w > best_w {
-                (best, best_w) = (i, w);
+        let mut lanes = [f32::NEG_INFINITY; 16];
+        let chunks = p.chunks_exact(16);
+        let mut largest = (chunks.remainder().iter()).fold(f32::NEG_INFINITY, |m, &w| larger(m, w));
+        for chunk in chunks {
+            for (lane, &w) in lanes.iter_mut().zip(chunk) {
+                *lane = larger(*lane, w);
             }
         }
-        best
+        largest = lanes.into_iter().fold(largest, larger);
+        p.iter().position(|&w| w == largest).unwrap_or(0)
     }
 
     /// Shannon entropy in nats.
@@ -348,8 +351,7 @@ impl Distribution {
 ///
 /// The weights must be finite and non-negative.
 pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Normalisation {
-    // Summing in f64 keeps the result exact enough for vectors of 10^5 states and more.
-    let sum: f64 = weights.iter().map(|&w| w as f64).sum();
+    let sum = sum_f64(weights);
     if sum > 0.0 && sum.is_finite() {
         let inv = 1.0 / sum;
         if inv <= f64::from(f32::MAX) {
@@ -368,6 +370,31 @@ pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Norm
         fill_uniform(weights, allowed);
         Normalisation::Degenerate
     }
+}
+
+/// The larger of two probabilities (a comparison, where `f32::max`'s care for NaN would
+/// keep the compiler from vectorising).
+fn larger(a: f32, b: f32) -> f32 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The sum in f64, which keeps it exact enough for vectors of 10^5 states and more. Eight
+/// partial sums, not one: a single running sum waits on the latency of every addition in
+/// turn, eight fill the vector unit.
+fn sum_f64(weights: &[f32]) -> f64 {
+    let mut lanes = [0.0f64; 8];
+    let chunks = weights.chunks_exact(8);
+    let rest: f64 = chunks.remainder().iter().map(|&w| f64::from(w)).sum();
+    for chunk in chunks {
+        for (lane, &w) in lanes.iter_mut().zip(chunk) {
+            *lane += f64::from(w);
+        }
+    }
+    lanes.iter().sum::<f64>() + rest
 }
 
 fn fill_uniform(weights: &mut [f32], allowed: Option<&[bool]>) {
@@ -444,6 +471,36 @@ mod tests {
     fn argmax_breaks_ties_toward_the_lowest_index() {
         let (d, _) = Distribution::from_weights(vec![1.0, 3.0, 3.0], None).unwrap();
         assert_eq!(d.argmax(), 1);
+    }
+
+    #[test]
+    fn argmax_is_the_first_strictly_greater_of_one_scan_at_every_length() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        for len in (1..70).chain([1000, 4097]) {
+            // Few distinct values, so that the largest is often tied.
+            let w: Vec<f32> = (0..len).map(|_| rng.random_range(0..4) as f32).collect();
+            let (d, _) = Distribution::from_weights(w, None).unwrap();
+            let p = d.as_slice();
+            let mut first = 0;
+            for (i, &x) in p.iter().enumerate() {
+                if x > p[first] {
+                    first = i;
+                }
+            }
+            assert_eq!(d.argmax(), first, "length {len}");
+        }
+    }
+
+    #[test]
+    fn the_lane_sum_agrees_with_one_running_sum() {
+        let w: Vec<f32> = (0..100_003)
+            .map(|i| ((i * 7919) % 1000) as f32 * 1e-3)
+            .collect();
+        let running: f64 = w.iter().map(|&x| f64::from(x)).sum();
+        assert!((sum_f64(&w) - running).abs() <= 1e-12 * running);
+        assert_eq!(sum_f64(&[]), 0.0);
+        assert_eq!(sum_f64(&[0.5, 0.25]), 0.75);
     }
 
     #[test]
