@@ -272,19 +272,11 @@ impl Distribution {
             }
             return s.support.get(best).map_or(0, |&i| i as usize);
         }
-        // The largest value first, in sixteen lanes the vector unit runs side by side, then
-        // the first state that holds it: the first strictly greater, as one scan would find.
+        // The largest value first, then the first state that holds it: the first strictly
+        // greater, as one scan would find, in two scans the vector unit runs.
         let p = self.probabilities();
-        let mut lanes = [f32::NEG_INFINITY; 16];
-        let chunks = p.chunks_exact(16);
-        let mut largest = (chunks.remainder().iter()).fold(f32::NEG_INFINITY, |m, &w| larger(m, w));
-        for chunk in chunks {
-            for (lane, &w) in lanes.iter_mut().zip(chunk) {
-                *lane = larger(*lane, w);
-            }
-        }
-        largest = lanes.into_iter().fold(largest, larger);
-        p.iter().position(|&w| w == largest).unwrap_or(0)
+        let most = largest(p);
+        p.iter().position(|&w| w == most).unwrap_or(0)
     }
 
     /// Shannon entropy in nats.
@@ -372,14 +364,21 @@ pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Norm
     }
 }
 
-/// The larger of two probabilities (a comparison, where `f32::max`'s care for NaN would
-/// keep the compiler from vectorising).
-fn larger(a: f32, b: f32) -> f32 {
-    if b > a {
-        b
-    } else {
-        a
+/// The largest of `values`, or 0 when none is positive: `values.iter().fold(0.0, f32::max)`
+/// for values that are not NaN, in 32 running maxima side by side (eight SSE registers of
+/// four): the loop is bound by loads, not by the latency of one comparison after another, and
+/// a comparison, not `f32::max` (whose care for NaN keeps the compiler from vectorising).
+pub fn largest(values: &[f32]) -> f32 {
+    let larger = |a: f32, b: f32| if b > a { b } else { a };
+    let mut lanes = [0.0f32; 32];
+    let chunks = values.chunks_exact(32);
+    let rest = chunks.remainder().iter().fold(0.0, |m, &w| larger(m, w));
+    for chunk in chunks {
+        for (lane, &w) in lanes.iter_mut().zip(chunk) {
+            *lane = larger(*lane, w);
+        }
     }
+    lanes.into_iter().fold(rest, larger)
 }
 
 /// The sum in f64, which keeps it exact enough for vectors of 10^5 states and more. Eight
@@ -490,6 +489,19 @@ mod tests {
             }
             assert_eq!(d.argmax(), first, "length {len}");
         }
+    }
+
+    #[test]
+    fn largest_is_the_running_maximum_at_every_length() {
+        for len in 0..70 {
+            let w: Vec<f32> = (0..len).map(|i| ((i * 37) % 23) as f32 * 0.5).collect();
+            assert_eq!(
+                largest(&w),
+                w.iter().copied().fold(0.0, f32::max),
+                "length {len}"
+            );
+        }
+        assert_eq!(largest(&[0.0; 40]), 0.0);
     }
 
     #[test]

@@ -56,7 +56,9 @@ mod uai;
 
 pub use compact_kernel::CompactKernel;
 pub use compatibility::Compatibility;
-pub use distribution::{normalise_in_place, Distribution, DistributionError, Normalisation};
+pub use distribution::{
+    largest, normalise_in_place, Distribution, DistributionError, Normalisation,
+};
 pub use exact::{exact_marginals, ExactError, EXACT_STATE_LIMIT};
 pub use kernel::{KernelError, SparseKernel};
 pub use loopy::{loopy_bp, LoopyOptions, LoopyOptionsError, LoopyOutcome, Schedule};

@@ -2,7 +2,7 @@
 
 #[cfg(test)]
 use crate::SparseKernel;
-use crate::{normalise_in_place, Compatibility, Distribution, Normalisation};
+use crate::{largest, normalise_in_place, Compatibility, Distribution, Normalisation};
 
 /// Multiplies `acc` by `factor` element by element and rescales so that the largest entry is
 /// one. Returns false when the product is zero everywhere.
@@ -16,11 +16,10 @@ pub fn multiply_rescaled(acc: &mut [f32], factor: &[f32]) -> bool {
         factor.len(),
         "factors must range over the same states"
     );
-    let mut max = 0.0f32;
     for (a, &f) in acc.iter_mut().zip(factor) {
         *a *= f;
-        max = max.max(*a);
     }
+    let max = largest(acc);
     if max <= 0.0 {
         return false;
     }
@@ -128,7 +127,7 @@ pub fn advice_by<K: Compatibility + ?Sized>(
 
 /// Rescales a non-negative vector so its largest entry is one; false if it is all zeros.
 fn rescale(acc: &mut [f32]) -> bool {
-    let max = acc.iter().copied().fold(0.0f32, f32::max);
+    let max = largest(acc);
     if max <= 0.0 {
         return false;
     }

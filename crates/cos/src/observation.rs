@@ -282,11 +282,10 @@ fn rule_scale(rule: OccupancyRule, values: &[f32]) -> f32 {
 /// `out *= 1 - p * scale` over every state, rescaled when it grows tiny; the largest entry
 /// afterwards (an exact bound).
 fn apply_dense(out: &mut [f32], p: &[f32], scale: f32) -> f32 {
-    let mut max = 0.0f32;
     for (o, &p) in out.iter_mut().zip(p) {
         *o *= (1.0 - p * scale).max(0.0);
-        max = max.max(*o);
     }
+    let max = mrbp_bp::largest(out);
     if max > 0.0 && max < UNDERFLOW_GUARD {
         rescale(out, max)
     } else {
@@ -303,7 +302,7 @@ const UNDERFLOW_GUARD: f32 = 1e-20;
 /// Rescales `out` to a largest entry of one if that entry is positive and below
 /// [`UNDERFLOW_GUARD`]; returns the largest entry after.
 fn rescale_if_tiny(out: &mut [f32]) -> f32 {
-    let max = out.iter().copied().fold(0.0f32, f32::max);
+    let max = mrbp_bp::largest(out);
     if max > 0.0 && max < UNDERFLOW_GUARD {
         rescale(out, max)
     } else {

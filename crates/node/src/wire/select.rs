@@ -16,9 +16,6 @@ use super::sparse::LEVELS;
 
 /// States examined together by the skip test.
 const BLOCK: usize = 16;
-/// Independent lanes of the maximum search: enough running maxima (eight SSE registers of
-/// four) that the loop is bound by loads, not by the latency of one maximum after another.
-const LANES: usize = 32;
 
 /// One state that may be sent.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,7 +48,7 @@ impl Candidate {
 pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
     // The wire numbers states with a `u32`; states beyond it cannot be named, so never sent.
     let p = &p[..p.len().min(u32::MAX as usize)];
-    let p_max = max(p);
+    let p_max = mrbp_bp::largest(p);
     let mut candidates = Vec::new();
     if p_max <= 0.0 || capacity == 0 {
         return Selected { candidates, p_max };
@@ -105,23 +102,6 @@ fn prune(candidates: &mut Vec<Candidate>, capacity: usize) -> f32 {
 /// The smallest `f32` above a positive finite `x` (`f32::next_up`, stable only since 1.86).
 fn next_up(x: f32) -> f32 {
     f32::from_bits(x.to_bits() + 1)
-}
-
-/// The largest element of `p` (0 for an empty or all-zero slice), in independent lanes so
-/// that the loop vectorises.
-fn max(p: &[f32]) -> f32 {
-    let mut lanes = [0.0f32; LANES];
-    let mut chunks = p.chunks_exact(LANES);
-    for chunk in &mut chunks {
-        for (lane, &w) in lanes.iter_mut().zip(chunk) {
-            *lane = if w > *lane { w } else { *lane };
-        }
-    }
-    chunks
-        .remainder()
-        .iter()
-        .chain(&lanes)
-        .fold(0.0f32, |m, &w| if w > m { w } else { m })
 }
 
 #[cfg(test)]
@@ -188,8 +168,8 @@ mod tests {
         for at in 0..21 {
             let mut p = vec![0.25f32; 21];
             p[at] = 0.5;
-            assert_eq!(max(&p), 0.5, "at {at}");
+            assert_eq!(mrbp_bp::largest(&p), 0.5, "at {at}");
         }
-        assert_eq!(max(&[]), 0.0);
+        assert_eq!(mrbp_bp::largest(&[]), 0.0);
     }
 }
