@@ -402,8 +402,7 @@ fn search(
         while let Some(&key) = ring[slot].get(next) {
             next += 1;
             live -= 1;
-            let d = f32::from_bits((key >> 32) as u32);
-            let i = (key & 0xffff_ffff) as usize;
+            let (d, i) = unpack(key);
             if d > pd[i] {
                 continue;
             }
@@ -498,9 +497,18 @@ impl SettledBox {
     }
 }
 
-/// A queue entry: the distance's `f32` bits above the padded cell index.
-fn pack(d: f32, index: usize) -> u64 {
+/// A queue entry: the distance's `f32` bits above the index (of a padded cell, or of a
+/// lattice location); the bits of non-negative floats order as the floats do.
+pub(crate) fn pack(d: f32, index: usize) -> u64 {
     ((d.to_bits() as u64) << 32) | index as u64
+}
+
+/// The distance and the index of an entry [`pack`] made.
+pub(crate) fn unpack(key: u64) -> (f32, usize) {
+    (
+        f32::from_bits((key >> 32) as u32),
+        (key & 0xffff_ffff) as usize,
+    )
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 //!
 //! [`DistanceField`]: crate::DistanceField
 
+use crate::distance_field::{pack, unpack};
 use crate::visibility::segment_is_free;
 use crate::{FreeSpace, Lattice, LocationId, Point};
 
@@ -112,7 +113,7 @@ impl LatticeGraph {
         for &(id, d) in seeds {
             if (id as usize) < n && d < dist[id as usize] {
                 dist[id as usize] = d;
-                seeded.push(pack(d, id));
+                seeded.push(pack(d, id as usize));
             }
         }
         if self.edges() == 0 || seeded.is_empty() {
@@ -151,7 +152,6 @@ impl LatticeGraph {
                 next += 1;
                 live -= 1;
                 let (d, u) = unpack(key);
-                let u = u as usize;
                 if d > dist[u] {
                     continue;
                 }
@@ -160,7 +160,7 @@ impl LatticeGraph {
                     let nd = d + w;
                     if nd < dist[v as usize] {
                         dist[v as usize] = nd;
-                        ring[bucket_of(nd) & mask].push(pack(nd, v));
+                        ring[bucket_of(nd) & mask].push(pack(nd, v as usize));
                         live += 1;
                     }
                 }
@@ -170,19 +170,6 @@ impl LatticeGraph {
         }
         dist
     }
-}
-
-/// A queue entry: the distance's `f32` bits above the node (the bits of non-negative
-/// floats order as the floats do).
-fn pack(d: f32, node: u32) -> u64 {
-    ((d.to_bits() as u64) << 32) | node as u64
-}
-
-fn unpack(key: u64) -> (f32, u32) {
-    (
-        f32::from_bits((key >> 32) as u32),
-        (key & 0xffff_ffff) as u32,
-    )
 }
 
 #[cfg(test)]
@@ -235,22 +222,19 @@ mod tests {
         for &(id, d) in seeds {
             if d < dist[id as usize] {
                 dist[id as usize] = d;
-                heap.push(Reverse(pack(d, id)));
+                heap.push(Reverse(pack(d, id as usize)));
             }
         }
         while let Some(Reverse(key)) = heap.pop() {
             let (d, u) = unpack(key);
-            if d > dist[u as usize] {
+            if d > dist[u] {
                 continue;
             }
-            let (a, b) = (
-                graph.starts[u as usize] as usize,
-                graph.starts[u as usize + 1] as usize,
-            );
+            let (a, b) = (graph.starts[u] as usize, graph.starts[u + 1] as usize);
             for (&v, &w) in graph.targets[a..b].iter().zip(&graph.weights[a..b]) {
                 if d + w < dist[v as usize] {
                     dist[v as usize] = d + w;
-                    heap.push(Reverse(pack(d + w, v)));
+                    heap.push(Reverse(pack(d + w, v as usize)));
                 }
             }
         }
