@@ -7,7 +7,8 @@
 //!
 //! [`DistanceField::weighted`] multiplies every step by the [`WallCost`] of the cell it
 //! enters: the same search, its distances in cost-weighted metres, for plans that keep off
-//! the walls.
+//! the walls. A [`SearchGrid`] keeps the search's padded grid between bounded searches over
+//! one free space, so that each costs the region it searches, not the map.
 
 use crate::{Cell, FreeSpace, Point, WallCost};
 use std::sync::Arc;

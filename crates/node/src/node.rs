@@ -751,8 +751,6 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .filter_map(|(&j, n)| n.advice.as_ref().map(|a| (j, a)))
     }
 
-    /// Recomputes the local evidence, the belief and the allocation from the observation and
-    /// what the neighbours sent (paper Eq. 1, 3, 4).
     /// The refresh that the datagrams since the last one called for, at the time of the
     /// latest of them.
     fn settle(&mut self) {
@@ -761,6 +759,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
     }
 
+    /// Recomputes the local evidence, the belief and the allocation from the observation and
+    /// what the neighbours sent (paper Eq. 1, 3, 4).
     fn refresh(&mut self, now: Instant) {
         self.refresh_due = None;
         let Some(observation) = &self.observation else {
