@@ -10,7 +10,9 @@
 //! the walls. A [`SearchGrid`] keeps the search's padded grid between bounded searches over
 //! one free space, so that each costs the region it searches, not the map.
 
+use crate::bucket_queue::BucketQueue;
 use crate::{Cell, FreeSpace, Point, WallCost};
+use std::f32::consts::SQRT_2;
 use std::sync::Arc;
 
 /// Geodesic distances in metres from a source to every cell; `f32::INFINITY` where the
@@ -130,16 +132,9 @@ impl DistanceField {
     }
 }
 
-/// Dijkstra with a bucket queue (Dial's algorithm): bucket `k` holds the cells whose
-/// tentative distance lies in `[k, k + 1)` straight steps. A relaxation adds at least one
-/// straight step (a wall cost multiplies steps by at least 1), so no cell can improve another
-/// of its own bucket, and a bucket can be drained in any order; steps are at most `sqrt 2`
-/// times the largest multiplier, so a ring of that many buckets plus three holds every live
-/// entry. Entries carry the distance they were pushed with and are skipped when the
-/// cell has improved since (lazy deletion), and every improvement is pushed again: the
-/// search is label-correcting, so the result is the least fixed point of the relaxation
-/// (the minimum over paths of the summed steps) whatever the order within a bucket, and
-/// equal bit for bit to a binary-heap Dijkstra's.
+/// Dijkstra with a [`BucketQueue`] one straight step wide: a relaxation adds at least one
+/// straight step (a wall cost multiplies steps by at least 1), and the distances are a binary
+/// heap's bit for bit.
 ///
 /// The grid is padded with one blocked cell on every side, so neighbours need no bounds
 /// checks and no division by the width. A blocked cell's tentative distance is minus
@@ -214,14 +209,13 @@ fn dijkstra_over(
         });
     let s = padded(source);
     let source_was = pd[s];
+    let resolution = free.resolution() as f32;
     let searched = match cost {
-        None => search(pd, pw, free.resolution() as f32, |_| 1.0, 4, s, stop),
+        None => search(pd, pw, resolution, |_| 1.0, resolution * SQRT_2, s, stop),
         Some(cost) => {
             let per_metre = cost.padded();
-            let ring = (cost.max_multiplier() * std::f32::consts::SQRT_2).ceil() as usize + 3;
-            let entering = |j: usize| per_metre[j];
-            let resolution = free.resolution() as f32;
-            search(pd, pw, resolution, entering, ring, s, stop)
+            let longest = resolution * SQRT_2 * cost.max_multiplier();
+            search(pd, pw, resolution, |j| per_metre[j], longest, s, stop)
         }
     };
     field.limit = searched.limit;
@@ -363,72 +357,55 @@ const BLOCKED: f32 = f32::NEG_INFINITY;
 
 /// The search itself over the padded grid `pd` (rows of `pw` cells: [`BLOCKED`], or
 /// infinity for a free cell not reached yet), each step's length multiplied by
-/// `entering(j)` for the padded cell `j` it enters; `ring` buckets; from the padded cell
-/// `s`, to the end or to `stop`. Leaves the distances in `pd`: final up to the returned
+/// `entering(j)` for the padded cell `j` it enters (no step longer than `longest_step`);
+/// from the padded cell `s`, to the end or to `stop`. Leaves the distances in `pd`: final up to the returned
 /// limit, tentative beyond it.
 fn search(
     pd: &mut [f32],
     pw: usize,
     resolution: f32,
     entering: impl Fn(usize) -> f32,
-    ring_len: usize,
+    longest_step: f32,
     s: usize,
     stop: Option<Stop>,
 ) -> Searched {
     let straight = resolution;
-    let diagonal = straight * std::f32::consts::SQRT_2;
-    let per_bucket = 1.0 / straight;
-    // A power of two, so that a bucket's slot is a mask, not a division.
-    let ring_len = ring_len.next_power_of_two();
-    let mask = ring_len - 1;
-    let slot_of = |d: f32| (d * per_bucket) as usize & mask;
-    let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
+    let diagonal = straight * SQRT_2;
+    let mut queue = BucketQueue::new(straight, longest_step);
     pd[s] = 0.0;
-    ring[0].push(pack(0.0, s));
-    let mut live = 1usize;
-    let mut current = 0usize;
+    queue.push(0.0, s);
     let mut limit = f32::INFINITY;
+    let mut ran_out = true;
     // Only a bounded field keeps a window: a whole one needs no box.
     let mut settled = SettledBox::default();
-    while live > 0 {
-        // Bucket `current` holds distances from `current` straight steps on: once that is
-        // past the limit, every cell up to the limit is settled.
-        if current as f32 * straight > limit {
+    while let Some((d, i)) = queue.pop() {
+        // The bucket holds distances from `bucket` straight steps on: once that is past the
+        // limit, every cell up to the limit is settled.
+        if limit.is_finite() && queue.bucket() as f32 * straight > limit {
+            ran_out = false;
             break;
         }
-        let slot = current & mask;
-        // Drained first in, first out: a bucket's cells then come in the order their
-        // parents did, which keeps neighbouring cells close in time (and in the cache).
-        let mut next = 0;
-        while let Some(&key) = ring[slot].get(next) {
-            next += 1;
-            live -= 1;
-            let (d, i) = unpack(key);
-            if d > pd[i] {
-                continue;
-            }
-            if let Some(stop) = stop.filter(|stop| stop.reach == i) {
-                limit = d * stop.factor + stop.slack;
-            }
-            if stop.is_some() {
-                settled.add(i, pw);
-            }
-            let free = |j: usize| pd[j] != BLOCKED;
-            let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
-            steps_out(i, pw, sides, (straight, diagonal), |j, step| {
-                let nd = d + step * entering(j);
-                if nd < pd[j] {
-                    pd[j] = nd;
-                    ring[slot_of(nd)].push(pack(nd, j));
-                    live += 1;
-                }
-            });
+        if d > pd[i] {
+            continue;
         }
-        ring[slot].clear();
-        current += 1;
+        if let Some(stop) = stop.filter(|stop| stop.reach == i) {
+            limit = d * stop.factor + stop.slack;
+        }
+        if stop.is_some() {
+            settled.add(i, pw);
+        }
+        let free = |j: usize| pd[j] != BLOCKED;
+        let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
+        steps_out(i, pw, sides, (straight, diagonal), |j, step| {
+            let nd = d + step * entering(j);
+            if nd < pd[j] {
+                pd[j] = nd;
+                queue.push(nd, j);
+            }
+        });
     }
-    if live == 0 {
-        // Ran out of cells: everything reachable is settled.
+    if ran_out {
+        // Everything reachable is settled.
         limit = f32::INFINITY;
     }
     Searched {
@@ -498,23 +475,10 @@ impl SettledBox {
     }
 }
 
-/// A queue entry: the distance's `f32` bits above the index (of a padded cell, or of a
-/// lattice location); the bits of non-negative floats order as the floats do.
-pub(crate) fn pack(d: f32, index: usize) -> u64 {
-    ((d.to_bits() as u64) << 32) | index as u64
-}
-
-/// The distance and the index of an entry [`pack`] made.
-pub(crate) fn unpack(key: u64) -> (f32, usize) {
-    (
-        f32::from_bits((key >> 32) as u32),
-        (key & 0xffff_ffff) as usize,
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bucket_queue::pack;
     use crate::GridMap;
 
     fn open(w: usize, h: usize) -> FreeSpace {

@@ -12,7 +12,7 @@
 //!
 //! [`DistanceField`]: crate::DistanceField
 
-use crate::distance_field::{pack, unpack};
+use crate::bucket_queue::BucketQueue;
 use crate::visibility::segment_is_free;
 use crate::{FreeSpace, Lattice, LocationId, Point};
 
@@ -100,73 +100,38 @@ impl LatticeGraph {
         self.dijkstra(&seeds)
     }
 
-    /// Dijkstra with a bucket queue (Dial's algorithm), as for cells
-    /// ([`DistanceField`](crate::DistanceField)): bucket `k` holds the tentative distances in
-    /// `[k, k + 1)` shortest edges, so no node improves another of its own bucket and a ring
-    /// of `longest / shortest` buckets plus two holds every live entry; entries carry their
-    /// distance and are skipped once their node has improved. The distances are the heap
-    /// Dijkstra's bit for bit (the least fixed point of the relaxation).
+    /// Dijkstra with a [`BucketQueue`] one shortest edge wide, as for cells: the distances
+    /// are a binary heap's bit for bit.
     fn dijkstra(&self, seeds: &[(u32, f32)]) -> Vec<f32> {
         let n = self.starts.len() - 1;
         let mut dist = vec![f32::INFINITY; n];
-        let mut seeded = Vec::new();
+        if self.edges() == 0 {
+            for &(id, d) in seeds {
+                if let Some(slot) = dist.get_mut(id as usize) {
+                    *slot = slot.min(d);
+                }
+            }
+            return dist;
+        }
+        let mut queue = BucketQueue::new(self.shortest, self.longest);
         for &(id, d) in seeds {
             if (id as usize) < n && d < dist[id as usize] {
                 dist[id as usize] = d;
-                seeded.push(pack(d, id as usize));
+                queue.push(d, id as usize);
             }
         }
-        if self.edges() == 0 || seeded.is_empty() {
-            return dist;
-        }
-        let per_bucket = 1.0 / self.shortest;
-        let bucket_of = |d: f32| (d * per_bucket) as usize;
-        // Seeds may lie several buckets apart: the search begins at the nearest, and a seed
-        // waits in a list of its own until its bucket comes.
-        seeded.sort_unstable();
-        let mut waiting = seeded.into_iter().rev().collect::<Vec<u64>>();
-        let ring_len = ((self.longest * per_bucket).ceil() as usize + 2).next_power_of_two();
-        let mask = ring_len - 1;
-        let mut ring: Vec<Vec<u64>> = vec![Vec::new(); ring_len];
-        let mut live = 0usize;
-        let mut current = waiting.last().map_or(0, |&k| bucket_of(unpack(k).0));
-        loop {
-            while let Some(&key) = waiting.last() {
-                if bucket_of(unpack(key).0) > current {
-                    break;
-                }
-                waiting.pop();
-                ring[current & mask].push(key);
-                live += 1;
-            }
-            if live == 0 {
-                match waiting.last() {
-                    Some(&key) => current = bucket_of(unpack(key).0),
-                    None => break,
-                }
+        while let Some((d, u)) = queue.pop() {
+            if d > dist[u] {
                 continue;
             }
-            let slot = current & mask;
-            let mut next = 0;
-            while let Some(&key) = ring[slot].get(next) {
-                next += 1;
-                live -= 1;
-                let (d, u) = unpack(key);
-                if d > dist[u] {
-                    continue;
-                }
-                let (a, b) = (self.starts[u] as usize, self.starts[u + 1] as usize);
-                for (&v, &w) in self.targets[a..b].iter().zip(&self.weights[a..b]) {
-                    let nd = d + w;
-                    if nd < dist[v as usize] {
-                        dist[v as usize] = nd;
-                        ring[bucket_of(nd) & mask].push(pack(nd, v as usize));
-                        live += 1;
-                    }
+            let (a, b) = (self.starts[u] as usize, self.starts[u + 1] as usize);
+            for (&v, &w) in self.targets[a..b].iter().zip(&self.weights[a..b]) {
+                let nd = d + w;
+                if nd < dist[v as usize] {
+                    dist[v as usize] = nd;
+                    queue.push(nd, v as usize);
                 }
             }
-            ring[slot].clear();
-            current += 1;
         }
         dist
     }
@@ -175,6 +140,7 @@ impl LatticeGraph {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bucket_queue::{pack, unpack};
     use crate::{DistanceField, GridMap};
 
     #[test]

@@ -18,6 +18,7 @@
 //! ```
 
 mod baseline;
+mod bucket_queue;
 mod chain;
 mod clearance;
 mod distance_field;
