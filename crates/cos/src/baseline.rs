@@ -94,7 +94,7 @@ pub fn assign_optimally(
     finish(places, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
-/// The greedy baseline: each places location in order from the start side takes the nearest
+/// The greedy baseline: each location of the chain, in order from the start side, takes the nearest
 /// (geodesic) robot not yet taken, ties to the lower index.
 pub fn greedy_assignment(
     model: &ChainOfSight,

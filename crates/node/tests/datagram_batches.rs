@@ -1,38 +1,23 @@
 //! A node refreshes its belief once for every datagram taken before its next output, and the
 //! belief it reaches is the one it reaches when it is polled after each datagram.
 
+mod support;
+
 use std::sync::Arc;
 
-use mrbp_bp::Distribution;
 use mrbp_node::testing::Corridor;
-use mrbp_node::wire::{encode, Outgoing, Stamp};
+use mrbp_node::wire::Stamp;
 use mrbp_node::{Event, Instant, Node, NodeConfig, RobotId};
-
-const STATES: usize = 16;
-
-fn peak(at: usize) -> Distribution {
-    let mut w = vec![0.01; STATES];
-    w[at] = 1.0;
-    Distribution::from_weights(w, None)
-        .expect("finite weights")
-        .0
-}
+use support::{advice_datagram, STATES};
 
 /// Advice to robot 0 from `sender`, peaked at `advised`, sharing a belief peaked at `own`.
 fn advice(sender: u32, advised: usize, own: usize) -> Vec<u8> {
-    let (a, b) = (peak(advised), peak(own));
-    let body = Outgoing::Advice {
-        recipient: RobotId(0),
-        stage: None,
-        advice: Some(&a),
-        belief: &b,
-    };
     let stamp = Stamp {
         sender: RobotId(sender),
         epoch: 0,
         sequence: 1,
     };
-    encode(stamp, &body, None, 1200).expect("fits").bytes
+    advice_datagram(stamp, advised, own, None)
 }
 
 fn observed_node() -> Node<Corridor, u32> {

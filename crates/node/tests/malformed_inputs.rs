@@ -1,6 +1,8 @@
 //! One test per attack on the decoder and the node: each is dropped, counted under its reason,
 //! and never panics.
 
+mod support;
+
 use std::sync::Arc;
 
 use mrbp_bp::Distribution;
@@ -10,32 +12,17 @@ use mrbp_node::wire::{
     HEADER_LEN, VERSION,
 };
 use mrbp_node::{DropReason, Instant, Node, NodeConfig, RobotId};
+use support::{advice_datagram, STATES};
 
-const STATES: usize = 16;
 const KEY: [u8; 32] = [5; 32];
 
-fn peak(at: usize) -> Distribution {
-    let mut w = vec![0.01; STATES];
-    w[at] = 1.0;
-    Distribution::from_weights(w, None)
-        .expect("finite weights")
-        .0
-}
-
 fn advice_bytes(sender: u32, epoch: u32, sequence: u64, key: Option<&TeamKey>) -> Vec<u8> {
-    let (a, b) = (peak(3), peak(5));
-    let body = Outgoing::Advice {
-        recipient: RobotId(0),
-        stage: None,
-        advice: Some(&a),
-        belief: &b,
-    };
     let stamp = Stamp {
         sender: RobotId(sender),
         epoch,
         sequence,
     };
-    encode(stamp, &body, key, 1200).expect("fits").bytes
+    advice_datagram(stamp, 3, 5, key)
 }
 
 fn plain(sequence: u64) -> Vec<u8> {

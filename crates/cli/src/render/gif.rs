@@ -264,18 +264,22 @@ mod tests {
         (w, h, pictures)
     }
 
+    /// A recorder of the shipped floor, start (2, 2), goal (60, 28), 100 ms a frame.
+    fn floor_recorder() -> GifRecorder {
+        let goals = [Point::new(60.0, 28.0)];
+        GifRecorder::new(
+            &floor(),
+            Point::new(2.0, 2.0),
+            &goals,
+            &[],
+            Duration::from_millis(100),
+        )
+        .expect("a recorder")
+    }
+
     #[test]
     fn every_robot_is_labelled_with_its_number_beside_its_disc() {
-        let map = floor();
-        let delay = Duration::from_millis(100);
-        let gif = GifRecorder::new(
-            &map,
-            Point::new(2.0, 2.0),
-            &[Point::new(60.0, 28.0)],
-            &[],
-            delay,
-        )
-        .expect("a recorder");
+        let gif = floor_recorder();
         let at = Point::new(30.0, 16.0);
         let (with, alone) = (
             gif.paint(1.0, &[(at, 0.0)], &[true], None),
@@ -296,16 +300,7 @@ mod tests {
     }
 
     fn record(frames: usize) -> (Vec<u8>, Vec<Vec<u8>>) {
-        let map = floor();
-        let delay = Duration::from_millis(100);
-        let mut gif = GifRecorder::new(
-            &map,
-            Point::new(2.0, 2.0),
-            &[Point::new(60.0, 28.0)],
-            &[],
-            delay,
-        )
-        .expect("a recorder");
+        let mut gif = floor_recorder();
         let mut expected = Vec::new();
         for k in 0..frames {
             let t = k as f64 * 0.5;
