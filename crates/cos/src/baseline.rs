@@ -94,8 +94,8 @@ pub fn assign_optimally(
     finish(places, margin_m, robots.len(), &robot_of, &costs).check()
 }
 
-/// The greedy baseline: each location of the chain, in order from the start side, takes the nearest
-/// (geodesic) robot not yet taken, ties to the lower index.
+/// The greedy baseline: each location of the chain, in order from the start side, takes the
+/// nearest (geodesic) robot not yet taken, ties to the lower index.
 pub fn greedy_assignment(
     model: &ChainOfSight,
     goals: &[Point],
