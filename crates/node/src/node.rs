@@ -6,7 +6,7 @@
 //! neighbour table, the wire codec, the counters, the stage rules' role) live in files of
 //! their own.
 
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::sync::Arc;
 
 use mrbp_bp::{
@@ -129,6 +129,10 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     model: Arc<M>,
     rng: ChaCha8Rng,
     neighbours: BTreeMap<RobotId, Neighbour<A>>,
+    /// Every neighbour by when it was last heard, oldest first: the next one to time out is
+    /// the first, so [`poll_timeout`](Self::poll_timeout), asked every step, does not look
+    /// over the whole table.
+    heard: BTreeSet<(Instant, RobotId)>,
     replay: BTreeMap<RobotId, ReplayWindow>,
     observation: Option<M::Observation>,
     evidence: Vec<f32>,
@@ -187,6 +191,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             model,
             rng,
             neighbours: BTreeMap::new(),
+            heard: BTreeSet::new(),
             replay: BTreeMap::new(),
             observation: None,
             evidence: vec![0.0; states],
@@ -316,7 +321,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             }
         }
         let neighbour = match self.neighbours.entry(h.sender) {
-            std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::btree_map::Entry::Occupied(e) => {
+                let n = e.into_mut();
+                self.heard.remove(&(n.last_heard, h.sender));
+                n
+            }
             std::collections::btree_map::Entry::Vacant(e) => {
                 self.events.push_back(Event::NeighbourUp(h.sender));
                 let timeout = self.config.neighbour_timeout;
@@ -326,6 +335,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         };
         neighbour.address = from;
         neighbour.last_heard = now;
+        self.heard.insert((now, h.sender));
         match datagram.message {
             Message::Beacon(beacon) => {
                 self.counters.beacons_received += 1;
@@ -459,11 +469,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// When [`handle_timeout`](Self::handle_timeout) is next due.
     pub fn poll_timeout(&self) -> Option<Instant> {
-        let expiry = self
-            .neighbours
-            .values()
-            .map(|n| n.last_heard + self.config.neighbour_timeout)
-            .min();
+        debug_assert_eq!(self.heard.len(), self.neighbours.len());
+        let expiry = (self.heard.first()).map(|&(heard, _)| heard + self.config.neighbour_timeout);
         let next = self.next_beacon.min(self.next_message);
         Some(expiry.map_or(next, |e| e.min(next)))
     }
@@ -521,6 +528,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .collect();
         for id in &gone {
             let lost = self.neighbours.remove(id);
+            if let Some(n) = &lost {
+                self.heard.remove(&(n.last_heard, *id));
+            }
             let was_root =
                 matches!(self.role, Role::Recruit { predecessor, stage: 1 } if predecessor == *id);
             if was_root && self.config.rules.root_succession {
