@@ -275,8 +275,7 @@ impl Distribution {
         // The largest value first, then the first state that holds it: the first strictly
         // greater, as one scan would find, in two scans the vector unit runs.
         let p = self.probabilities();
-        let most = largest(p);
-        p.iter().position(|&w| w == most).unwrap_or(0)
+        first_index_of(p, largest(p)).unwrap_or(0)
     }
 
     /// Shannon entropy in nats.
@@ -379,6 +378,52 @@ pub fn largest(values: &[f32]) -> f32 {
         }
     }
     lanes.into_iter().fold(rest, larger)
+}
+
+/// Sets every `values[i]` to `combine(values[i], others[i])` and returns the largest result,
+/// as [`largest`] would after, in the same pass: a product of factors rescaled as it goes
+/// reads each vector once, not twice.
+pub fn combine_largest(
+    values: &mut [f32],
+    others: &[f32],
+    combine: impl Fn(f32, f32) -> f32,
+) -> f32 {
+    assert_eq!(values.len(), others.len(), "vectors of the same states");
+    let larger = |a: f32, b: f32| if b > a { b } else { a };
+    let mut lanes = [0.0f32; 32];
+    let mut chunks = values.chunks_exact_mut(32);
+    let mut other_chunks = others.chunks_exact(32);
+    for (chunk, other) in chunks.by_ref().zip(other_chunks.by_ref()) {
+        for ((lane, v), &o) in lanes.iter_mut().zip(chunk).zip(other) {
+            *v = combine(*v, o);
+            *lane = larger(*lane, *v);
+        }
+    }
+    let mut rest = 0.0f32;
+    for (v, &o) in chunks
+        .into_remainder()
+        .iter_mut()
+        .zip(other_chunks.remainder())
+    {
+        *v = combine(*v, o);
+        rest = larger(rest, *v);
+    }
+    lanes.into_iter().fold(rest, larger)
+}
+
+/// The first index holding `value`, found a block of 32 at a time (a comparison of the block
+/// the vector unit runs, then the position within the one block that holds it).
+fn first_index_of(values: &[f32], value: f32) -> Option<usize> {
+    let mut chunks = values.chunks_exact(32);
+    for (k, chunk) in chunks.by_ref().enumerate() {
+        if chunk.iter().fold(false, |hit, &w| hit | (w == value)) {
+            return chunk.iter().position(|&w| w == value).map(|i| k * 32 + i);
+        }
+    }
+    let start = values.len() - chunks.remainder().len();
+    (chunks.remainder().iter())
+        .position(|&w| w == value)
+        .map(|i| start + i)
 }
 
 /// The sum in f64, which keeps it exact enough for vectors of 10^5 states and more. Eight
@@ -502,6 +547,19 @@ mod tests {
             );
         }
         assert_eq!(largest(&[0.0; 40]), 0.0);
+    }
+
+    #[test]
+    fn combine_largest_writes_each_combination_and_returns_their_maximum() {
+        for len in 0..70 {
+            let a: Vec<f32> = (0..len).map(|i| ((i * 37) % 23) as f32 * 0.5).collect();
+            let b: Vec<f32> = (0..len).map(|i| ((i * 11) % 7) as f32 * 0.25).collect();
+            let mut combined = a.clone();
+            let max = combine_largest(&mut combined, &b, |x, y| x * y);
+            let expected: Vec<f32> = a.iter().zip(&b).map(|(x, y)| x * y).collect();
+            assert_eq!(combined, expected, "length {len}");
+            assert_eq!(max, largest(&expected), "length {len}");
+        }
     }
 
     #[test]

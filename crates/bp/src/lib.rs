@@ -57,7 +57,7 @@ mod uai;
 pub use compact_kernel::CompactKernel;
 pub use compatibility::Compatibility;
 pub use distribution::{
-    largest, normalise_in_place, Distribution, DistributionError, Normalisation,
+    combine_largest, largest, normalise_in_place, Distribution, DistributionError, Normalisation,
 };
 pub use exact::{exact_marginals, ExactError, EXACT_STATE_LIMIT};
 pub use kernel::{KernelError, SparseKernel};

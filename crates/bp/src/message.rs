@@ -2,7 +2,9 @@
 
 #[cfg(test)]
 use crate::SparseKernel;
-use crate::{largest, normalise_in_place, Compatibility, Distribution, Normalisation};
+use crate::{
+    combine_largest, largest, normalise_in_place, Compatibility, Distribution, Normalisation,
+};
 
 /// Multiplies `acc` by `factor` element by element and rescales so that the largest entry is
 /// one. Returns false when the product is zero everywhere.
@@ -16,10 +18,7 @@ pub fn multiply_rescaled(acc: &mut [f32], factor: &[f32]) -> bool {
         factor.len(),
         "factors must range over the same states"
     );
-    for (a, &f) in acc.iter_mut().zip(factor) {
-        *a *= f;
-    }
-    let max = largest(acc);
+    let max = combine_largest(acc, factor, |a, f| a * f);
     if max <= 0.0 {
         return false;
     }
@@ -41,8 +40,7 @@ pub fn belief<'a>(
     messages: impl IntoIterator<Item = &'a Distribution>,
     allowed: Option<&[bool]>,
 ) -> (Distribution, Normalisation) {
-    let mut acc = local_evidence.to_vec();
-    let mut alive = rescale(&mut acc);
+    let (mut acc, mut alive) = rescaled(local_evidence);
     for m in messages {
         if !alive {
             break;
@@ -65,8 +63,7 @@ pub fn cavity<'a>(
     messages: impl IntoIterator<Item = &'a Distribution>,
     skip: usize,
 ) -> Vec<f32> {
-    let mut acc = local_evidence.to_vec();
-    let mut alive = rescale(&mut acc);
+    let (mut acc, mut alive) = rescaled(local_evidence);
     for (k, m) in messages.into_iter().enumerate() {
         if k == skip {
             continue;
@@ -125,17 +122,15 @@ pub fn advice_by<K: Compatibility + ?Sized>(
     }
 }
 
-/// Rescales a non-negative vector so its largest entry is one; false if it is all zeros.
-fn rescale(acc: &mut [f32]) -> bool {
-    let max = largest(acc);
+/// A copy of a non-negative vector rescaled so its largest entry is one, and false with it if
+/// the vector is all zeros (then the copy is unscaled).
+fn rescaled(values: &[f32]) -> (Vec<f32>, bool) {
+    let max = largest(values);
     if max <= 0.0 {
-        return false;
+        return (values.to_vec(), false);
     }
     let inv = 1.0 / max;
-    for a in acc.iter_mut() {
-        *a *= inv;
-    }
-    true
+    (values.iter().map(|&v| v * inv).collect(), true)
 }
 
 #[cfg(test)]

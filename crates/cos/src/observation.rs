@@ -282,10 +282,7 @@ fn rule_scale(rule: OccupancyRule, values: &[f32]) -> f32 {
 /// `out *= 1 - p * scale` over every state, rescaled when it grows tiny; the largest entry
 /// afterwards (an exact bound).
 fn apply_dense(out: &mut [f32], p: &[f32], scale: f32) -> f32 {
-    for (o, &p) in out.iter_mut().zip(p) {
-        *o *= (1.0 - p * scale).max(0.0);
-    }
-    let max = mrbp_bp::largest(out);
+    let max = mrbp_bp::combine_largest(out, p, |o, p| o * (1.0 - p * scale).max(0.0));
     if max > 0.0 && max < UNDERFLOW_GUARD {
         rescale(out, max)
     } else {

@@ -1,5 +1,6 @@
-//! A node with 20 neighbours at L = 10,000 handling one advice message (decode, floor, store,
-//! local evidence with 20 shared beliefs, belief over 20 messages, allocation).
+//! A node with 20 neighbours at L = 10,000 handling one advice message and then refreshing
+//! (decode, floor, store; at the next poll local evidence with 20 shared beliefs, belief over
+//! 20 messages, allocation).
 
 // criterion_group! generates an undocumented function.
 #![allow(missing_docs)]
@@ -61,7 +62,11 @@ fn bench(c: &mut Criterion) {
                 sequence += 1;
                 advice_from(7, sequence, &d)
             },
-            |bytes| node.handle_datagram(Instant::ZERO, 7, &bytes),
+            |bytes| {
+                node.handle_datagram(Instant::ZERO, 7, &bytes);
+                // The refresh runs before the next output.
+                while node.poll_event().is_some() {}
+            },
             BatchSize::SmallInput,
         )
     });
