@@ -10,11 +10,13 @@ use std::sync::Arc;
 /// route looks for a cell to rejoin the field, in cells.
 const REJOIN_CELLS: i64 = 8;
 
-/// How far beyond the robot it is planned for a route searches: half as far again as the
-/// robot is from its target, plus 10 m. A robot drives downhill, so the field around it and
-/// ahead of it is all it reads; a robot pushed out of the searched region plans again.
-const BOUND_FACTOR: f32 = 1.5;
-const BOUND_SLACK_M: f32 = 10.0;
+/// How far beyond the robot it is planned for a route searches: 5 m farther than the robot is
+/// from its target, so that every cell within 5 m of the robot is final. A robot drives
+/// downhill, and its controller reads the field a rollout (about a metre) around it; a robot
+/// pushed out of the searched region plans again. (Half as far again plus 10 m, as before,
+/// searched most of a 100 m map for a robot 50 m from its target: a tenth of a 500-robot run.)
+const BOUND_FACTOR: f32 = 1.0;
+const BOUND_SLACK_M: f32 = 5.0;
 
 /// The cell where a robot at `p` joins free space: its own, or (pushed into the inflation
 /// margin) the free cell nearest to it within [`REJOIN_CELLS`]. A bounded search must reach a
@@ -66,7 +68,7 @@ impl Route {
     }
 
     /// Plan to `target` over `grid`'s free space (weighed by `cost` when given) for a robot at
-    /// `from`: searched until every cell up to 1.5 times the robot's distance plus 10 m is
+    /// `from`: searched until every cell up to the robot's distance plus 5 m is
     /// settled, so that the plan costs the region between the two, not the whole map. `None`
     /// when the target is off the map.
     pub fn plan_from(
@@ -88,10 +90,14 @@ impl Route {
         })
     }
 
-    /// Whether the route says where to go from `p`: its field reaches `p` or a cell near it,
-    /// or it was searched to the end (so that nothing found means nothing to find).
+    /// Whether the route says where to go from `p`: it was searched to the end (so that
+    /// nothing found means nothing to find), or `p` enters it at a cell whose distance is
+    /// final (within the limit; beyond it a bounded search leaves tentative distances, which
+    /// would lead a robot astray).
     pub fn covers(&self, free: &FreeSpace, p: Point) -> bool {
-        self.field.limit().is_infinite() || self.entry(free, p).is_some()
+        let limit = self.field.limit();
+        limit.is_infinite()
+            || (self.entry(free, p)).is_some_and(|c| self.field.distance(c) <= limit)
     }
 
     /// A route from a field already computed for `target`.
