@@ -90,14 +90,10 @@ impl Route {
         })
     }
 
-    /// Whether the route says where to go from `p`: it was searched to the end (so that
-    /// nothing found means nothing to find), or `p` enters it at a cell whose distance is
-    /// final (within the limit; beyond it a bounded search leaves tentative distances, which
-    /// would lead a robot astray).
+    /// Whether the route says where to go from `p`: its field reaches `p` or a cell near it,
+    /// or it was searched to the end (so that nothing found means nothing to find).
     pub fn covers(&self, free: &FreeSpace, p: Point) -> bool {
-        let limit = self.field.limit();
-        limit.is_infinite()
-            || (self.entry(free, p)).is_some_and(|c| self.field.distance(c) <= limit)
+        self.field.limit().is_infinite() || self.entry(free, p).is_some()
     }
 
     /// A route from a field already computed for `target`.
