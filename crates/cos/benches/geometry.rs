@@ -72,6 +72,16 @@ fn lattice_geodesic(c: &mut Criterion) {
     c.bench_function("observe (lattice geodesic, floor)", |b| {
         b.iter(|| model.observe(black_box(Point::new(20.0, 10.0)), None, Vec::new()))
     });
+    // A 100 m map of blocks at 0.05 m, its lattice at 0.5 m (tens of thousands of locations,
+    // as the 500-robot run's): the search is bound by reading the graph's edges.
+    let big = blocks(2000, 0.35, 3);
+    let free = FreeSpace::inflate(&big, CosParams::default().robot_radius_m);
+    let lattice = Lattice::new(&free, CosParams::default().spacing_m);
+    let graph = LatticeGraph::new(&lattice, &free);
+    eprintln!("2000x2000: {} locations, {} edges", lattice.len(), graph.edges());
+    c.bench_function("lattice geodesic, 2000x2000", |b| {
+        b.iter(|| graph.from_point(&lattice, &free, black_box(Point::new(50.5, 50.5))))
+    });
 }
 
 fn psi(c: &mut Criterion) {
