@@ -78,7 +78,11 @@ fn lattice_geodesic(c: &mut Criterion) {
     let free = FreeSpace::inflate(&big, CosParams::default().robot_radius_m);
     let lattice = Lattice::new(&free, CosParams::default().spacing_m);
     let graph = LatticeGraph::new(&lattice, &free);
-    eprintln!("2000x2000: {} locations, {} edges", lattice.len(), graph.edges());
+    eprintln!(
+        "2000x2000: {} locations, {} edges",
+        lattice.len(),
+        graph.edges()
+    );
     c.bench_function("lattice geodesic, 2000x2000", |b| {
         b.iter(|| graph.from_point(&lattice, &free, black_box(Point::new(50.5, 50.5))))
     });

@@ -31,6 +31,9 @@ const OBSERVE_PERIOD_US: u64 = 500_000;
 const STATUS_PERIOD_US: u64 = 250_000;
 /// Wall time between two hellos while waiting for the welcome.
 const HELLO_PERIOD: Duration = Duration::from_millis(200);
+/// Datagrams taken from the socket at most before the node's outputs are drained: enough for
+/// a robot among a hundred, few enough that its timers are never kept waiting long.
+const RECEIVE_BATCH: usize = 256;
 
 /// Runs robot `config.id` of `scenario` until the world ends the run; returns its last
 /// status. `model` must be the scenario's model (`Scenario::model`).
@@ -250,7 +253,9 @@ impl RobotProcess {
         Ok(())
     }
 
-    /// Waits up to `wait` for one datagram and handles it.
+    /// Waits up to `wait` for a datagram, then takes every one queued behind it (up to
+    /// [`RECEIVE_BATCH`]) before the node's outputs are drained: a robot among dozens hears
+    /// many between two of its own steps, and the node refreshes once for them all.
     fn receive(&mut self, wait: Duration) -> Result<(), RobotError> {
         let mut buf = [0u8; MAX_DATAGRAM + 1];
         // A zero timeout means "block forever" to the socket: wait at least a little.
@@ -261,7 +266,27 @@ impl RobotProcess {
                 what: "setting the read timeout",
                 source,
             })?;
-        match self.socket.recv_from(&mut buf) {
+        if !self.receive_one(&mut buf)? {
+            return Ok(());
+        }
+        self.set_nonblocking(true)?;
+        let mut batch = Ok(true);
+        for _ in 1..RECEIVE_BATCH {
+            batch = self.receive_one(&mut buf);
+            if !matches!(batch, Ok(true)) {
+                break;
+            }
+        }
+        self.set_nonblocking(false)?;
+        self.drain();
+        batch.map(|_| ())
+    }
+
+    /// Handles one datagram if one comes (before the read timeout, or at once on a
+    /// non-blocking socket); false when none did. Node datagrams are only handed to the node:
+    /// the caller drains its outputs.
+    fn receive_one(&mut self, buf: &mut [u8]) -> Result<bool, RobotError> {
+        match self.socket.recv_from(buf) {
             Ok((n, from)) => {
                 let bytes = &buf[..n];
                 if from == self.config.world {
@@ -269,14 +294,23 @@ impl RobotProcess {
                 } else {
                     self.mrbp_datagram(Peer::Socket(from), bytes);
                 }
-                Ok(())
+                Ok(true)
             }
-            Err(e) if is_transient(&e) => Ok(()),
+            Err(e) if is_transient(&e) => Ok(false),
             Err(source) => Err(RobotError::Io {
                 what: "receiving",
                 source,
             }),
         }
+    }
+
+    fn set_nonblocking(&self, on: bool) -> Result<(), RobotError> {
+        (self.socket)
+            .set_nonblocking(on)
+            .map_err(|source| RobotError::Io {
+                what: "switching the socket's blocking",
+                source,
+            })
     }
 
     fn handle_world(&mut self, bytes: &[u8]) {
@@ -468,7 +502,6 @@ impl RobotProcess {
             return;
         };
         allocator.handle_datagram(clock.now(), from, bytes);
-        self.drain();
     }
 
     fn timers(&mut self) {
