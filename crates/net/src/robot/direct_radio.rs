@@ -61,7 +61,7 @@ impl DirectRadio {
     /// The next copy due by `now_us` and the address it goes to.
     pub fn poll(&mut self, now_us: u64) -> Option<(SocketAddr, Vec<u8>)> {
         let d = self.radio.poll(now_us)?;
-        Some((self.peers[d.to], d.payload))
+        Some((self.peers[d.to], d.payload.to_vec()))
     }
 
     /// When the next copy falls due, sim microseconds.

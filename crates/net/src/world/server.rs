@@ -352,7 +352,7 @@ impl<'a> WorldServer<'a> {
                 d.to,
                 &ToRobot::Deliver {
                     from: d.from as u32,
-                    payload: d.payload,
+                    payload: d.payload.to_vec(),
                 },
             );
         }

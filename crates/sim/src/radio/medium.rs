@@ -7,6 +7,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 
 /// Who a datagram is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,8 +27,8 @@ pub struct Delivery {
     pub from: usize,
     /// Receiver's index.
     pub to: usize,
-    /// The bytes, as sent.
-    pub payload: Vec<u8>,
+    /// The bytes, as sent: shared by every copy of a broadcast.
+    pub payload: Arc<[u8]>,
 }
 
 /// A copy in flight, ordered by delivery time and then by queueing order.
@@ -137,6 +138,7 @@ impl Radio {
             return Ok(());
         }
         self.counters.bytes_sent += payload.len() as u64;
+        let payload: Arc<[u8]> = payload.into();
         match to {
             Destination::Unicast(j) => self.send_copy(now_us, from, j, &payload, positions),
             Destination::Broadcast => {
@@ -177,7 +179,7 @@ impl Radio {
         }
     }
 
-    fn send_copy(&mut self, now: u64, from: usize, to: usize, payload: &[u8], at: &[Point]) {
+    fn send_copy(&mut self, now: u64, from: usize, to: usize, payload: &Arc<[u8]>, at: &[Point]) {
         self.counters.copies += 1;
         if !self.alive[to] {
             self.counters.dropped_dead_receiver += 1;
@@ -228,7 +230,7 @@ impl Radio {
                     at_us: now.saturating_add(delay),
                     from,
                     to,
-                    payload: payload.to_vec(),
+                    payload: payload.clone(),
                 },
             }));
         }
