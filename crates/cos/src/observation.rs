@@ -317,9 +317,7 @@ fn rescale(out: &mut [f32], max: f32) -> f32 {
 /// `D(x) = eps + (1 - eps) (d_max - d) / (d_max - d_min)` over reachable locations, 0 for
 /// unreachable ones; 1 everywhere reachable when all distances are equal.
 fn distance_factor(distance: &[f32], eps: f32) -> Vec<f32> {
-    let reachable = || distance.iter().copied().filter(|d| d.is_finite());
-    let d_min = reachable().fold(f32::INFINITY, f32::min);
-    let d_max = reachable().fold(f32::NEG_INFINITY, f32::max);
+    let (d_min, d_max) = reachable_range(distance);
     let span = d_max - d_min;
     distance
         .iter()
@@ -335,9 +333,60 @@ fn distance_factor(distance: &[f32], eps: f32) -> Vec<f32> {
         .collect()
 }
 
+/// The least and the largest finite distance (`(inf, 0)` when none is finite), 16 of each
+/// side by side: a fold that filters the unreachable first runs one comparison at a time.
+/// Distances are never negative, so an unreachable one counted as 0 cannot be the largest
+/// finite one, and an infinite one is never less than a finite one.
+fn reachable_range(distance: &[f32]) -> (f32, f32) {
+    let (mut lo, mut hi) = ([f32::INFINITY; 16], [0.0f32; 16]);
+    let mut chunks = distance.chunks_exact(16);
+    for chunk in chunks.by_ref() {
+        for ((lo, hi), &d) in lo.iter_mut().zip(hi.iter_mut()).zip(chunk) {
+            *lo = if d < *lo { d } else { *lo };
+            let finite = if d.is_finite() { d } else { 0.0 };
+            *hi = if finite > *hi { finite } else { *hi };
+        }
+    }
+    let (mut low, mut high) = (f32::INFINITY, 0.0f32);
+    for &d in chunks.remainder().iter().chain(&lo) {
+        low = if d < low { d } else { low };
+    }
+    for &d in chunks.remainder().iter().chain(&hi) {
+        let finite = if d.is_finite() { d } else { 0.0 };
+        high = if finite > high { finite } else { high };
+    }
+    (low, high)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_reachable_range_is_the_filtered_folds_at_every_length() {
+        for len in 0..60 {
+            let d: Vec<f32> = (0..len)
+                .map(|i| match i % 5 {
+                    0 => f32::INFINITY,
+                    _ => ((i * 37) % 23) as f32 * 0.25,
+                })
+                .collect();
+            let reachable = || d.iter().copied().filter(|d| d.is_finite());
+            let (lo, hi) = reachable_range(&d);
+            assert_eq!(
+                lo,
+                reachable().fold(f32::INFINITY, f32::min),
+                "length {len}"
+            );
+            if reachable().count() > 0 {
+                assert_eq!(
+                    hi,
+                    reachable().fold(f32::NEG_INFINITY, f32::max),
+                    "length {len}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn distance_factor_maps_linearly_from_one_to_eps() {
