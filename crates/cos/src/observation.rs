@@ -272,7 +272,7 @@ fn rule_scale(rule: OccupancyRule, values: &[f32]) -> f32 {
     match rule {
         OccupancyRule::Belief => 1.0,
         OccupancyRule::Claim => {
-            let peak = values.iter().copied().fold(0.0f32, f32::max);
+            let peak = mrbp_bp::largest(values);
             // A distribution has positive mass somewhere.
             1.0 / peak.max(f32::MIN_POSITIVE)
         }
