@@ -1,6 +1,6 @@
 //! The cost of one laser scan: 181 beams of 8 m on the shipped 800 x 400 floor, cast with
 //! empty-space skipping, against the cell-by-cell walk it replaces (in the same run, so the
-//! ratio is meaningful on a noisy machine).
+//! ratio is meaningful on a noisy machine); and a scan among 120 robots, their bodies alone.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
@@ -9,7 +9,7 @@ mod common;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use mrbp_cos::{floor, Point};
-use mrbp_sim::world::{first_occupied, LaserConfig, World, WorldConfig};
+use mrbp_sim::world::{first_occupied, LaserConfig, SweepCache, World, WorldConfig};
 
 fn laser(c: &mut Criterion) {
     // Seeded poses all over the floor's corridors and rooms.
@@ -42,6 +42,24 @@ fn laser(c: &mut Criterion) {
             black_box(ranges)
         })
     });
+    // A crowded floor, every robot's map rays kept from its last sweep: what is left is
+    // the other robots' bodies, which a team of hundreds pays for at every scan.
+    let crowd = common::free_poses(&floor(), 120, 11);
+    let crowded = World::new(floor(), WorldConfig::default(), &crowd).expect("free poses");
+    let mut caches = vec![SweepCache::default(); crowd.len()];
+    for (i, cache) in caches.iter_mut().enumerate() {
+        crowded.scan_reusing(i, cache);
+    }
+    group.bench_function(
+        "scan 181 beams 8 m, 120 robots, map rays kept (floor)",
+        |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % crowd.len();
+                black_box(crowded.scan_reusing(i, &mut caches[i]))
+            })
+        },
+    );
     group.finish();
 }
 

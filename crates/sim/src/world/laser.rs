@@ -104,18 +104,19 @@ pub fn sweep_reusing(
         }));
         cache.from = Some(bits);
     }
-    let ranges = directions()
-        .zip(&cache.map_ranges)
-        .map(|(dir, &map_range)| {
-            let mut r = map_range;
-            for &d in &near {
-                if let Some(t) = ray_disc(from, dir, d, radius) {
-                    r = r.min(t);
-                }
+    // Each disc is tried only against the beams that can reach it (the nearest of them is
+    // the same as over every beam: a minimum does not depend on the order taken).
+    let dirs: Vec<(f64, f64)> = directions().collect();
+    let mut ranges = cache.map_ranges.clone();
+    let first = pose.theta + angle_min;
+    for &d in &near {
+        for k in beams_toward(d, from, radius, first, increment, beams) {
+            if let Some(t) = ray_disc(from, dirs[k], d, radius) {
+                ranges[k] = ranges[k].min(t);
             }
-            r as f32
-        })
-        .collect();
+        }
+    }
+    let ranges = ranges.into_iter().map(|r| r as f32).collect();
     LaserScan {
         angle_min,
         angle_increment: increment,
@@ -124,12 +125,97 @@ pub fn sweep_reusing(
     }
 }
 
+/// The beams (of `beams`, the first at angle `first`, `increment` apart) that may hit the disc
+/// of `radius` at `centre` seen from `from`: those within the disc's angular half-width of its
+/// direction, and a beam more on each side (beam directions come by rotation, a hair off
+/// their exact angles). Every beam when the beams do not spread, or when `from` is inside the
+/// disc (whose beams then miss it).
+fn beams_toward(
+    centre: Point,
+    from: Point,
+    radius: f64,
+    first: f64,
+    increment: f64,
+    beams: usize,
+) -> impl Iterator<Item = usize> {
+    use std::f64::consts::TAU;
+    let (dx, dy) = (centre.x - from.x, centre.y - from.y);
+    let dist = dx.hypot(dy);
+    let spread = increment > 0.0 && dist > radius;
+    // Every beam once, or up to three windows in ascending order (the direction a turn back,
+    // the direction, and a turn on: a sweep that wraps round sees the disc at either end).
+    let windows: [Option<(usize, usize)>; 3] = if spread {
+        let half = (radius / dist).asin();
+        let towards = (dy.atan2(dx) - first).rem_euclid(TAU);
+        let last = (beams - 1) as f64;
+        [towards - TAU, towards, towards + TAU].map(|a| {
+            let lo = ((a - half) / increment).floor() - 1.0;
+            let hi = ((a + half) / increment).ceil() + 1.0;
+            (hi >= 0.0 && lo <= last).then(|| (lo.max(0.0) as usize, hi.min(last) as usize))
+        })
+    } else {
+        [Some((0, beams - 1)), None, None]
+    };
+    let mut seen = 0usize;
+    windows.into_iter().flatten().flat_map(move |(lo, hi)| {
+        // Windows a full turn apart cannot overlap unless the sweep is over a turn wide;
+        // beams already tried are skipped all the same.
+        let from = lo.max(seen);
+        seen = seen.max(hi + 1);
+        from..hi + 1
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use mrbp_cos::GridMap;
     use std::f64::consts::PI;
     use std::sync::Arc;
+
+    /// Every beam that hits a disc is among those tried against it, for sweeps of half a
+    /// turn, a whole turn and a single beam, from random poses at random discs.
+    #[test]
+    fn the_beams_tried_against_a_disc_include_every_beam_that_hits_it() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for (beams, fov) in [(181, PI), (360, 2.0 * PI), (91, 1.5 * PI), (1, 0.0)] {
+            let increment = if beams > 1 {
+                fov / (beams - 1) as f64
+            } else {
+                0.0
+            };
+            let angle_min = if beams > 1 { -fov / 2.0 } else { 0.0 };
+            let mut hits = 0;
+            for _ in 0..300 {
+                let from = Point::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0));
+                let theta: f64 = rng.random_range(-10.0..10.0);
+                let centre = Point::new(rng.random_range(-9.0..9.0), rng.random_range(-9.0..9.0));
+                let radius = rng.random_range(0.05..1.0);
+                let first = theta + angle_min;
+                let (s0, c0) = first.sin_cos();
+                let (si, ci) = increment.sin_cos();
+                let dirs: Vec<(f64, f64)> = std::iter::successors(Some((c0, s0)), |&(c, s)| {
+                    Some((c * ci - s * si, c * si + s * ci))
+                })
+                .take(beams)
+                .collect();
+                let tried: Vec<usize> =
+                    beams_toward(centre, from, radius, first, increment, beams).collect();
+                assert!(tried.windows(2).all(|w| w[0] < w[1]), "each beam once");
+                for (k, &dir) in dirs.iter().enumerate() {
+                    if ray_disc(from, dir, centre, radius).is_some() {
+                        hits += 1;
+                        assert!(
+                            tried.contains(&k),
+                            "beam {k} of {beams} hits but is not tried"
+                        );
+                    }
+                }
+            }
+            assert!(hits > beams.min(50) / 10, "{beams} beams: {hits} hits");
+        }
+    }
 
     #[test]
     fn beams_see_the_wall_ahead_a_robot_to_the_left_and_nothing_behind() {
