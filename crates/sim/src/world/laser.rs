@@ -160,9 +160,9 @@ fn beams_toward(
     windows.into_iter().flatten().flat_map(move |(lo, hi)| {
         // Windows a full turn apart cannot overlap unless the sweep is over a turn wide;
         // beams already tried are skipped all the same.
-        let from = lo.max(seen);
+        let start = lo.max(seen);
         seen = seen.max(hi + 1);
-        from..hi + 1
+        start..hi + 1
     })
 }
 
