@@ -14,7 +14,7 @@
 //! let at = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(2.0, 0.0)];
 //! radio.send(0, 0, Destination::Broadcast, b"hello".to_vec(), &at)?;
 //! let first = radio.poll(1_000_000).expect("delivered within a second");
-//! assert_eq!((first.from, first.to, first.payload.as_slice()), (0, 1, &b"hello"[..]));
+//! assert_eq!((first.from, first.to, &first.payload[..]), (0, 1, &b"hello"[..]));
 //! # Ok::<(), mrbp_sim::radio::RadioError>(())
 //! ```
 
