@@ -469,10 +469,15 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// When [`handle_timeout`](Self::handle_timeout) is next due.
     pub fn poll_timeout(&self) -> Option<Instant> {
-        debug_assert_eq!(self.heard.len(), self.neighbours.len());
-        let expiry = (self.heard.first()).map(|&(heard, _)| heard + self.config.neighbour_timeout);
         let next = self.next_beacon.min(self.next_message);
-        Some(expiry.map_or(next, |e| e.min(next)))
+        Some(self.first_timeout().map_or(next, |e| e.min(next)))
+    }
+
+    /// When the neighbour heard longest ago times out (none without neighbours).
+    fn first_timeout(&self) -> Option<Instant> {
+        debug_assert_eq!(self.heard.len(), self.neighbours.len());
+        let timeout = self.config.neighbour_timeout;
+        self.heard.first().map(|&(heard, _)| heard + timeout)
     }
 
     /// What the beacon declares: under the stage rules the stage, the allocation and the
@@ -520,12 +525,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             return;
         }
         let timeout = self.config.neighbour_timeout;
-        let gone: Vec<RobotId> = self
-            .neighbours
-            .iter()
-            .filter(|(_, n)| n.last_heard + timeout <= now)
-            .map(|(&id, _)| id)
+        let mut gone: Vec<RobotId> = (self.heard.iter())
+            .take_while(|&&(heard, _)| heard + timeout <= now)
+            .map(|&(_, id)| id)
             .collect();
+        // Dropped in the order of their ids, the table's.
+        gone.sort_unstable();
         for id in &gone {
             let lost = self.neighbours.remove(id);
             if let Some(n) = &lost {
@@ -554,16 +559,14 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 }
             }
         }
-        let expiry = self.config.rules.advice_expiry;
-        self.next_expiry = self
-            .neighbours
-            .values()
-            .flat_map(|n| {
-                let advice = expiry
-                    .filter(|_| n.advice.is_some())
-                    .map(|e| n.advice_at + e);
-                std::iter::once(n.last_heard + timeout).chain(advice)
-            })
+        let advice_expiry = self.config.rules.advice_expiry.and_then(|e| {
+            (self.neighbours.values())
+                .filter(|n| n.advice.is_some())
+                .map(|n| n.advice_at + e)
+                .min()
+        });
+        self.next_expiry = (self.first_timeout().into_iter())
+            .chain(advice_expiry)
             .min()
             .unwrap_or(Instant::from_micros(u64::MAX));
         if !gone.is_empty() || expired {
