@@ -368,7 +368,6 @@ pub fn normalise_in_place(weights: &mut [f32], allowed: Option<&[bool]>) -> Norm
 /// four): the loop is bound by loads, not by the latency of one comparison after another, and
 /// a comparison, not `f32::max` (whose care for NaN keeps the compiler from vectorising).
 pub fn largest(values: &[f32]) -> f32 {
-    let larger = |a: f32, b: f32| if b > a { b } else { a };
     let mut lanes = [0.0f32; 32];
     let chunks = values.chunks_exact(32);
     let rest = chunks.remainder().iter().fold(0.0, |m, &w| larger(m, w));
@@ -380,6 +379,16 @@ pub fn largest(values: &[f32]) -> f32 {
     lanes.into_iter().fold(rest, larger)
 }
 
+/// The larger of two values that are not NaN, by one comparison (see [`largest`]).
+#[inline(always)]
+fn larger(a: f32, b: f32) -> f32 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Sets every `values[i]` to `combine(values[i], others[i])` and returns the largest result,
 /// as [`largest`] would after, in the same pass: a product of factors rescaled as it goes
 /// reads each vector once, not twice.
@@ -389,7 +398,6 @@ pub fn combine_largest(
     combine: impl Fn(f32, f32) -> f32,
 ) -> f32 {
     assert_eq!(values.len(), others.len(), "vectors of the same states");
-    let larger = |a: f32, b: f32| if b > a { b } else { a };
     let mut lanes = [0.0f32; 32];
     let mut chunks = values.chunks_exact_mut(32);
     let mut other_chunks = others.chunks_exact(32);
