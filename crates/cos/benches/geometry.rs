@@ -1,4 +1,4 @@
-//! Benchmarks: cell Dijkstra on 1000 x 1000, 8 m sight lines, lattice geodesic, psi builds.
+//! Benchmarks: cell Dijkstra on 1000 x 1000 (plain and wall-cost weighted), 8 m sight lines, lattice geodesic, psi builds.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
@@ -6,7 +6,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use mrbp_cos::{
     build_psi, floor, sees, Cell, ChainOfSight, Clearance, CosParams, DistanceField, FreeSpace,
-    GridMap, Lattice, LatticeGraph, Point, PsiTarget,
+    GridMap, Lattice, LatticeGraph, Point, PsiTarget, WallCost, WallCostParams,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -47,6 +47,12 @@ fn dijkstra(c: &mut Criterion) {
     group.throughput(Throughput::Elements(settled as u64));
     group.bench_function("1000x1000", |b| {
         b.iter(|| DistanceField::from_cell(black_box(&free), source))
+    });
+    // The same search with the wall cost of route plans (every step times the cost of the
+    // cell it enters).
+    let cost = WallCost::of(&free, WallCostParams::default());
+    group.bench_function("1000x1000 weighted", |b| {
+        b.iter(|| DistanceField::weighted(black_box(&free), &cost, source))
     });
     group.finish();
 }

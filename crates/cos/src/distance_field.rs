@@ -396,13 +396,21 @@ fn search(
         }
         let free = |j: usize| pd[j] != BLOCKED;
         let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
-        steps_out(i, pw, sides, (straight, diagonal), |j, step| {
-            let nd = d + step * entering(j);
-            if nd < pd[j] {
-                pd[j] = nd;
-                queue.push(nd, j);
-            }
-        });
+        // Inlined by force: the weighted search's was not, and cost a call per step.
+        steps_out(
+            i,
+            pw,
+            sides,
+            (straight, diagonal),
+            #[inline(always)]
+            |j, step| {
+                let nd = d + step * entering(j);
+                if nd < pd[j] {
+                    pd[j] = nd;
+                    queue.push(nd, j);
+                }
+            },
+        );
     }
     if ran_out {
         // Everything reachable is settled.
