@@ -1,6 +1,7 @@
 //! Encode and decode of an advice datagram with peaked distributions, and with a broad one
 //! (every state a candidate, so the selection has to prune and the packing to search); the
-//! mass a peaked 100,000-state belief loses to the 1200-byte budget.
+//! mass a peaked 100,000-state belief loses to the 1200-byte budget; an encode of a belief
+//! spread over thousands of states.
 
 // criterion_group! generates an undocumented function.
 #![allow(missing_docs)]
@@ -22,6 +23,20 @@ fn peaked(states: usize, width: usize) -> Distribution {
         .collect();
     let sum: f32 = w.iter().sum();
     let w = w.into_iter().map(|v| v / sum * 0.999 + floor).collect();
+    Distribution::from_weights(w, None)
+        .expect("finite weights")
+        .0
+}
+
+/// A 2-D Gaussian bump of `sigma` cells on a `width`-wide lattice, nothing else.
+fn spread(states: usize, width: usize, sigma: f32) -> Distribution {
+    let (cx, cy) = ((width / 2) as f32, ((states / width) / 2) as f32);
+    let w = (0..states)
+        .map(|i| {
+            let (x, y) = ((i % width) as f32, (i / width) as f32);
+            (-((x - cx).powi(2) + (y - cy).powi(2)) / (2.0 * sigma * sigma)).exp()
+        })
+        .collect();
     Distribution::from_weights(w, None)
         .expect("finite weights")
         .0
@@ -90,6 +105,19 @@ fn bench(c: &mut Criterion) {
     c.bench_function("encode advice, L = 100,000, 1200 B, tagged", |b| {
         b.iter(|| encode(stamp, black_box(&body), Some(&key), 1200).expect("fits"))
     });
+    // A belief spread over a few thousand states (the 500-robot run's are): more sendable
+    // states than the datagram holds, in the order of the lattice.
+    let wide = spread(34_475, 185, 12.0);
+    let body = Outgoing::Advice {
+        recipient: RobotId(2),
+        stage: None,
+        advice: Some(&wide),
+        belief: &wide,
+    };
+    c.bench_function(
+        "encode advice, spread over thousands, L = 34,475, 1200 B",
+        |b| b.iter(|| encode(stamp, black_box(&body), None, 1200).expect("fits")),
+    );
 }
 
 criterion_group!(benches, bench);

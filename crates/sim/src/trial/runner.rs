@@ -156,6 +156,8 @@ struct Trial<'a> {
     /// Steps between two belief samples, when they are recorded.
     belief_every: Option<u64>,
     beliefs: Vec<BeliefFrame>,
+    /// The copies due in the step being run (kept between steps for its room).
+    due: Vec<radio::Delivery>,
 }
 
 impl<'a> Trial<'a> {
@@ -210,6 +212,7 @@ impl<'a> Trial<'a> {
         let mut trial = Self {
             belief_every,
             beliefs: Vec::new(),
+            due: Vec::new(),
             scenario,
             options,
             fleet,
@@ -246,7 +249,15 @@ impl<'a> Trial<'a> {
         self.apply_kills(t);
 
         let positions = self.world.positions();
-        while let Some(d) = self.radio.poll(now.as_micros()) {
+        // The copies due, grouped by receiver, each receiver's in the order they arrived: a
+        // receiver's node is then read once for all its datagrams of the step, not once for
+        // each copy among the whole team's (with hundreds of robots, every one a cache
+        // miss). Nodes and agents are independent of each other, so this changes nothing
+        // else.
+        let mut due = std::mem::take(&mut self.due);
+        due.extend(std::iter::from_fn(|| self.radio.poll(now.as_micros())));
+        due.sort_by_key(|d| d.to);
+        for d in due.drain(..) {
             if !self.world.alive(d.to) {
                 continue;
             }
@@ -260,6 +271,7 @@ impl<'a> Trial<'a> {
                         .handle_datagram(now.as_micros(), d.from as u32, &d.payload);
             }
         }
+        self.due = due;
         self.step_auction(t, now, &positions);
         for i in 0..self.robots.len() {
             if !self.world.alive(i) {
