@@ -4,7 +4,8 @@
 //! (hundreds of thousands of cells) per observation is too slow for a simulator running
 //! several robots faster than real time. So the distance is computed on the lattice graph:
 //! the nodes are the locations, each joined to its 8 lattice neighbours when the straight
-//! segment between them lies in free space, weighted by its length; the robot's position is
+//! segment between them lies in free space, weighted by its length (one spacing, or `sqrt 2`
+//! spacings on a diagonal); the robot's position is
 //! joined to the locations within two lattice steps that it reaches by a free straight
 //! segment. Dijkstra over a few thousand nodes takes well under a millisecond. Paths bend
 //! only at locations, in 8 lattice directions, so the distances differ from the cell-level
@@ -16,16 +17,25 @@ use crate::bucket_queue::BucketQueue;
 use crate::visibility::segment_is_free;
 use crate::{FreeSpace, Lattice, LocationId, Point};
 
-/// The lattice graph: for every location, its free straight edges to lattice neighbours.
+/// The lattice graph, laid out on the lattice's coarse grid (padded by one position on
+/// every side): for every position, which of its 8 neighbours it has an
+/// edge to, one bit each (none for a position that is not a location). An edge is one
+/// lattice spacing long, or `sqrt 2` spacings on a diagonal. A search finds a node's
+/// neighbours at fixed offsets, near it in memory, and the whole graph is a byte per
+/// position: an observation's search reads it from the cache, where an edge list of a few
+/// hundred thousand entries had to come from memory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LatticeGraph {
-    starts: Vec<u32>,
-    targets: Vec<u32>,
-    weights: Vec<f32>,
-    /// The shortest edge, the width of a bucket of the search's queue.
-    shortest: f32,
-    /// The longest edge.
-    longest: f32,
+    /// Columns of the padded grid.
+    width: usize,
+    /// Per padded position: bit `k` set when it has an edge toward `NEIGHBOURS[k]`.
+    edges_out: Vec<u8>,
+    /// The length of an edge toward each of [`NEIGHBOURS`].
+    lengths: [f32; 8],
+    /// Per location: its padded position.
+    position_of: Vec<u32>,
+    /// Edges (directed).
+    edges: usize,
 }
 
 const NEIGHBOURS: [(i64, i64); 8] = [
@@ -42,37 +52,48 @@ const NEIGHBOURS: [(i64, i64); 8] = [
 impl LatticeGraph {
     /// The graph of a lattice over its free space.
     pub fn new(lattice: &Lattice, free: &FreeSpace) -> LatticeGraph {
-        let mut starts = Vec::with_capacity(lattice.len() + 1);
-        let (mut targets, mut weights) = (Vec::new(), Vec::new());
-        starts.push(0);
+        let (cw, ch) = lattice.coarse_size();
+        let width = cw + 2;
+        let padded = |(i, j): (i64, i64)| (j as usize + 1) * width + i as usize + 1;
+        let spacing = lattice.spacing_m();
+        let lengths =
+            NEIGHBOURS.map(|(di, dj)| (spacing * ((di * di + dj * dj) as f64).sqrt()) as f32);
+        let mut edges_out = vec![0u8; width * (ch + 2)];
+        let mut position_of = Vec::with_capacity(lattice.len());
+        let mut edges = 0;
         for id in lattice.ids() {
             let (i, j) = lattice.coarse_of(id);
+            let at = padded((i, j));
+            // The padded grid has fewer positions than the map has cells, which u32 coordinates
+            // number.
+            position_of.push(at as u32);
             let p = lattice.point(id);
-            for (di, dj) in NEIGHBOURS {
+            for (k, (di, dj)) in NEIGHBOURS.into_iter().enumerate() {
                 if let Some(n) = lattice.at_coarse(i + di, j + dj) {
-                    let q = lattice.point(n);
-                    if segment_is_free(free, p, q) {
-                        targets.push(n.0);
-                        weights.push(p.distance(q) as f32);
+                    if segment_is_free(free, p, lattice.point(n)) {
+                        edges_out[at] |= 1 << k;
+                        edges += 1;
                     }
                 }
             }
-            starts.push(targets.len() as u32);
         }
-        let shortest = weights.iter().copied().fold(f32::INFINITY, f32::min);
-        let longest = weights.iter().copied().fold(0.0, f32::max);
         LatticeGraph {
-            starts,
-            targets,
-            weights,
-            shortest,
-            longest,
+            width,
+            edges_out,
+            lengths,
+            position_of,
+            edges,
         }
     }
 
     /// Number of directed edges.
     pub fn edges(&self) -> usize {
-        self.targets.len()
+        self.edges
+    }
+
+    /// How far each of [`NEIGHBOURS`] lies from a position on the padded grid.
+    fn offsets(&self) -> [isize; 8] {
+        NEIGHBOURS.map(|(di, dj)| (dj * self.width as i64 + di) as isize)
     }
 
     /// Geodesic distance in metres from a location to every location (`f32::INFINITY` where
@@ -100,40 +121,56 @@ impl LatticeGraph {
         self.dijkstra(&seeds)
     }
 
-    /// Dijkstra with a [`BucketQueue`] one shortest edge wide, as for cells: the distances
-    /// are a binary heap's bit for bit.
+    /// Dijkstra with a [`BucketQueue`] one shortest edge wide, as for cells, over the
+    /// padded grid: the distances are a binary heap's bit for bit.
     fn dijkstra(&self, seeds: &[(u32, f32)]) -> Vec<f32> {
-        let n = self.starts.len() - 1;
-        let mut dist = vec![f32::INFINITY; n];
-        if self.edges() == 0 {
-            for &(id, d) in seeds {
-                if let Some(slot) = dist.get_mut(id as usize) {
-                    *slot = slot.min(d);
-                }
+        let n = self.position_of.len();
+        let mut dist = vec![f32::INFINITY; self.edges_out.len()];
+        let seeded = seeds.iter().filter(|&&(id, _)| (id as usize) < n);
+        if self.edges == 0 {
+            for &(id, d) in seeded {
+                let at = self.position_of[id as usize] as usize;
+                dist[at] = dist[at].min(d);
             }
-            return dist;
+            return self.by_location(&dist);
         }
-        let mut queue = BucketQueue::new(self.shortest, self.longest);
-        for &(id, d) in seeds {
-            if (id as usize) < n && d < dist[id as usize] {
-                dist[id as usize] = d;
-                queue.push(d, id as usize);
+        let (shortest, longest) = (self.lengths[0], self.lengths[4]);
+        let mut queue = BucketQueue::new(shortest, longest);
+        for &(id, d) in seeded {
+            let at = self.position_of[id as usize] as usize;
+            if d < dist[at] {
+                dist[at] = d;
+                queue.push(d, at);
             }
         }
+        let (offsets, lengths) = (self.offsets(), self.lengths);
         while let Some((d, u)) = queue.pop() {
             if d > dist[u] {
                 continue;
             }
-            let (a, b) = (self.starts[u] as usize, self.starts[u + 1] as usize);
-            for (&v, &w) in self.targets[a..b].iter().zip(&self.weights[a..b]) {
-                let nd = d + w;
-                if nd < dist[v as usize] {
-                    dist[v as usize] = nd;
-                    queue.push(nd, v as usize);
+            let out = self.edges_out[u];
+            for k in 0..8 {
+                if out & (1 << k) == 0 {
+                    continue;
+                }
+                // An edge joins two locations, both on the grid.
+                let v = u.wrapping_add_signed(offsets[k]);
+                let nd = d + lengths[k];
+                if nd < dist[v] {
+                    dist[v] = nd;
+                    queue.push(nd, v);
                 }
             }
         }
-        dist
+        self.by_location(&dist)
+    }
+
+    /// The distances of a search over the padded grid, indexed by location.
+    fn by_location(&self, dist: &[f32]) -> Vec<f32> {
+        self.position_of
+            .iter()
+            .map(|&at| dist[at as usize])
+            .collect()
     }
 }
 
@@ -179,11 +216,25 @@ mod tests {
         assert!(d[beyond.index()] > 6.0, "the path goes around the wall");
     }
 
-    /// The textbook search the bucket queue replaced: a binary heap, exact order.
-    fn heap_dijkstra(graph: &LatticeGraph, seeds: &[(u32, f32)]) -> Vec<f32> {
+    /// The textbook search the bucket queue replaced: a binary heap, exact order, over an
+    /// edge list by location read from the lattice itself.
+    fn heap_dijkstra(lattice: &Lattice, free: &FreeSpace, seeds: &[(u32, f32)]) -> Vec<f32> {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
-        let mut dist = vec![f32::INFINITY; graph.starts.len() - 1];
+        let edges: Vec<Vec<(u32, f32)>> = lattice
+            .ids()
+            .map(|id| {
+                let (i, j) = lattice.coarse_of(id);
+                let p = lattice.point(id);
+                NEIGHBOURS
+                    .iter()
+                    .filter_map(|&(di, dj)| lattice.at_coarse(i + di, j + dj))
+                    .filter(|&n| crate::visibility::segment_is_free(free, p, lattice.point(n)))
+                    .map(|n| (n.0, p.distance(lattice.point(n)) as f32))
+                    .collect()
+            })
+            .collect();
+        let mut dist = vec![f32::INFINITY; lattice.len()];
         let mut heap = BinaryHeap::new();
         for &(id, d) in seeds {
             if d < dist[id as usize] {
@@ -196,8 +247,7 @@ mod tests {
             if d > dist[u] {
                 continue;
             }
-            let (a, b) = (graph.starts[u] as usize, graph.starts[u + 1] as usize);
-            for (&v, &w) in graph.targets[a..b].iter().zip(&graph.weights[a..b]) {
+            for &(v, w) in &edges[u] {
                 if d + w < dist[v as usize] {
                     dist[v as usize] = d + w;
                     heap.push(Reverse(pack(d + w, v as usize)));
@@ -237,7 +287,7 @@ mod tests {
                 let bits = |v: &[f32]| v.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
                 assert_eq!(
                     bits(&graph.dijkstra(&seeds)),
-                    bits(&heap_dijkstra(&graph, &seeds))
+                    bits(&heap_dijkstra(&lattice, &free, &seeds))
                 );
                 let around = lattice.around(lattice.coarse_near(p), 2);
                 let near: Vec<(u32, f32)> = around
@@ -246,7 +296,7 @@ mod tests {
                     .map(|&id| (id.0, p.distance(lattice.point(id)) as f32))
                     .collect();
                 if !near.is_empty() {
-                    assert_eq!(bits(&fast), bits(&heap_dijkstra(&graph, &near)));
+                    assert_eq!(bits(&fast), bits(&heap_dijkstra(&lattice, &free, &near)));
                     assert!(fast.iter().filter(|d| d.is_finite()).count() > 100);
                 }
             }
