@@ -128,7 +128,7 @@ impl Dwb {
             // What a rollout at this speed cannot reach does not matter to it.
             let reach = self.reach_at(v);
             near.clear();
-            near.extend(input.obstacles.iter().filter(|q| q.distance(here) <= reach));
+            near.extend(input.obstacles.iter().filter(|q| q.within(here, reach)));
             let input = &DwbInputs {
                 obstacles: &near,
                 ..*input

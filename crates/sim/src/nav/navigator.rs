@@ -818,7 +818,7 @@ impl Navigator {
         let near: Vec<Point> = robots
             .iter()
             .copied()
-            .filter(|q| q.distance(here) <= reach + self.radius)
+            .filter(|q| q.within(here, reach + self.radius))
             .collect();
         let field = |q: Point| route.distance_at(free, q) as f64;
         let (s, c) = (pose.theta + aim).sin_cos();

@@ -188,7 +188,7 @@ impl Radio {
         if self
             .cfg
             .range_m
-            .is_some_and(|r| at[from].distance(at[to]) > r)
+            .is_some_and(|r| !at[from].within(at[to], r))
         {
             self.counters.dropped_range += 1;
             return;
