@@ -6,7 +6,7 @@
 
 use std::time::Duration;
 
-use mrbp_cos::{CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule, PsiTarget};
+use mrbp_cos::{Clearance, CosParams, FreeSpace, GridMap, OccupancyRule, PsiRule, PsiTarget};
 use mrbp_node::{ChainRules, NodeConfig};
 
 use crate::nav::{LocalController, NavConfig, Recovery};
@@ -453,7 +453,18 @@ impl MrbpParams {
     /// The free space navigation plans over: obstacles inflated by the body's radius plus
     /// [`NAV_MARGIN_M`], so that routes keep off the walls.
     pub fn nav_free_space(&self, map: &GridMap) -> FreeSpace {
-        FreeSpace::inflate(map, self.robot_radius_m + NAV_MARGIN_M)
+        FreeSpace::inflate(map, self.nav_radius_m())
+    }
+
+    /// [`nav_free_space`](Self::nav_free_space) from `map`'s clearance, computed once
+    /// elsewhere (the chain-of-sight model keeps one): the same free space, one distance
+    /// transform fewer.
+    pub fn nav_free_space_from(&self, map: &GridMap, clearance: &Clearance) -> FreeSpace {
+        FreeSpace::from_clearance(map, clearance, self.nav_radius_m())
+    }
+
+    fn nav_radius_m(&self) -> f64 {
+        self.robot_radius_m + NAV_MARGIN_M
     }
 
     /// Navigation's parameters: the defaults, with an arrived robot held within the link

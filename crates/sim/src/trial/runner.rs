@@ -169,7 +169,12 @@ impl<'a> Trial<'a> {
         let params = &scenario.mrbp;
         let caster = Arc::new(ray_caster(scenario, model));
         let world = World::with_caster(caster, params.world_config(), &scenario.poses)?;
-        let nav_free = Arc::new(params.nav_free_space(&scenario.map));
+        // The model's clearance serves when the model was built on this map, as the laser's.
+        let nav_free = Arc::new(if model.map() == &scenario.map {
+            params.nav_free_space_from(&scenario.map, model.clearance())
+        } else {
+            params.nav_free_space(&scenario.map)
+        });
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
