@@ -50,7 +50,8 @@ const NEIGHBOURS: [(i64, i64); 8] = [
 ];
 
 impl LatticeGraph {
-    /// The graph of a lattice over its free space.
+    /// The graph of a lattice over its free space. Panics on a lattice whose coarse grid,
+    /// with its border, has `2^32` positions or more.
     pub fn new(lattice: &Lattice, free: &FreeSpace) -> LatticeGraph {
         let (cw, ch) = lattice.coarse_size();
         let width = cw + 2;
@@ -64,9 +65,9 @@ impl LatticeGraph {
         for id in lattice.ids() {
             let (i, j) = lattice.coarse_of(id);
             let at = padded((i, j));
-            // The padded grid has fewer positions than the map has cells, which u32 coordinates
-            // number.
-            position_of.push(at as u32);
+            position_of.push(
+                u32::try_from(at).expect("a lattice's padded grid has fewer than 2^32 positions"),
+            );
             let p = lattice.point(id);
             for (k, (di, dj)) in NEIGHBOURS.into_iter().enumerate() {
                 if let Some(n) = lattice.at_coarse(i + di, j + dj) {
