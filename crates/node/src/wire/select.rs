@@ -1,11 +1,14 @@
-//! Choosing which states of a distribution are worth sending, in one pass.
+//! Choosing which states of a distribution are worth sending, in one pass or two.
 //!
 //! A datagram holds a few hundred entries while a distribution ranges over up to `10^5`
 //! states, so the encoder must not sort, or even copy, every state. [`largest`] keeps the
 //! `capacity` largest masses with a buffer of twice that size: states stream in index order
 //! past a bar, and whenever the buffer fills, a partial selection keeps the best half and
 //! raises the bar to the smallest mass kept. Blocks of states entirely below the bar are
-//! skipped with one vectorisable comparison each.
+//! skipped with one vectorisable comparison each. A distribution with more than twice
+//! `capacity` sendable states is passed again from a bar guessed from a sample of its
+//! states, so that the buffer seldom fills; when fewer than `capacity` states reach the
+//! guess, from the floor.
 //!
 //! "Largest" is a total order: by decreasing mass, ties to the lower index, so the choice is
 //! deterministic. It is the order of one integer, [`Candidate::rank_key`], so that selections
@@ -49,15 +52,63 @@ pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
     // The wire numbers states with a `u32`; states beyond it cannot be named, so never sent.
     let p = &p[..p.len().min(u32::MAX as usize)];
     let p_max = mrbp_bp::largest(p);
-    let mut candidates = Vec::new();
     if p_max <= 0.0 || capacity == 0 {
-        return Selected { candidates, p_max };
+        return Selected {
+            candidates: Vec::new(),
+            p_max,
+        };
     }
     // Masses below half a quantisation level round to zero; the smallest positive `f32`
     // keeps zeros out when `p_max` is so small that the half level underflows.
-    let mut bar = (p_max * (0.5 / LEVELS)).max(f32::from_bits(1));
+    let floor = (p_max * (0.5 / LEVELS)).max(f32::from_bits(1));
+    // Most distributions have few sendable states: one pass takes them in.
+    if let Some(candidates) = at_least(p, capacity, floor, false) {
+        return Selected { candidates, p_max };
+    }
+    // A belief spread over thousands of states lets in every one of them, and each
+    // `capacity` more cost a prune; a bar guessed from a sample lets in few more than are
+    // kept. When `capacity` states reach the guess, the answer's smallest mass does too, so
+    // the states the guess left out are not in it; else the pass is made from the floor.
+    let pass = |bar| at_least(p, capacity, bar, true).expect("a pass that may prune finishes");
+    if let Some(guess) = sampled_bar(p, capacity, floor) {
+        let candidates = pass(guess);
+        if candidates.len() == capacity {
+            return Selected { candidates, p_max };
+        }
+    }
+    Selected {
+        candidates: pass(floor),
+        p_max,
+    }
+}
+
+/// States sampled, one in this many, for the guess of a bar.
+const SAMPLE_STRIDE: usize = 16;
+
+/// A mass that about `2 capacity` states of `p` reach, guessed from every
+/// [`SAMPLE_STRIDE`]-th state: `None` when too few sampled states reach `floor` for the
+/// guess to be worth a pass.
+fn sampled_bar(p: &[f32], capacity: usize, floor: f32) -> Option<f32> {
+    let rank = (2 * capacity).div_ceil(SAMPLE_STRIDE);
+    let mut sample: Vec<f32> = p
+        .iter()
+        .step_by(SAMPLE_STRIDE)
+        .copied()
+        .filter(|&w| w >= floor)
+        .collect();
+    if sample.len() <= rank {
+        return None;
+    }
+    let (_, &mut guess, _) = sample.select_nth_unstable_by(rank - 1, |a, b| b.total_cmp(a));
+    Some(guess)
+}
+
+/// The `capacity` best of the states of `p` whose mass reaches `bar`, by increasing index
+/// (all of them when fewer reach it); `None`, unless `prunes`, when more than twice
+/// `capacity` do (the first prune it would make).
+fn at_least(p: &[f32], capacity: usize, mut bar: f32, prunes: bool) -> Option<Vec<Candidate>> {
     let full = capacity.saturating_mul(2).min(p.len());
-    candidates.reserve_exact(full);
+    let mut candidates = Vec::with_capacity(full);
     let mut pruned = false;
     for (block, chunk) in p.chunks(BLOCK).enumerate() {
         if !chunk.iter().fold(false, |any, &w| any | (w >= bar)) {
@@ -72,6 +123,9 @@ pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
             let index = (base + offset) as u32;
             candidates.push(Candidate { index, mass });
             if candidates.len() == full && full > capacity {
+                if !prunes {
+                    return None;
+                }
                 bar = prune(&mut candidates, capacity);
                 pruned = true;
             }
@@ -84,7 +138,7 @@ pub(crate) fn largest(p: &[f32], capacity: usize) -> Selected {
     if pruned {
         candidates.sort_unstable_by_key(|c| c.index);
     }
-    Selected { candidates, p_max }
+    Some(candidates)
 }
 
 /// Keeps the `capacity` best of `candidates` (more than `capacity`, `capacity > 0`) and
@@ -149,6 +203,35 @@ mod tests {
                 assert_eq!(got, by_sorting(&p, capacity), "len {len} cap {capacity}");
             }
         }
+    }
+
+    #[test]
+    fn a_sample_that_guesses_too_high_a_bar_leaves_the_answer_unchanged() {
+        // The sampled states (every 16th) are heavy, every other one light: the guess lets
+        // in too few states and the selection starts again from the floor.
+        let p: Vec<f32> = (0..4_000)
+            .map(|i| {
+                if i % SAMPLE_STRIDE == 0 {
+                    1.0
+                } else {
+                    0.01 + (i % 7) as f32 * 1e-3
+                }
+            })
+            .collect();
+        for capacity in [100, 300, 1_000] {
+            assert!(sampled_bar(&p, capacity, 1e-6).is_some());
+            assert_eq!(largest(&p, capacity).candidates, by_sorting(&p, capacity));
+        }
+        // And one whose sample is typical of it: the guess holds.
+        let spread: Vec<f32> = (0..40_000)
+            .map(|i| (-((i as f32 - 20_000.0) / 3_000.0).powi(2)).exp())
+            .collect();
+        let guess = sampled_bar(&spread, 391, 1e-6).unwrap();
+        assert_eq!(
+            at_least(&spread, 391, guess, true).map(|c| c.len()),
+            Some(391)
+        );
+        assert_eq!(largest(&spread, 391).candidates, by_sorting(&spread, 391));
     }
 
     #[test]
