@@ -1,4 +1,5 @@
-//! Choosing which states of a distribution are worth sending, in one pass or two.
+//! Choosing which states of a distribution are worth sending, in one pass (a few for a
+//! spread-out one).
 //!
 //! A datagram holds a few hundred entries while a distribution ranges over up to `10^5`
 //! states, so the encoder must not sort, or even copy, every state. [`largest`] keeps the
