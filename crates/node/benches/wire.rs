@@ -52,6 +52,16 @@ fn broad(states: usize) -> Distribution {
         .0
 }
 
+/// An advice datagram's body to robot 2 whose advice and belief are both `d`.
+fn advice_carrying(d: &Distribution) -> Outgoing<'_> {
+    Outgoing::Advice {
+        recipient: RobotId(2),
+        stage: None,
+        advice: Some(d),
+        belief: d,
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let key = TeamKey::new([7; 32]);
     let stamp = Stamp {
@@ -60,12 +70,7 @@ fn bench(c: &mut Criterion) {
         sequence: 0,
     };
     let d = peaked(10_000, 100);
-    let body = Outgoing::Advice {
-        recipient: RobotId(2),
-        stage: None,
-        advice: Some(&d),
-        belief: &d,
-    };
+    let body = advice_carrying(&d);
     c.bench_function("encode+decode advice, L = 10,000, 1200 B, tagged", |b| {
         b.iter(|| {
             let e = encode(stamp, black_box(&body), Some(&key), 1200).expect("fits");
@@ -73,12 +78,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     let broad = broad(10_000);
-    let body = Outgoing::Advice {
-        recipient: RobotId(2),
-        stage: None,
-        advice: Some(&broad),
-        belief: &broad,
-    };
+    let body = advice_carrying(&broad);
     c.bench_function(
         "encode+decode broad advice, L = 10,000, 1200 B, tagged",
         |b| {
@@ -89,12 +89,7 @@ fn bench(c: &mut Criterion) {
         },
     );
     let big = peaked(100_000, 316);
-    let body = Outgoing::Advice {
-        recipient: RobotId(2),
-        stage: None,
-        advice: Some(&big),
-        belief: &big,
-    };
+    let body = advice_carrying(&big);
     let e = encode(stamp, &body, Some(&key), 1200).expect("fits");
     println!(
         "L = 100,000 peaked belief in 1200 bytes ({} used): advice dropped {:.4}%, belief dropped {:.4}%",
@@ -108,12 +103,7 @@ fn bench(c: &mut Criterion) {
     // A belief spread over a few thousand states (the 500-robot run's are): more sendable
     // states than the datagram holds, in the order of the lattice.
     let wide = spread(34_475, 185, 12.0);
-    let body = Outgoing::Advice {
-        recipient: RobotId(2),
-        stage: None,
-        advice: Some(&wide),
-        belief: &wide,
-    };
+    let body = advice_carrying(&wide);
     c.bench_function(
         "encode advice, spread over thousands, L = 34,475, 1200 B",
         |b| b.iter(|| encode(stamp, black_box(&body), None, 1200).expect("fits")),

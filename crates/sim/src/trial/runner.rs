@@ -5,14 +5,14 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use mrbp_cbba::AgentConfig;
-use mrbp_cos::{chain_the_team_spans, AssignmentError, ChainOfSight, Point};
+use mrbp_cos::{chain_the_team_spans, AssignmentError, ChainOfSight, Clearance, FreeSpace, Point};
 use mrbp_node::{ConfigError, Destination, Instant, RobotId};
 use thiserror::Error;
 
 use super::node_robot::NodeRobot;
 use super::{
-    BeliefFrame, Counts, EventKind, Frame, Measurement, Method, Records, RunEvent, RunReport,
-    SAMPLE_PERIOD_S,
+    BaselinePlan, BeliefFrame, Counts, EventKind, Frame, Measurement, Method, Records, RunEvent,
+    RunReport, SAMPLE_PERIOD_S,
 };
 
 use crate::cbba_robot::CbbaRobot;
@@ -167,14 +167,10 @@ impl<'a> Trial<'a> {
         options: &'a TrialOptions,
     ) -> Result<Self, TrialError> {
         let params = &scenario.mrbp;
-        let caster = Arc::new(ray_caster(scenario, model));
+        let clearance = shared_clearance(scenario, model);
+        let caster = Arc::new(ray_caster(scenario, clearance));
         let world = World::with_caster(caster, params.world_config(), &scenario.poses)?;
-        // The model's clearance serves when the model was built on this map, as the laser's.
-        let nav_free = Arc::new(if model.map() == &scenario.map {
-            params.nav_free_space_from(&scenario.map, model.clearance())
-        } else {
-            params.nav_free_space(&scenario.map)
-        });
+        let nav_free = Arc::new(nav_free_space(scenario, clearance));
         let mut fleet = Fleet::new(&world, nav_free, params.nav_config());
         let n = scenario.poses.len();
         let starts: Vec<Point> = scenario.poses.iter().map(|p| p.position()).collect();
@@ -230,10 +226,16 @@ impl<'a> Trial<'a> {
             measurement,
             world,
         };
-        // A method that had to plan with a smaller margin says so.
-        if let Some(margin_m) = reduced_margin.filter(|&m| m < params.link_margin_m) {
-            trial
-                .measurement
+        trial.log_plan(reduced_margin, baseline.as_ref());
+        Ok(trial)
+    }
+
+    /// What a method planned before the first step: the smaller margin it had to plan with,
+    /// and where a baseline sent each robot.
+    fn log_plan(&mut self, reduced_margin: Option<f64>, baseline: Option<&BaselinePlan>) {
+        let margin = self.scenario.mrbp.link_margin_m;
+        if let Some(margin_m) = reduced_margin.filter(|&m| m < margin) {
+            self.measurement
                 .log(0.0, None, EventKind::ReducedMargin { margin_m });
         }
         if let Some(plan) = baseline {
@@ -241,11 +243,10 @@ impl<'a> Trial<'a> {
             for (i, target) in plan.targets.iter().enumerate() {
                 if let Some(p) = target {
                     let what = EventKind::Allocation { to: [p.x, p.y] };
-                    trial.measurement.log(0.0, Some(i), what);
+                    self.measurement.log(0.0, Some(i), what);
                 }
             }
         }
-        Ok(trial)
     }
 
     fn step(&mut self) {
@@ -483,14 +484,28 @@ fn node_robots(
         .collect()
 }
 
-/// The laser's jump table for `scenario`'s map, made from the model's clearance when the
-/// model was built on this map (a second distance transform per trial otherwise).
-fn ray_caster(scenario: &Scenario, model: &ChainOfSight) -> RayCaster {
+/// The model's clearance when the model was built on `scenario`'s map: the laser's jump
+/// table and navigation's free space are made from it, not from a distance transform each.
+fn shared_clearance<'m>(scenario: &Scenario, model: &'m ChainOfSight) -> Option<&'m Clearance> {
+    (model.map() == &scenario.map).then(|| model.clearance())
+}
+
+/// The laser's jump table for `scenario`'s map, from `clearance` when there is one.
+fn ray_caster(scenario: &Scenario, clearance: Option<&Clearance>) -> RayCaster {
     let map = Arc::new(scenario.map.clone());
-    if model.map() == &scenario.map {
-        RayCaster::with_clearance(map, model.clearance())
-    } else {
-        RayCaster::new(map)
+    match clearance {
+        Some(c) => RayCaster::with_clearance(map, c),
+        None => RayCaster::new(map),
+    }
+}
+
+/// The free space navigation plans over on `scenario`'s map, from `clearance` when there is
+/// one.
+fn nav_free_space(scenario: &Scenario, clearance: Option<&Clearance>) -> FreeSpace {
+    let params = &scenario.mrbp;
+    match clearance {
+        Some(c) => params.nav_free_space_from(&scenario.map, c),
+        None => params.nav_free_space(&scenario.map),
     }
 }
 
