@@ -221,6 +221,22 @@ impl Distribution {
         self.sparse.as_ref().map(|s| (&*s.support, &*s.values))
     }
 
+    /// Whether both are kept as their supports (see [`sparse_entries`](Self::sparse_entries))
+    /// and these are the same, value for value and bit for bit: then whatever is computed from
+    /// one, the other gives too. False when either is not kept sparse, whatever its values.
+    pub fn same_support_and_values(&self, other: &Distribution) -> bool {
+        match (self.sparse_entries(), other.sparse_entries()) {
+            (Some((s, v)), Some((t, w))) => {
+                self.len == other.len
+                    && s == t
+                    && v.iter()
+                        .map(|x| x.to_bits())
+                        .eq(w.iter().map(|x| x.to_bits()))
+            }
+            _ => false,
+        }
+    }
+
     /// The probabilities by state if they are laid out already (always, unless the
     /// distribution was built from its support alone and nobody has asked for them).
     pub fn laid_out(&self) -> Option<&[f32]> {

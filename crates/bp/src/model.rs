@@ -19,7 +19,8 @@ pub trait AllocationModel {
 
     /// Writes `phi_i(x)` for every state into `out` (length [`states`](Self::states)), from
     /// the robot's observation and the last shared belief of each neighbour. Values are finite
-    /// and non-negative; they need not be normalised.
+    /// and non-negative; they need not be normalised. A function of these alone: a node keeps
+    /// what it wrote while neither has changed.
     fn local_evidence(
         &self,
         observation: &Self::Observation,

@@ -1,6 +1,6 @@
 //! One robot's MRBP node as a sans-IO state machine.
 //!
-//! The file is long (about 820 lines before its tests) because the node is one state machine
+//! The file is long (about 850 lines before its tests) because the node is one state machine
 //! whose parts read and write the same state: observing, receiving beacons, advice and shared
 //! beliefs, the stage rules, timers and transmissions. The pieces that stand alone (the
 //! neighbour table, the wire codec, the counters, the stage rules' role) live in files of
@@ -38,6 +38,22 @@ enum Pending {
 /// How long a recruit searching for a lost root's view stands at a location before it
 /// crosses it off.
 const SEARCH_DWELL: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// Which local evidence a node computed: with every term, or without the one that pins a
+/// root to its place (a recruit's, under the chain rules).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum EvidenceTerms {
+    All,
+    WithoutRoot,
+}
+
+/// What a node found when it computed its belief: whether the product was degenerate, and
+/// the belief's most probable state.
+#[derive(Debug, Clone, Copy)]
+struct BeliefFound {
+    degenerate: bool,
+    best: usize,
+}
 
 /// A lost root's last shared belief, as its successor searches it.
 #[derive(Debug, Clone)]
@@ -136,7 +152,15 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     replay: BTreeMap<RobotId, ReplayWindow>,
     observation: Option<M::Observation>,
     evidence: Vec<f32>,
+    /// The terms `evidence` holds while its inputs (the observation and the neighbours'
+    /// shared beliefs) are unchanged since it was computed; `None` once either changed. A
+    /// robot among hundreds refreshes on every datagram it hears, and most carry a belief it
+    /// has already folded in.
+    evidence_terms: Option<EvidenceTerms>,
     belief: Distribution,
+    /// What the belief's computation found, while its inputs (the evidence, the advice it
+    /// uses, an inherited belief) are unchanged since; `None` once one changed.
+    belief_found: Option<BeliefFound>,
     allocation: Option<usize>,
     role: Role,
     /// After losing stage `k` (until the instant given), predecessors of stage `k` or beyond
@@ -195,7 +219,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             replay: BTreeMap::new(),
             observation: None,
             evidence: vec![0.0; states],
+            evidence_terms: None,
             belief,
+            belief_found: None,
             allocation: None,
             role: Role::Free,
             hold_down: None,
@@ -359,6 +385,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                             _ => advice,
                         });
                         neighbour.advice_at = now;
+                        self.belief_found = None;
                         if let Some(expiry) = self.config.rules.advice_expiry {
                             self.next_expiry = self.next_expiry.min(now + expiry);
                         }
@@ -369,6 +396,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 }
                 neighbour.stage = m.stage;
                 neighbour.allocation = Some(m.belief.argmax());
+                let unchanged = (neighbour.belief.as_ref())
+                    .is_some_and(|b| b.same_support_and_values(&m.belief));
+                if !unchanged {
+                    self.evidence_terms = None;
+                }
                 neighbour.belief = Some(m.belief);
                 self.refresh_due = Some(now);
             }
@@ -380,6 +412,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     pub fn observe(&mut self, now: Instant, observation: M::Observation) {
         self.expire(now);
         self.observation = Some(observation);
+        self.evidence_terms = None;
         self.refresh(now);
     }
 
@@ -533,8 +566,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         gone.sort_unstable();
         for id in &gone {
             let lost = self.neighbours.remove(id);
+            self.belief_found = None;
             if let Some(n) = &lost {
                 self.heard.remove(&(n.last_heard, *id));
+                if n.belief.is_some() {
+                    self.evidence_terms = None;
+                }
             }
             let was_root =
                 matches!(self.role, Role::Recruit { predecessor, stage: 1 } if predecessor == *id);
@@ -556,6 +593,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 if n.advice.is_some() && n.advice_at + expiry <= now {
                     n.advice = None;
                     expired = true;
+                    self.belief_found = None;
                 }
             }
         }
@@ -786,6 +824,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             }
         }
         if role != self.role {
+            // The advice used may be another's.
+            self.belief_found = None;
             self.events.push_back(Event::RoleChanged {
                 from: self.role,
                 to: role,
@@ -804,27 +844,46 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 self.inherited = None;
             }
         }
-        let shared: Vec<&Distribution> = self
-            .neighbours
-            .values()
-            .filter_map(|n| n.belief.as_ref())
-            .collect();
-        if self.config.rules.stages && self.role != Role::Root {
-            self.model
-                .local_evidence_without_root(observation, &shared, &mut self.evidence);
+        let terms = if self.config.rules.stages && self.role != Role::Root {
+            EvidenceTerms::WithoutRoot
         } else {
-            self.model
-                .local_evidence(observation, &shared, &mut self.evidence);
+            EvidenceTerms::All
+        };
+        if self.evidence_terms != Some(terms) {
+            let shared: Vec<&Distribution> = (self.neighbours.values())
+                .filter_map(|n| n.belief.as_ref())
+                .collect();
+            let (model, evidence) = (&self.model, &mut self.evidence);
+            match terms {
+                EvidenceTerms::WithoutRoot => {
+                    model.local_evidence_without_root(observation, &shared, evidence)
+                }
+                EvidenceTerms::All => model.local_evidence(observation, &shared, evidence),
+            }
+            self.evidence_terms = Some(terms);
+            self.belief_found = None;
         }
-        let inherited = self.inherited.as_ref().map(|h| &h.belief);
-        let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
-        let (b, how) = belief(&self.evidence, messages, self.model.allowed());
-        let degenerate = how == Normalisation::Degenerate;
+        // An inherited belief changes as it is searched: the belief is computed again
+        // while there is one, and once more after.
+        let found = match self.belief_found {
+            Some(found) if self.inherited.is_none() => found,
+            _ => {
+                let inherited = self.inherited.as_ref().map(|h| &h.belief);
+                let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
+                let (b, how) = belief(&self.evidence, messages, self.model.allowed());
+                self.belief = b;
+                let found = BeliefFound {
+                    degenerate: how == Normalisation::Degenerate,
+                    best: self.belief.argmax(),
+                };
+                self.belief_found = (self.inherited.is_none()).then_some(found);
+                found
+            }
+        };
+        let (degenerate, best) = (found.degenerate, found.best);
         if degenerate {
             self.degenerate();
         }
-        self.belief = b;
-        let best = self.belief.argmax();
         // A degenerate belief is uniform: its argmax (the lowest state) says nothing, so
         // the robot keeps the allocation it has.
         // A node searching a lost root's belief tries one place at a time: it keeps a place
@@ -1007,5 +1066,147 @@ mod tests {
             ..NodeConfig::default()
         };
         assert_eq!(config.validate(), Err(ConfigError::AdviceDamping(1.0)));
+    }
+
+    /// The evidence and the belief computed afresh from what the node holds now, as its last
+    /// refresh would have computed them had it kept nothing.
+    fn afresh<M: AllocationModel, A: Copy + Eq + Ord>(node: &Node<M, A>) -> (Vec<f32>, Vec<f32>) {
+        let observation = node.observation.as_ref().expect("observed");
+        let shared: Vec<&Distribution> = (node.neighbours.values())
+            .filter_map(|n| n.belief.as_ref())
+            .collect();
+        let mut evidence = vec![0.0; node.model.states()];
+        if node.config.rules.stages && node.role != Role::Root {
+            (node.model).local_evidence_without_root(observation, &shared, &mut evidence);
+        } else {
+            (node.model).local_evidence(observation, &shared, &mut evidence);
+        }
+        let inherited = node.inherited.as_ref().map(|h| &h.belief);
+        let messages = node.used_advice().map(|(_, a)| a).chain(inherited);
+        let (b, _) = belief(&evidence, messages, node.model.allowed());
+        (evidence, b.into_vec())
+    }
+
+    fn bits(v: &[f32]) -> Vec<u32> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// The kept evidence and belief are what computing them afresh gives, at every instant a
+    /// node is not waiting to refresh: robots that move, a lossy network, a robot that
+    /// stops (its neighbours drop it, and a recruit of a lost root inherits its belief).
+    #[test]
+    fn what_a_node_keeps_between_refreshes_is_what_it_would_compute_afresh() {
+        use crate::testing::{Corridor, NetworkConfig, Swarm};
+        use crate::ChainRules;
+        let corridor = Arc::new(Corridor::new(16, 4).unwrap());
+        let (mut checked, mut kept) = (0, 0);
+        for seed in 0..3u64 {
+            let positions = [14, 1, 3, 8, 9, 5];
+            let configs = (0..positions.len() as u64)
+                .map(|i| NodeConfig {
+                    seed: seed * 100 + i,
+                    rules: ChainRules::TUNED,
+                    ..NodeConfig::default()
+                })
+                .collect();
+            let network = NetworkConfig {
+                loss: 0.2,
+                seed,
+                ..NetworkConfig::default()
+            };
+            let mut s = Swarm::new(corridor.clone(), configs, network).unwrap();
+            for (i, &p) in positions.iter().enumerate() {
+                s.observe(i, corridor.observe(p, 15));
+            }
+            for tick in 1..=400u64 {
+                s.drive(Instant::from_micros(tick * 100_000));
+                if tick % 50 == 0 {
+                    let i = (tick / 50) as usize % positions.len();
+                    let moved = (positions[i] + tick as usize / 50) % 16;
+                    s.observe(i, corridor.observe(moved, 15));
+                }
+                if tick == 200 {
+                    s.stop(0);
+                }
+                for (i, node) in s.nodes().iter().enumerate() {
+                    if !s.is_running(i) || node.refresh_due.is_some() {
+                        continue;
+                    }
+                    let (evidence, b) = afresh(node);
+                    assert_eq!(
+                        bits(&node.evidence),
+                        bits(&evidence),
+                        "seed {seed}, {tick}, {i}"
+                    );
+                    assert_eq!(
+                        bits(node.belief.as_slice()),
+                        bits(&b),
+                        "seed {seed}, {tick}, {i}"
+                    );
+                    checked += 1;
+                    kept += usize::from(node.evidence_terms.is_some());
+                }
+            }
+        }
+        assert!(
+            checked > 3000 && kept > 1000,
+            "{checked} checks, {kept} kept"
+        );
+    }
+
+    /// A shared belief heard again unchanged leaves the evidence as it is; a changed one has
+    /// it computed again; new advice has the belief computed again, not the evidence.
+    #[test]
+    fn only_a_changed_shared_belief_has_the_evidence_computed_again() {
+        use crate::testing::Corridor;
+        let model = Arc::new(Corridor::new(16, 4).unwrap());
+        let observation = model.observe(2, 12);
+        let mut node = Node::new(RobotId(0), NodeConfig::default(), model, Instant::ZERO).unwrap();
+        node.observe(Instant::ZERO, observation);
+        let peak = |at: usize| {
+            let mut w = vec![0.0; 16];
+            w[at] = 1.0;
+            Distribution::from_weights(w, None).unwrap().0
+        };
+        // From robot 1: its belief peaked at `own`, with advice to this node peaked at
+        // `advised` (or to robot 2, none for this node).
+        let message = |sequence: u64, own: usize, advised: Option<usize>| {
+            let stamp = Stamp {
+                sender: RobotId(1),
+                epoch: 0,
+                sequence,
+            };
+            let advice = advised.map(peak);
+            let body = Outgoing::Advice {
+                recipient: RobotId(if advised.is_some() { 0 } else { 2 }),
+                stage: None,
+                advice: advice.as_ref(),
+                belief: &peak(own),
+            };
+            wire::encode(stamp, &body, None, 1200).unwrap().bytes
+        };
+        let share = |sequence: u64, own: usize| message(sequence, own, None);
+        let now = Instant::from_micros(1000);
+        node.handle_datagram(now, 1, &share(1, 9));
+        assert_eq!(node.evidence_terms, None);
+        node.settle();
+        let first = node.evidence.clone();
+        assert!(node.evidence_terms.is_some() && node.belief_found.is_some());
+        node.handle_datagram(now, 1, &share(2, 9));
+        assert!(node.evidence_terms.is_some(), "the same belief again");
+        node.settle();
+        assert_eq!(bits(&node.evidence), bits(&first));
+        node.handle_datagram(now, 1, &share(3, 10));
+        assert_eq!(node.evidence_terms, None, "another belief");
+        node.settle();
+        assert_ne!(bits(&node.evidence), bits(&first));
+        assert_eq!(bits(&node.evidence), bits(&afresh(&node).0));
+        // Advice with the same shared belief: the evidence stays, the belief is computed again.
+        let before = node.belief.clone();
+        node.handle_datagram(now, 1, &message(4, 10, Some(3)));
+        assert!(node.evidence_terms.is_some() && node.belief_found.is_none());
+        node.settle();
+        assert_ne!(node.belief, before);
+        assert_eq!(bits(node.belief.as_slice()), bits(&afresh(&node).1));
     }
 }
