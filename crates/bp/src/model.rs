@@ -45,6 +45,13 @@ pub trait AllocationModel {
         false
     }
 
+    /// Whether `later` gives the local evidence `earlier` gives, whatever the shared beliefs,
+    /// as far as can be told at once (`false` when unsure, the default): a node that observes
+    /// again what it observed before keeps the evidence it has.
+    fn same_evidence(&self, _earlier: &Self::Observation, _later: &Self::Observation) -> bool {
+        false
+    }
+
     /// `phi_i` as [`local_evidence`](Self::local_evidence) writes it, without the term that
     /// pins a root to its place (for chain-of-sight: the goal attraction `G`). A recruit that
     /// glimpses the goal, or a root that yields to a better one, uses this.

@@ -309,6 +309,10 @@ impl AllocationModel for ChainOfSight {
         observation.sees_goal()
     }
 
+    fn same_evidence(&self, earlier: &CosObservation, later: &CosObservation) -> bool {
+        later.gives_the_evidence_of(earlier)
+    }
+
     fn local_evidence_without_root(
         &self,
         observation: &CosObservation,

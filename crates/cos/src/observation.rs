@@ -113,6 +113,23 @@ impl CosObservation {
         }
     }
 
+    /// Whether this observation's local evidence is `other`'s, known without comparing
+    /// vectors: the same position, sight of the goal and blocked locations, and the same
+    /// distance factor and exploration factor (the very ones, as a robot that has not moved
+    /// keeps them). `false` when unsure.
+    pub fn gives_the_evidence_of(&self, other: &CosObservation) -> bool {
+        let same_exploration = match (&self.exploration, &other.exploration) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
+        self.position == other.position
+            && self.goal_seen == other.goal_seen
+            && self.blocked == other.blocked
+            && Arc::ptr_eq(&self.distance_factor, &other.distance_factor)
+            && same_exploration
+    }
+
     /// The robot's position.
     pub fn position(&self) -> Point {
         self.position

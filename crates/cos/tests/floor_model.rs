@@ -78,6 +78,34 @@ fn local_evidence_is_the_product_of_its_parts() {
     );
 }
 
+/// A robot that has not moved and senses what it sensed gives the evidence it gave, and says
+/// so without a vector compared; one that moved, sees otherwise or is blocked elsewhere does
+/// not.
+#[test]
+fn an_observation_repeated_where_the_robot_stands_says_it_gives_the_same_evidence() {
+    let m = model();
+    let here = Point::new(10.0, 10.0);
+    let first = m.observe(here, None, vec![LocationId(5)]);
+    let again = m.observe_after(Some(&first), here, None, vec![LocationId(5)]);
+    assert!(m.same_evidence(&first, &again));
+    let b = Distribution::uniform(m.states());
+    let (mut a, mut c) = (vec![0.0; m.states()], vec![0.0; m.states()]);
+    m.local_evidence(&first, &[&b], &mut a);
+    m.local_evidence(&again, &[&b], &mut c);
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&c));
+    // Computed anew, equal as it is, it is not known to be the same at a glance.
+    assert!(!m.same_evidence(&first, &m.observe(here, None, vec![LocationId(5)])));
+    let moved = Point::new(10.5, 10.0);
+    for other in [
+        m.observe_after(Some(&first), moved, None, vec![LocationId(5)]),
+        m.observe_after(Some(&first), here, Some(0), vec![LocationId(5)]),
+        m.observe_after(Some(&first), here, None, vec![LocationId(6)]),
+    ] {
+        assert!(!m.same_evidence(&first, &other), "{:?}", other.position());
+    }
+}
+
 #[test]
 fn a_damaged_or_foreign_psi_cache_is_rebuilt_not_trusted() {
     let dir = tempfile::tempdir().unwrap();

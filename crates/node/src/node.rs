@@ -411,8 +411,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// and recomputes the belief.
     pub fn observe(&mut self, now: Instant, observation: M::Observation) {
         self.expire(now);
+        let same =
+            (self.observation.as_ref()).is_some_and(|o| self.model.same_evidence(o, &observation));
+        if !same {
+            self.evidence_terms = None;
+        }
         self.observation = Some(observation);
-        self.evidence_terms = None;
         self.refresh(now);
     }
 
