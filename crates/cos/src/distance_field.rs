@@ -11,6 +11,9 @@
 //! one free space, so that each costs the region it searches, not the map.
 
 use crate::bucket_queue::BucketQueue;
+use crate::search_cells::{
+    plain_grid, weighted_grid, SearchCells, Weighted, WeightedCell, BLOCKED,
+};
 use crate::{Cell, FreeSpace, Point, WallCost};
 use std::f32::consts::SQRT_2;
 use std::sync::Arc;
@@ -134,48 +137,33 @@ impl DistanceField {
 
 /// Dijkstra with a [`BucketQueue`] one straight step wide: a relaxation adds at least one
 /// straight step (a wall cost multiplies steps by at least 1), and the distances are a binary
-/// heap's bit for bit.
-///
-/// The grid is padded with one blocked cell on every side, so neighbours need no bounds
-/// checks and no division by the width. A blocked cell's tentative distance is minus
-/// infinity, so that no relaxation improves it and one array says both what is free and how
-/// far it is (the source, seeded even when blocked, counts as free once seeded: a diagonal
-/// step past its corner is never shorter than the straight step out of it).
+/// heap's bit for bit. It runs on a padded grid ([`crate::search_cells`]) made for it.
 fn dijkstra(
     free: &FreeSpace,
     cost: Option<&WallCost>,
     source: Cell,
     bound: Option<SearchBound>,
 ) -> DistanceField {
-    let mut pd = padded_grid(free);
-    dijkstra_over(&mut pd, free, cost, source, bound).0
-}
-
-/// The padded grid of a search not begun: [`BLOCKED`] on the border and on every blocked
-/// cell, infinity on every free one.
-fn padded_grid(free: &FreeSpace) -> Vec<f32> {
-    let (w, h) = (free.width(), free.height());
-    let pw = w + 2;
-    let mut pd = Vec::with_capacity(pw * (h + 2));
-    pd.resize(pw + 1, BLOCKED);
-    for row in free.as_slice().chunks_exact(w) {
-        pd.extend(
-            row.iter()
-                .map(|&ok| if ok { f32::INFINITY } else { BLOCKED }),
-        );
-        // This row's right border and the next one's left.
-        pd.extend([BLOCKED, BLOCKED]);
+    match cost {
+        None => dijkstra_over(&mut plain_grid(free)[..], free, source, bound).0,
+        Some(cost) => {
+            let mut cells = weighted_grid(free, cost);
+            let mut grid = Weighted {
+                cells: &mut cells,
+                max_cost: cost.max_multiplier(),
+            };
+            dijkstra_over(&mut grid, free, source, bound).0
+        }
     }
-    pd.resize(pw * (h + 2), BLOCKED);
-    pd
 }
 
-/// The search over `pd`, a [`padded_grid`] of `free`, and the part of `pd` it wrote, to be
-/// restored before the grid serves again: `None` when nothing was.
-fn dijkstra_over(
-    pd: &mut [f32],
+/// The search over `cells`, a padded grid of `free` not begun, and the part of it the search
+/// wrote, to be restored before the grid serves again: `None` when nothing was. A blocked
+/// source (a robot pushed against a wall) is seeded anyway and counts as free once seeded: a
+/// diagonal step past its corner is never shorter than the straight step out of it.
+fn dijkstra_over<C: SearchCells + ?Sized>(
+    cells: &mut C,
     free: &FreeSpace,
-    cost: Option<&WallCost>,
     source: Cell,
     bound: Option<SearchBound>,
 ) -> (DistanceField, Option<Written>) {
@@ -208,18 +196,10 @@ fn dijkstra_over(
             slack: b.slack_m,
         });
     let s = padded(source);
-    let source_was = pd[s];
-    let resolution = free.resolution() as f32;
-    let searched = match cost {
-        None => search(pd, pw, resolution, |_| 1.0, resolution * SQRT_2, s, stop),
-        Some(cost) => {
-            let per_metre = cost.padded();
-            let longest = resolution * SQRT_2 * cost.max_multiplier();
-            search(pd, pw, resolution, |j| per_metre[j], longest, s, stop)
-        }
-    };
+    let source_was = cells.distance(s);
+    let searched = search(cells, pw, free.resolution() as f32, s, stop);
     field.limit = searched.limit;
-    (field.window, field.dist) = kept(pd, pw, &searched, whole);
+    (field.window, field.dist) = kept(cells, pw, &searched, whole);
     let written = Written {
         source: (s, source_was),
         settled: searched.settled.filter(|_| searched.limit.is_finite()),
@@ -236,42 +216,52 @@ struct Written {
 }
 
 impl Written {
-    /// Puts `pd` back as [`padded_grid`] made it.
-    fn restore(&self, pd: &mut [f32], pw: usize) {
-        let unreached = |p: &mut f32| {
-            if *p != BLOCKED {
-                *p = f32::INFINITY;
-            }
-        };
+    /// Puts `cells` (`len` of them, rows of `pw`) back as they were made.
+    fn restore<C: SearchCells + ?Sized>(&self, cells: &mut C, len: usize, pw: usize) {
         match self.settled {
             Some((lo, hi)) => {
                 let (x0, x1) = (lo % pw - 1, hi % pw + 1);
                 for y in lo / pw - 1..=hi / pw + 1 {
-                    pd[y * pw + x0..=y * pw + x1].iter_mut().for_each(unreached);
+                    cells.unreach(y * pw + x0..y * pw + x1 + 1);
                 }
             }
-            None => pd.iter_mut().for_each(unreached),
+            None => cells.unreach(0..len),
         }
         let (s, was) = self.source;
-        pd[s] = was;
+        cells.set_distance(s, was);
     }
 }
 
-/// A padded grid kept between searches over one free space, so that a bounded search costs
-/// the region it searches, not the map: [`DistanceField::toward`] builds a grid of the whole
-/// map for each search, which on a map of millions of cells costs more than a search of a few
-/// rooms. Gives the same fields as [`DistanceField::toward`], bit for bit.
+/// A padded grid kept between searches over one free space (weighed by one wall cost, when
+/// made [`weighted`](SearchGrid::weighted)), so that a bounded search costs the region it
+/// searches, not the map: [`DistanceField::toward`] builds a grid of the whole map for each
+/// search, which on a map of millions of cells costs more than a search of a few rooms. Gives
+/// the same fields as [`DistanceField::toward`], bit for bit.
 #[derive(Debug)]
 pub struct SearchGrid {
     free: Arc<FreeSpace>,
-    padded: Vec<f32>,
+    cells: GridCells,
+}
+
+#[derive(Debug)]
+enum GridCells {
+    Plain(Vec<f32>),
+    Weighted(Arc<WallCost>, Vec<WeightedCell>),
 }
 
 impl SearchGrid {
-    /// A grid for searches over `free` (one `f32` per cell, and a border).
+    /// A grid for plain searches over `free` (one `f32` per cell, and a border).
     pub fn new(free: Arc<FreeSpace>) -> SearchGrid {
-        let padded = padded_grid(&free);
-        SearchGrid { free, padded }
+        let cells = GridCells::Plain(plain_grid(&free));
+        SearchGrid { free, cells }
+    }
+
+    /// A grid for searches over `free` weighed by `cost` (two `f32`s per cell, and a
+    /// border). Panics if `cost` was built for a grid of another size.
+    pub fn weighted(free: Arc<FreeSpace>, cost: Arc<WallCost>) -> SearchGrid {
+        check_cost(&free, Some(&cost));
+        let cells = GridCells::Weighted(cost.clone(), weighted_grid(&free, &cost));
+        SearchGrid { free, cells }
     }
 
     /// The free space searched.
@@ -279,20 +269,40 @@ impl SearchGrid {
         &self.free
     }
 
-    /// [`DistanceField::toward`] over this grid's free space. Panics if `cost` was built for
-    /// a grid of another size.
-    pub fn toward(
-        &mut self,
-        cost: Option<&WallCost>,
-        source: Cell,
-        bound: Option<SearchBound>,
-    ) -> DistanceField {
-        check_cost(&self.free, cost);
-        let (field, written) = dijkstra_over(&mut self.padded, &self.free, cost, source, bound);
-        if let Some(written) = written {
-            written.restore(&mut self.padded, self.free.width() + 2);
+    /// The wall cost the searches weigh, if any.
+    pub fn wall_cost(&self) -> Option<&WallCost> {
+        match &self.cells {
+            GridCells::Plain(_) => None,
+            GridCells::Weighted(cost, _) => Some(cost),
         }
-        field
+    }
+
+    /// [`DistanceField::toward`] over this grid's free space, with its wall cost.
+    pub fn toward(&mut self, source: Cell, bound: Option<SearchBound>) -> DistanceField {
+        let pw = self.free.width() + 2;
+        match &mut self.cells {
+            GridCells::Plain(cells) => {
+                let len = cells.len();
+                let cells = &mut cells[..];
+                let (field, written) = dijkstra_over(cells, &self.free, source, bound);
+                if let Some(written) = written {
+                    written.restore(cells, len, pw);
+                }
+                field
+            }
+            GridCells::Weighted(cost, cells) => {
+                let len = cells.len();
+                let mut grid = Weighted {
+                    cells,
+                    max_cost: cost.max_multiplier(),
+                };
+                let (field, written) = dijkstra_over(&mut grid, &self.free, source, bound);
+                if let Some(written) = written {
+                    written.restore(&mut grid, len, pw);
+                }
+                field
+            }
+        }
     }
 }
 
@@ -309,10 +319,15 @@ fn check_cost(free: &FreeSpace, cost: Option<&WallCost>) {
     }
 }
 
-/// What a field keeps of a finished search over the padded grid `pd`: for a bounded one the
-/// window of its settled cells, each beyond the limit (or blocked) infinite; else all of
+/// What a field keeps of a finished search over the padded grid `cells`: for a bounded one
+/// the window of its settled cells, each beyond the limit (or blocked) infinite; else all of
 /// `whole`.
-fn kept(pd: &[f32], pw: usize, searched: &Searched, whole: Window) -> (Window, Vec<f32>) {
+fn kept<C: SearchCells + ?Sized>(
+    cells: &C,
+    pw: usize,
+    searched: &Searched,
+    whole: Window,
+) -> (Window, Vec<f32>) {
     let window = match searched.settled {
         Some((lo, hi)) if searched.limit.is_finite() => Window {
             x0: lo % pw - 1,
@@ -325,7 +340,8 @@ fn kept(pd: &[f32], pw: usize, searched: &Searched, whole: Window) -> (Window, V
     let mut dist = Vec::with_capacity(window.width * window.height);
     for y in window.y0..window.y0 + window.height {
         let at = (y + 1) * pw + window.x0 + 1;
-        dist.extend(pd[at..at + window.width].iter().map(|&p| {
+        dist.extend((at..at + window.width).map(|j| {
+            let p = cells.distance(j);
             if p == BLOCKED || p > searched.limit {
                 f32::INFINITY
             } else {
@@ -352,27 +368,21 @@ struct Searched {
     settled: Option<(usize, usize)>,
 }
 
-/// The tentative distance of a blocked (or padding) cell.
-const BLOCKED: f32 = f32::NEG_INFINITY;
-
-/// The search itself over the padded grid `pd` (rows of `pw` cells: [`BLOCKED`], or
-/// infinity for a free cell not reached yet), each step's length multiplied by
-/// `entering(j)` for the padded cell `j` it enters (no step longer than `longest_step`);
-/// from the padded cell `s`, to the end or to `stop`. Leaves the distances in `pd`: final up to the returned
-/// limit, tentative beyond it.
-fn search(
-    pd: &mut [f32],
+/// The search itself over the padded grid `pd` (rows of `pw` cells), each step's length
+/// multiplied by what entering the cell it enters costs; from the padded cell `s`, to the end
+/// or to `stop`. Leaves the distances in `pd`: final up to the returned limit, tentative
+/// beyond it.
+fn search<C: SearchCells + ?Sized>(
+    pd: &mut C,
     pw: usize,
     resolution: f32,
-    entering: impl Fn(usize) -> f32,
-    longest_step: f32,
     s: usize,
     stop: Option<Stop>,
 ) -> Searched {
     let straight = resolution;
     let diagonal = straight * SQRT_2;
-    let mut queue = BucketQueue::new(straight, longest_step);
-    pd[s] = 0.0;
+    let mut queue = BucketQueue::new(straight, diagonal * pd.max_entering());
+    pd.set_distance(s, 0.0);
     queue.push(0.0, s);
     let mut limit = f32::INFINITY;
     let mut ran_out = true;
@@ -385,7 +395,7 @@ fn search(
             ran_out = false;
             break;
         }
-        if d > pd[i] {
+        if d > pd.distance(i) {
             continue;
         }
         if let Some(stop) = stop.filter(|stop| stop.reach == i) {
@@ -394,7 +404,7 @@ fn search(
         if stop.is_some() {
             settled.add(i, pw);
         }
-        let free = |j: usize| pd[j] != BLOCKED;
+        let free = |j: usize| pd.distance(j) != BLOCKED;
         let sides = [free(i - 1), free(i + 1), free(i - pw), free(i + pw)];
         // Inlined by force: the weighted search's was not, and cost a call per step.
         steps_out(
@@ -404,9 +414,9 @@ fn search(
             (straight, diagonal),
             #[inline(always)]
             |j, step| {
-                let nd = d + step * entering(j);
-                if nd < pd[j] {
-                    pd[j] = nd;
+                let nd = d + step * pd.entering(j);
+                if nd < pd.distance(j) {
+                    pd.set_distance(j, nd);
                     queue.push(nd, j);
                 }
             },
@@ -527,8 +537,9 @@ mod tests {
         assert!(DistanceField::from_point(&free, Point::new(-1.0, 0.0)).is_none());
     }
 
-    /// The textbook search the bucket queue replaced: a binary heap, exact order.
-    fn heap_dijkstra(free: &FreeSpace, source: Cell) -> Vec<f32> {
+    /// The textbook search the bucket queue replaced: a binary heap, exact order; each step
+    /// times the cost of the cell it enters, when a cost is given.
+    fn heap_dijkstra(free: &FreeSpace, cost: Option<&WallCost>, source: Cell) -> Vec<f32> {
         use crate::EIGHT_NEIGHBOURS;
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
@@ -559,9 +570,10 @@ mod tests {
                     straight
                 };
                 let j = (ny * w + nx) as usize;
-                if d + step < dist[j] {
-                    dist[j] = d + step;
-                    heap.push(Reverse(pack(d + step, j)));
+                let nd = d + step * cost.map_or(1.0, |c| c.as_slice()[j]);
+                if nd < dist[j] {
+                    dist[j] = nd;
+                    heap.push(Reverse(pack(nd, j)));
                 }
             }
         }
@@ -569,7 +581,7 @@ mod tests {
     }
 
     #[test]
-    fn the_bucket_queue_gives_the_binary_heaps_distances_bit_for_bit() {
+    fn the_bucket_queue_gives_the_binary_heaps_distances_bit_for_bit_weighted_or_not() {
         use rand::{Rng, SeedableRng};
         use rand_chacha::ChaCha8Rng;
         let mut rng = ChaCha8Rng::seed_from_u64(5);
@@ -577,15 +589,17 @@ mod tests {
             let cells = (0..w * h).map(|_| rng.random_bool(0.25)).collect();
             let map = GridMap::new(w, h, res, Point::default(), cells).unwrap();
             let free = FreeSpace::inflate(&map, 0.0);
-            for _ in 0..5 {
+            let cost = WallCost::of(&free, crate::WallCostParams::default());
+            for k in 0..6 {
+                let cost = (k % 2 == 1).then_some(&cost);
                 let source = loop {
                     let c = Cell::new(rng.random_range(0..w as u32), rng.random_range(0..h as u32));
                     if free.is_free(c) {
                         break c;
                     }
                 };
-                let fast = DistanceField::from_cell(&free, source);
-                let slow = heap_dijkstra(&free, source);
+                let fast = DistanceField::toward(&free, cost, source, None);
+                let slow = heap_dijkstra(&free, cost, source);
                 let bits = |v: &[f32]| v.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
                 assert_eq!(
                     bits(fast.as_slice()),
@@ -655,9 +669,11 @@ mod tests {
         let cells = (0..w * h).map(|_| rng.random_bool(0.2)).collect();
         let map = GridMap::new(w, h, 0.1, Point::default(), cells).unwrap();
         let free = Arc::new(FreeSpace::inflate(&map, 0.0));
-        let cost = WallCost::of(&free, crate::WallCostParams::default());
-        let mut grid = SearchGrid::new(free.clone());
-        let fresh_grid = padded_grid(&free);
+        let cost = Arc::new(WallCost::of(&free, crate::WallCostParams::default()));
+        let mut plain = SearchGrid::new(free.clone());
+        let mut weighted = SearchGrid::weighted(free.clone(), cost.clone());
+        assert!(plain.wall_cost().is_none() && weighted.wall_cost().is_some());
+        let (fresh_plain, fresh_weighted) = (plain_grid(&free), weighted_grid(&free, &cost));
         let cell = |rng: &mut ChaCha8Rng| {
             Cell::new(rng.random_range(0..w as u32), rng.random_range(0..h as u32))
         };
@@ -669,10 +685,18 @@ mod tests {
                 factor: 1.5,
                 slack_m: rng.random_range(0.0..3.0),
             });
-            let cost = (k % 3 != 0).then_some(&cost);
+            let (grid, cost) = match k % 3 {
+                0 => (&mut plain, None),
+                _ => (&mut weighted, Some(&*cost)),
+            };
             let expected = DistanceField::toward(&free, cost, source, bound);
-            assert_eq!(grid.toward(cost, source, bound), expected, "search {k}");
-            assert_eq!(grid.padded, fresh_grid, "the grid after search {k}");
+            assert_eq!(grid.toward(source, bound), expected, "search {k}");
+            match &grid.cells {
+                GridCells::Plain(cells) => assert_eq!(cells, &fresh_plain, "after search {k}"),
+                GridCells::Weighted(_, cells) => {
+                    assert_eq!(cells, &fresh_weighted, "after search {k}")
+                }
+            }
         }
     }
 }

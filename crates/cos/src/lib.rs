@@ -38,6 +38,7 @@ mod painter;
 mod params;
 mod psi;
 mod psi_cache;
+mod search_cells;
 mod visibility;
 mod wall_cost;
 

@@ -44,14 +44,21 @@ impl NavSpace {
     /// A route to `target` for a robot at `from`, searched only as far beyond the robot as
     /// [`Route::plan_from`] says; `None` when the target is off the map.
     pub fn plan_from(&self, target: Point, from: Point) -> Option<Route> {
-        let cost = self.cost.as_deref();
         match self.grid.try_lock() {
             Ok(mut grid) => {
-                let grid = grid.get_or_insert_with(|| SearchGrid::new(self.free.clone()));
-                Route::plan_from(grid, cost, target, from)
+                let grid = grid.get_or_insert_with(|| self.search_grid());
+                Route::plan_from(grid, target, from)
             }
             // Held by a clone on another thread (or left by a panic there): a grid of its own.
-            Err(_) => Route::plan_from(&mut SearchGrid::new(self.free.clone()), cost, target, from),
+            Err(_) => Route::plan_from(&mut self.search_grid(), target, from),
+        }
+    }
+
+    /// A grid for searches over this space, weighed by its wall cost if it has one.
+    fn search_grid(&self) -> SearchGrid {
+        match &self.cost {
+            Some(cost) => SearchGrid::weighted(self.free.clone(), cost.clone()),
+            None => SearchGrid::new(self.free.clone()),
         }
     }
 

@@ -67,16 +67,11 @@ impl Route {
         })
     }
 
-    /// Plan to `target` over `grid`'s free space (weighed by `cost` when given) for a robot at
-    /// `from`: searched until every cell up to the robot's distance plus 5 m is
-    /// settled, so that the plan costs the region between the two, not the whole map. `None`
-    /// when the target is off the map.
-    pub fn plan_from(
-        grid: &mut SearchGrid,
-        cost: Option<&WallCost>,
-        target: Point,
-        from: Point,
-    ) -> Option<Route> {
+    /// Plan to `target` over `grid`'s free space (weighed by its wall cost, if it has one)
+    /// for a robot at `from`: searched until every cell up to the robot's distance plus 5 m
+    /// is settled, so that the plan costs the region between the two, not the whole map.
+    /// `None` when the target is off the map.
+    pub fn plan_from(grid: &mut SearchGrid, target: Point, from: Point) -> Option<Route> {
         let free = grid.free();
         let source = free.cell_of(target)?;
         let bound = rejoin_cell(free, from).map(|reach| SearchBound {
@@ -86,7 +81,7 @@ impl Route {
         });
         Some(Route {
             target,
-            field: Arc::new(grid.toward(cost, source, bound)),
+            field: Arc::new(grid.toward(source, bound)),
         })
     }
 
@@ -221,7 +216,7 @@ mod tests {
         let robot = Point::new(4.0, 0.25);
         assert!(!free.is_free(free.cell_of(robot).unwrap()));
         let mut grid = SearchGrid::new(free.clone());
-        let route = Route::plan_from(&mut grid, None, Point::new(2.0, 2.0), robot).unwrap();
+        let route = Route::plan_from(&mut grid, Point::new(2.0, 2.0), robot).unwrap();
         assert!(route.field().limit().is_finite(), "bounded");
         assert!(route.field().as_slice().len() < w * h / 2);
         assert!(route.covers(&free, robot));
