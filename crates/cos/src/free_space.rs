@@ -1,7 +1,7 @@
 //! Free space: the cells a robot's centre may occupy once obstacles are inflated by its radius.
 
 use crate::grid::{cell_in, center_in};
-use crate::{Cell, Clearance, DistanceField, GridMap, Point};
+use crate::{Cell, Clearance, GridMap, Point};
 
 /// The cells whose centre is farther than the robot radius from every occupied cell (and
 /// from the map edge), from the map's [`Clearance`] field.
@@ -129,12 +129,39 @@ impl FreeSpace {
         out
     }
 
-    /// This free space with only the cells `field` reaches: a pocket of free space sealed
-    /// off from the field's source is taken out.
-    pub fn reachable(&self, field: &DistanceField) -> FreeSpace {
+    /// This free space with only the cells a robot at `source` can drive to (the cells a
+    /// [`DistanceField`](crate::DistanceField) from it reaches): a pocket of free space sealed
+    /// off from it is taken out. Found by a flood fill over the four side neighbours, which
+    /// reaches what the search reaches (its diagonal steps need both side cells free, and
+    /// reach nothing the two straight steps do not) at a fraction of the cost. A source off
+    /// the map reaches nothing; a blocked one still leads into the free cells beside it.
+    pub fn reachable_from(&self, source: Cell) -> FreeSpace {
+        let (w, h) = (self.width, self.height);
+        let mut reached = vec![false; self.free.len()];
+        let mut frontier = Vec::new();
+        if (source.x as usize) < w && (source.y as usize) < h {
+            let s = source.y as usize * w + source.x as usize;
+            reached[s] = true;
+            frontier.push(s);
+        }
+        while let Some(i) = frontier.pop() {
+            let (x, y) = (i % w, i / w);
+            let sides = [
+                (x > 0).then(|| i - 1),
+                (x + 1 < w).then(|| i + 1),
+                (y > 0).then(|| i - w),
+                (y + 1 < h).then(|| i + w),
+            ];
+            for j in sides.into_iter().flatten() {
+                if self.free[j] && !reached[j] {
+                    reached[j] = true;
+                    frontier.push(j);
+                }
+            }
+        }
         let mut out = self.clone();
-        for (f, d) in out.free.iter_mut().zip(field.as_slice()) {
-            *f &= d.is_finite();
+        for (f, r) in out.free.iter_mut().zip(reached) {
+            *f &= r;
         }
         out
     }
@@ -148,6 +175,32 @@ impl FreeSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The flood fill keeps the cells the distance search reaches, and only those, on random
+    /// floors and from free, blocked and off-map sources.
+    #[test]
+    fn the_cells_reachable_from_a_source_are_those_its_distance_field_reaches() {
+        use crate::DistanceField;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for (w, h, share) in [(60, 40, 0.3), (33, 71, 0.45), (50, 50, 0.55)] {
+            let cells = (0..w * h).map(|_| rng.random_bool(share)).collect();
+            let map = GridMap::new(w, h, 0.1, Point::default(), cells).unwrap();
+            let free = FreeSpace::inflate(&map, 0.0);
+            for _ in 0..8 {
+                let source = Cell::new(
+                    rng.random_range(0..w as u32 + 2),
+                    rng.random_range(0..h as u32),
+                );
+                let field = DistanceField::from_cell(&free, source);
+                let kept = free.reachable_from(source);
+                for (i, (&k, &f)) in kept.as_slice().iter().zip(free.as_slice()).enumerate() {
+                    let searched = f && field.as_slice()[i].is_finite();
+                    assert_eq!(k, searched, "{w} x {h} from {source:?}, cell {i}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_disc_taken_out_is_not_free_and_the_rest_is_unchanged() {

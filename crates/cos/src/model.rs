@@ -104,7 +104,7 @@ impl ChainOfSight {
         // Only what a robot can reach from the start's region: a sealed pocket of free space
         // holds no location, so nobody is ever advised into it.
         let field = DistanceField::from_cell(&inflated, cell);
-        let free = inflated.reachable(&field);
+        let free = inflated.reachable_from(cell);
         let lattice = Lattice::new(&free, params.spacing_m);
         if lattice.is_empty() {
             return Err(CosError::NoLocations {

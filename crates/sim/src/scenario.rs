@@ -26,9 +26,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mrbp_cos::{
-    load_map, minimal_chain, ChainOfSight, DistanceField, FreeSpace, GridMap, MapError, Point,
-};
+use mrbp_cos::{load_map, minimal_chain, ChainOfSight, FreeSpace, GridMap, MapError, Point};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -547,7 +545,7 @@ fn team_poses(
     let radius = file.mrbp.robot_radius_m;
     let inflated = FreeSpace::inflate(map, radius);
     let free = match map.cell_of(start) {
-        Some(c) => inflated.reachable(&DistanceField::from_cell(&inflated, c)),
+        Some(c) => inflated.reachable_from(c),
         None => inflated,
     };
     let mut poses = fixed_poses(&file.team.poses, map, &free, radius)?;

@@ -7,7 +7,7 @@
 use std::ops::RangeInclusive;
 use std::path::PathBuf;
 
-use mrbp_cos::{minimal_chain, ChainOfSight, DistanceField, FreeSpace, GridMap, Point};
+use mrbp_cos::{minimal_chain, ChainOfSight, FreeSpace, GridMap, Point};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
@@ -212,7 +212,7 @@ fn draw_start(
 ) -> Option<Point> {
     (0..100).find_map(|_| {
         let cell = map.cell_at(open_cells[rng.random_range(0..open_cells.len())]);
-        let region = body.reachable(&DistanceField::from_cell(body, cell));
+        let region = body.reachable_from(cell);
         (region.free_count() as f64 >= START_REGION_SHARE * body.free_count() as f64)
             .then(|| map.center_of(cell))
     })
