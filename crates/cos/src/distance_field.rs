@@ -7,8 +7,9 @@
 //!
 //! [`DistanceField::weighted`] multiplies every step by the [`WallCost`] of the cell it
 //! enters: the same search, its distances in cost-weighted metres, for plans that keep off
-//! the walls. A [`SearchGrid`] keeps the search's padded grid between bounded searches over
-//! one free space, so that each costs the region it searches, not the map.
+//! the walls. A [`SearchGrid`] keeps the search's padded grid (for a weighted search, each
+//! cell's cost beside its distance) between bounded searches over one free space, so that
+//! each costs the region it searches, not the map.
 
 use crate::bucket_queue::BucketQueue;
 use crate::search_cells::{
@@ -216,8 +217,8 @@ struct Written {
 }
 
 impl Written {
-    /// Puts `cells` (`len` of them, rows of `pw`) back as they were made.
-    fn restore<C: SearchCells + ?Sized>(&self, cells: &mut C, len: usize, pw: usize) {
+    /// Puts `cells` (rows of `pw`) back as they were made.
+    fn restore<C: SearchCells + ?Sized>(&self, cells: &mut C, pw: usize) {
         match self.settled {
             Some((lo, hi)) => {
                 let (x0, x1) = (lo % pw - 1, hi % pw + 1);
@@ -225,7 +226,7 @@ impl Written {
                     cells.unreach(y * pw + x0..y * pw + x1 + 1);
                 }
             }
-            None => cells.unreach(0..len),
+            None => cells.unreach(0..cells.cell_count()),
         }
         let (s, was) = self.source;
         cells.set_distance(s, was);
@@ -279,31 +280,30 @@ impl SearchGrid {
 
     /// [`DistanceField::toward`] over this grid's free space, with its wall cost.
     pub fn toward(&mut self, source: Cell, bound: Option<SearchBound>) -> DistanceField {
-        let pw = self.free.width() + 2;
+        let free = &self.free;
         match &mut self.cells {
-            GridCells::Plain(cells) => {
-                let len = cells.len();
-                let cells = &mut cells[..];
-                let (field, written) = dijkstra_over(cells, &self.free, source, bound);
-                if let Some(written) = written {
-                    written.restore(cells, len, pw);
-                }
-                field
-            }
+            GridCells::Plain(cells) => search_and_restore(&mut cells[..], free, source, bound),
             GridCells::Weighted(cost, cells) => {
-                let len = cells.len();
-                let mut grid = Weighted {
-                    cells,
-                    max_cost: cost.max_multiplier(),
-                };
-                let (field, written) = dijkstra_over(&mut grid, &self.free, source, bound);
-                if let Some(written) = written {
-                    written.restore(&mut grid, len, pw);
-                }
-                field
+                let max_cost = cost.max_multiplier();
+                let mut grid = Weighted { cells, max_cost };
+                search_and_restore(&mut grid, free, source, bound)
             }
         }
     }
+}
+
+/// The search over `cells`, left as it found them.
+fn search_and_restore<C: SearchCells + ?Sized>(
+    cells: &mut C,
+    free: &FreeSpace,
+    source: Cell,
+    bound: Option<SearchBound>,
+) -> DistanceField {
+    let (field, written) = dijkstra_over(cells, free, source, bound);
+    if let Some(written) = written {
+        written.restore(cells, free.width() + 2);
+    }
+    field
 }
 
 /// Panics unless `cost` (when given) was built for a grid of `free`'s size.

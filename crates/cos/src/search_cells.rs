@@ -4,8 +4,8 @@
 //! A cell holds its tentative distance: [`BLOCKED`] for a blocked (or border) cell, infinity
 //! for a free one not reached yet. A search weighed by a [`WallCost`] keeps each cell's cost
 //! beside its distance ([`WeightedCell`]): a relaxation reads both from one place, where two
-//! arrays of the map's size cost two cache misses (a weighted search of a 100 m map, 4 million
-//! cells, is about a quarter faster so).
+//! arrays of the map's size cost two cache misses (the weighted search of 1000 x 1000 cells a
+//! fifth faster so, the route plans of 500 robots on a 100 m map a quarter).
 
 use crate::{FreeSpace, WallCost};
 use std::ops::Range;
@@ -26,6 +26,8 @@ pub(crate) trait SearchCells {
     fn max_entering(&self) -> f32;
     /// Puts the cells of `range` back as the grid was made: infinity unless blocked.
     fn unreach(&mut self, range: Range<usize>);
+    /// Cells, the border's included.
+    fn cell_count(&self) -> usize;
 }
 
 /// The plain search's cells: a distance each, every step its length.
@@ -51,6 +53,10 @@ impl SearchCells for [f32] {
 
     fn unreach(&mut self, range: Range<usize>) {
         self[range].iter_mut().for_each(unreach);
+    }
+
+    fn cell_count(&self) -> usize {
+        self.len()
     }
 }
 
@@ -91,6 +97,10 @@ impl SearchCells for Weighted<'_> {
         self.cells[range]
             .iter_mut()
             .for_each(|c| unreach(&mut c.distance));
+    }
+
+    fn cell_count(&self) -> usize {
+        self.cells.len()
     }
 }
 

@@ -1103,7 +1103,7 @@ mod tests {
         use crate::testing::{Corridor, NetworkConfig, Swarm};
         use crate::ChainRules;
         let corridor = Arc::new(Corridor::new(16, 4).unwrap());
-        let (mut checked, mut kept) = (0, 0);
+        let (mut checked, mut kept, mut inheriting) = (0, 0, 0);
         for seed in 0..3u64 {
             let positions = [14, 1, 3, 8, 9, 5];
             let configs = (0..positions.len() as u64)
@@ -1149,12 +1149,13 @@ mod tests {
                     );
                     checked += 1;
                     kept += usize::from(node.evidence_terms.is_some());
+                    inheriting += usize::from(node.inherited.is_some());
                 }
             }
         }
         assert!(
-            checked > 3000 && kept > 1000,
-            "{checked} checks, {kept} kept"
+            checked > 3000 && kept > 1000 && inheriting > 0,
+            "{checked} checks, {kept} kept, {inheriting} inheriting"
         );
     }
 
