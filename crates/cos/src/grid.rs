@@ -29,13 +29,32 @@ impl Point {
         let (dx, dy) = (self.x - other.x, self.y - other.y);
         let (d2, r2) = (dx * dx + dy * dy, r * r);
         // Both sides are within a few ulps of the true values: a relative band of 1e-12
-        // is far wider than their rounding, and outside it the answer is the same.
-        if d2 < r2 * (1.0 - 1e-12) {
+        // is far wider than their rounding, and outside it the answer is the same (for a
+        // positive radius: a negative or NaN one is left to the comparison itself).
+        if r.is_nan() || r <= 0.0 {
+            dx.hypot(dy) <= r
+        } else if d2 < r2 * (1.0 - 1e-12) {
             true
         } else if d2 > r2 * (1.0 + 1e-12) {
             false
         } else {
             dx.hypot(dy) <= r
+        }
+    }
+
+    /// Whether `self.distance(other) < r`, decided exactly as that comparison would be, as
+    /// [`within`](Self::within) decides its own.
+    pub fn closer_than(self, other: Point, r: f64) -> bool {
+        let (dx, dy) = (self.x - other.x, self.y - other.y);
+        let (d2, r2) = (dx * dx + dy * dy, r * r);
+        if r.is_nan() || r <= 0.0 {
+            dx.hypot(dy) < r
+        } else if d2 < r2 * (1.0 - 1e-12) {
+            true
+        } else if d2 > r2 * (1.0 + 1e-12) {
+            false
+        } else {
+            dx.hypot(dy) < r
         }
     }
 }
@@ -254,6 +273,38 @@ pub(crate) fn center_in(origin: Point, resolution: f64, cell: Cell) -> Point {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `within` and `closer_than` answer as the distance compared with the radius does, for
+    /// random points and radii, radii equal to the distance itself or an ulp either side of
+    /// it, and zero, negative and NaN radii.
+    #[test]
+    fn within_and_closer_than_are_the_distance_compared_exactly() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut scale = 1e-3;
+        for k in 0..20_000 {
+            if k % 1000 == 0 {
+                scale *= 4.0;
+            }
+            let mut p = || {
+                Point::new(
+                    rng.random_range(-scale..scale),
+                    rng.random_range(-scale..scale),
+                )
+            };
+            let (a, b) = (p(), p());
+            let d = a.distance(b);
+            let up = f64::from_bits(d.to_bits() + 1);
+            let down = f64::from_bits(d.to_bits().saturating_sub(1));
+            let random = rng.random_range(0.0..2.0 * scale);
+            for r in [d, up, down, random, 0.0, -d, f64::NAN] {
+                assert_eq!(a.within(b, r), d <= r, "{a:?} {b:?} {r}");
+                assert_eq!(a.closer_than(b, r), d < r, "{a:?} {b:?} {r}");
+            }
+        }
+        assert!(Point::new(0.0, 0.0).within(Point::new(3.0, 4.0), 5.0));
+        assert!(!Point::new(0.0, 0.0).closer_than(Point::new(3.0, 4.0), 5.0));
+    }
 
     #[test]
     fn points_and_cells_convert_both_ways_with_the_origin_at_the_lower_left() {

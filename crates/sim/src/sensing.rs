@@ -118,10 +118,12 @@ pub fn blocked_locations(model: &ChainOfSight, pose: Pose, scan: &LaserScan) -> 
                 .around(lattice.coarse_near(hit), rings)
                 .into_iter()
                 .filter(|&id| {
+                    // By squared distances where they decide (`closer_than`): three hypots a
+                    // location were 3% of a 40-robot run.
                     let p = lattice.point(id);
-                    let d = p.distance(hit);
-                    let behind = p.distance(centre) < BODY_KEEP_OUT_M;
-                    d < body || ((d < reach || behind) && p.distance(own) >= reach)
+                    let behind = || p.closer_than(centre, BODY_KEEP_OUT_M);
+                    p.closer_than(hit, body)
+                        || ((p.closer_than(hit, reach) || behind()) && !p.closer_than(own, reach))
                 }),
         );
     }
