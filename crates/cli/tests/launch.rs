@@ -223,7 +223,10 @@ fn launch_run_folder_on_paper_3_looks_like_sim_and_its_chain_check_agrees_with_f
 /// The simulator and the processes run the same node, navigation and measurement: one
 /// scenario gives the same values both ways, not only the same keys. The world's clock runs
 /// on wall time and the robots' datagrams race on real sockets, so times differ a little;
-/// what must agree is the outcome, the robot the cut-vertex rule picks, and the traffic.
+/// what must agree is the outcome, the robot the cut-vertex rule picks, and the traffic. At
+/// 10 times real time, not 15: at 15 a tenth of a second of wall time is a neighbour's whole
+/// timeout (1.5 s), and on a machine that stalls the processes once ran another run (the chain
+/// formed at 82.9 s, not 12.1, and the kill took another robot).
 #[test]
 fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -241,7 +244,7 @@ fn one_scenario_gives_the_same_values_in_the_simulator_and_over_udp() {
     sim_args.extend_from_slice(&kill);
     mrbp(&sim_args, Duration::from_secs(120));
     let sim = read_json(&sim_out.path().join("run.json"));
-    let mut launch_args = vec!["--time-scale", "15"];
+    let mut launch_args = vec!["--time-scale", "10"];
     launch_args.extend_from_slice(&kill);
     let net = launch("paper-3.toml", net_out.path(), &launch_args);
 
