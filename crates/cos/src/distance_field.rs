@@ -247,7 +247,8 @@ pub struct SearchGrid {
 #[derive(Debug)]
 enum GridCells {
     Plain(Vec<f32>),
-    Weighted(Arc<WallCost>, Vec<WeightedCell>),
+    /// The cells, and the largest cost their wall cost gives.
+    Weighted(Vec<WeightedCell>, f32),
 }
 
 impl SearchGrid {
@@ -259,9 +260,9 @@ impl SearchGrid {
 
     /// A grid for searches over `free` weighed by `cost` (two `f32`s per cell, and a
     /// border). Panics if `cost` was built for a grid of another size.
-    pub fn weighted(free: Arc<FreeSpace>, cost: Arc<WallCost>) -> SearchGrid {
-        check_cost(&free, Some(&cost));
-        let cells = GridCells::Weighted(cost.clone(), weighted_grid(&free, &cost));
+    pub fn weighted(free: Arc<FreeSpace>, cost: &WallCost) -> SearchGrid {
+        check_cost(&free, Some(cost));
+        let cells = GridCells::Weighted(weighted_grid(&free, cost), cost.max_multiplier());
         SearchGrid { free, cells }
     }
 
@@ -270,22 +271,16 @@ impl SearchGrid {
         &self.free
     }
 
-    /// The wall cost the searches weigh, if any.
-    pub fn wall_cost(&self) -> Option<&WallCost> {
-        match &self.cells {
-            GridCells::Plain(_) => None,
-            GridCells::Weighted(cost, _) => Some(cost),
-        }
-    }
-
     /// [`DistanceField::toward`] over this grid's free space, with its wall cost.
     pub fn toward(&mut self, source: Cell, bound: Option<SearchBound>) -> DistanceField {
         let free = &self.free;
         match &mut self.cells {
             GridCells::Plain(cells) => search_and_restore(&mut cells[..], free, source, bound),
-            GridCells::Weighted(cost, cells) => {
-                let max_cost = cost.max_multiplier();
-                let mut grid = Weighted { cells, max_cost };
+            GridCells::Weighted(cells, max_cost) => {
+                let mut grid = Weighted {
+                    cells,
+                    max_cost: *max_cost,
+                };
                 search_and_restore(&mut grid, free, source, bound)
             }
         }
@@ -669,10 +664,9 @@ mod tests {
         let cells = (0..w * h).map(|_| rng.random_bool(0.2)).collect();
         let map = GridMap::new(w, h, 0.1, Point::default(), cells).unwrap();
         let free = Arc::new(FreeSpace::inflate(&map, 0.0));
-        let cost = Arc::new(WallCost::of(&free, crate::WallCostParams::default()));
+        let cost = WallCost::of(&free, crate::WallCostParams::default());
         let mut plain = SearchGrid::new(free.clone());
-        let mut weighted = SearchGrid::weighted(free.clone(), cost.clone());
-        assert!(plain.wall_cost().is_none() && weighted.wall_cost().is_some());
+        let mut weighted = SearchGrid::weighted(free.clone(), &cost);
         let (fresh_plain, fresh_weighted) = (plain_grid(&free), weighted_grid(&free, &cost));
         let cell = |rng: &mut ChaCha8Rng| {
             Cell::new(rng.random_range(0..w as u32), rng.random_range(0..h as u32))
@@ -687,13 +681,13 @@ mod tests {
             });
             let (grid, cost) = match k % 3 {
                 0 => (&mut plain, None),
-                _ => (&mut weighted, Some(&*cost)),
+                _ => (&mut weighted, Some(&cost)),
             };
             let expected = DistanceField::toward(&free, cost, source, bound);
             assert_eq!(grid.toward(source, bound), expected, "search {k}");
             match &grid.cells {
                 GridCells::Plain(cells) => assert_eq!(cells, &fresh_plain, "after search {k}"),
-                GridCells::Weighted(_, cells) => {
+                GridCells::Weighted(cells, _) => {
                     assert_eq!(cells, &fresh_weighted, "after search {k}")
                 }
             }

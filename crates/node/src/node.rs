@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::neighbour::Neighbour;
 use crate::rules::MAX_STAGE;
-use crate::wire::{self, BeaconMessage, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
+use crate::wire::{self, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
 use crate::{
     ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Role,
     Transmit,
@@ -331,20 +331,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             Err(e) => return self.counters.drop_one(DropReason::of_decode(&e)),
         };
         let h = datagram.header;
-        if h.sender == self.id {
-            return self.counters.drop_one(DropReason::OwnId);
-        }
-        let full = self.replay.len() >= self.config.max_senders;
-        match self.replay.get_mut(&h.sender) {
-            Some(window) => match window.check(h.epoch, h.sequence) {
-                Ok(()) => window.accept(h.epoch, h.sequence),
-                Err(e) => return self.counters.drop_one(DropReason::of_replay(&e)),
-            },
-            None if full => return self.counters.drop_one(DropReason::TooManySenders),
-            None => {
-                self.replay
-                    .insert(h.sender, ReplayWindow::first(h.epoch, h.sequence));
-            }
+        if let Err(reason) = self.admit(h) {
+            return self.counters.drop_one(reason);
         }
         let neighbour = match self.neighbours.entry(h.sender) {
             std::collections::btree_map::Entry::Occupied(e) => {
@@ -405,6 +393,28 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 self.refresh_due = Some(now);
             }
         }
+    }
+
+    /// Whether a datagram with header `h` is taken: not from this node's own id, not a replay
+    /// of its sender's sequence, and from a sender the replay table has room for (its
+    /// sequence is then recorded).
+    fn admit(&mut self, h: Header) -> Result<(), DropReason> {
+        if h.sender == self.id {
+            return Err(DropReason::OwnId);
+        }
+        let full = self.replay.len() >= self.config.max_senders;
+        match self.replay.get_mut(&h.sender) {
+            Some(window) => match window.check(h.epoch, h.sequence) {
+                Ok(()) => window.accept(h.epoch, h.sequence),
+                Err(e) => return Err(DropReason::of_replay(&e)),
+            },
+            None if full => return Err(DropReason::TooManySenders),
+            None => {
+                self.replay
+                    .insert(h.sender, ReplayWindow::first(h.epoch, h.sequence));
+            }
+        }
+        Ok(())
     }
 
     /// Takes a new observation of the robot (its position and what it senses) made at `now`
@@ -814,10 +824,25 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
     }
 
-    /// Recomputes the local evidence, the belief and the allocation from the observation and
-    /// what the neighbours sent (paper Eq. 1, 3, 4).
+    /// Recomputes the role, the local evidence, the belief and the allocation from the
+    /// observation and what the neighbours sent (paper Eq. 1, 3, 4).
     fn refresh(&mut self, now: Instant) {
         self.refresh_due = None;
+        if self.observation.is_none() {
+            return;
+        }
+        self.update_role(now);
+        self.update_evidence();
+        let found = self.update_belief();
+        if found.degenerate {
+            self.degenerate();
+        }
+        self.allocate(found);
+    }
+
+    /// The role the stage rules give now, with its events, the hold-down of a recruit that
+    /// lost its place, and one step of root succession's search.
+    fn update_role(&mut self, now: Instant) {
         let Some(observation) = &self.observation else {
             return;
         };
@@ -848,46 +873,58 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 self.inherited = None;
             }
         }
+    }
+
+    /// The local evidence, computed again unless the one kept has the terms the role wants
+    /// and its inputs are unchanged.
+    fn update_evidence(&mut self) {
+        let Some(observation) = &self.observation else {
+            return;
+        };
         let terms = if self.config.rules.stages && self.role != Role::Root {
             EvidenceTerms::WithoutRoot
         } else {
             EvidenceTerms::All
         };
-        if self.evidence_terms != Some(terms) {
-            let shared: Vec<&Distribution> = (self.neighbours.values())
-                .filter_map(|n| n.belief.as_ref())
-                .collect();
-            let (model, evidence) = (&self.model, &mut self.evidence);
-            match terms {
-                EvidenceTerms::WithoutRoot => {
-                    model.local_evidence_without_root(observation, &shared, evidence)
-                }
-                EvidenceTerms::All => model.local_evidence(observation, &shared, evidence),
-            }
-            self.evidence_terms = Some(terms);
-            self.belief_found = None;
+        if self.evidence_terms == Some(terms) {
+            return;
         }
-        // An inherited belief changes as it is searched: the belief is computed again
-        // while there is one, and once more after.
-        let found = match self.belief_found {
-            Some(found) if self.inherited.is_none() => found,
-            _ => {
-                let inherited = self.inherited.as_ref().map(|h| &h.belief);
-                let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
-                let (b, how) = belief(&self.evidence, messages, self.model.allowed());
-                self.belief = b;
-                let found = BeliefFound {
-                    degenerate: how == Normalisation::Degenerate,
-                    best: self.belief.argmax(),
-                };
-                self.belief_found = (self.inherited.is_none()).then_some(found);
-                found
+        let shared: Vec<&Distribution> = (self.neighbours.values())
+            .filter_map(|n| n.belief.as_ref())
+            .collect();
+        let (model, evidence) = (&self.model, &mut self.evidence);
+        match terms {
+            EvidenceTerms::WithoutRoot => {
+                model.local_evidence_without_root(observation, &shared, evidence)
             }
+            EvidenceTerms::All => model.local_evidence(observation, &shared, evidence),
+        }
+        self.evidence_terms = Some(terms);
+        self.belief_found = None;
+    }
+
+    /// The belief (Eq. 1) and what its computation found, computed again unless its inputs
+    /// are unchanged. An inherited belief changes as it is searched: the belief is computed
+    /// again while there is one, and once more after.
+    fn update_belief(&mut self) -> BeliefFound {
+        if let (Some(found), None) = (self.belief_found, &self.inherited) {
+            return found;
+        }
+        let inherited = self.inherited.as_ref().map(|h| &h.belief);
+        let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
+        let (b, how) = belief(&self.evidence, messages, self.model.allowed());
+        self.belief = b;
+        let found = BeliefFound {
+            degenerate: how == Normalisation::Degenerate,
+            best: self.belief.argmax(),
         };
+        self.belief_found = (self.inherited.is_none()).then_some(found);
+        found
+    }
+
+    /// The allocation from the belief (Eq. 3), with hysteresis, and its event when it moves.
+    fn allocate(&mut self, found: BeliefFound) {
         let (degenerate, best) = (found.degenerate, found.best);
-        if degenerate {
-            self.degenerate();
-        }
         // A degenerate belief is uniform: its argmax (the lowest state) says nothing, so
         // the robot keeps the allocation it has.
         // A node searching a lost root's belief tries one place at a time: it keeps a place

@@ -57,7 +57,7 @@ impl NavSpace {
     /// A grid for searches over this space, weighed by its wall cost if it has one.
     fn search_grid(&self) -> SearchGrid {
         match &self.cost {
-            Some(cost) => SearchGrid::weighted(self.free.clone(), cost.clone()),
+            Some(cost) => SearchGrid::weighted(self.free.clone(), cost),
             None => SearchGrid::new(self.free.clone()),
         }
     }
