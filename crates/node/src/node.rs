@@ -1,6 +1,6 @@
 //! One robot's MRBP node as a sans-IO state machine.
 //!
-//! The file is long (about 850 lines before its tests) because the node is one state machine
+//! The file is long (about 1,030 lines before its tests) because the node is one state machine
 //! whose parts read and write the same state: observing, receiving beacons, advice and shared
 //! beliefs, the stage rules, timers and transmissions. The pieces that stand alone (the
 //! neighbour table, the wire codec, the counters, the stage rules' role) live in files of
