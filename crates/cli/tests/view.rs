@@ -282,34 +282,7 @@ fn the_page_in_chromium_draws_the_run_as_its_files_have_it() {
     let run = dir.path().join("run");
     let status = simulate(&run, &[]).status().unwrap();
     assert!(status.success(), "the chain forms in paper-1 within 70 s");
-
-    let mut view = Command::new(env!("CARGO_BIN_EXE_mrbp"))
-        .arg("view")
-        .arg(&run)
-        .args(["--address", "127.0.0.1:0"])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let address = viewer_address(view.stderr.take().unwrap());
-    let _view = Reaped(view);
-
-    eprintln!("viewer at {address}");
-    let browser = Browser::start(&driver, &chromium);
-    eprintln!("browser started");
-    browser.command(
-        "POST",
-        "/url",
-        Some(json!({ "url": format!("http://{address}/") })),
-    );
-    let started = Instant::now();
-    while browser.script("return !!(window.mrbpViewer && window.mrbpViewer.ready);") != true {
-        let errors = browser.script("return window.mrbpViewer ? window.mrbpViewer.errors : [];");
-        assert!(
-            started.elapsed() < Duration::from_secs(30),
-            "the page never got ready: {errors}"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    }
+    let (browser, _view) = open_replay(&run, &driver, &chromium);
 
     // The scrubber moves time: set it as a user's drag does, by its input event.
     let formed = chain_formed_at(&run);
@@ -381,17 +354,8 @@ fn the_page_in_chromium_draws_the_run_as_its_files_have_it() {
     }
     let marks = state["marks"].as_array().unwrap();
     assert!(marks.iter().any(|m| m["kind"] == "chain_formed"), "{state}");
-
-    // No error on the console, nor caught by the page.
-    let logs = browser.command("POST", "/se/log", Some(json!({ "type": "browser" })));
-    let severe: Vec<&Value> = logs
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|entry| entry["level"] == "SEVERE")
-        .collect();
-    assert!(severe.is_empty(), "console errors: {severe:?}");
-    assert_eq!(state["errors"], json!([]), "{state}");
+    assert_eq!(state["sites"], json!([]), "paper-1 has no task sites");
+    assert_no_errors(&browser, &state);
 
     // The page at the moment of formation.
     let png = browser.command("GET", "/screenshot", None);
@@ -401,6 +365,125 @@ fn the_page_in_chromium_draws_the_run_as_its_files_have_it() {
     let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer-at-formation.png");
     std::fs::write(&shot, &bytes).unwrap();
     eprintln!("screenshot: {}", shot.display());
+}
+
+/// `mrbp view` of the run folder `run`, and a browser on its page once the page is ready.
+fn open_replay(run: &Path, driver: &Path, chromium: &Path) -> (Browser, Reaped) {
+    let mut view = Command::new(env!("CARGO_BIN_EXE_mrbp"))
+        .arg("view")
+        .arg(run)
+        .args(["--address", "127.0.0.1:0"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let address = viewer_address(view.stderr.take().unwrap());
+    let view = Reaped(view);
+    eprintln!("viewer at {address}");
+    let browser = Browser::start(driver, chromium);
+    browser.command(
+        "POST",
+        "/url",
+        Some(json!({ "url": format!("http://{address}/") })),
+    );
+    let started = Instant::now();
+    while browser.script("return !!(window.mrbpViewer && window.mrbpViewer.ready);") != true {
+        let errors = browser.script("return window.mrbpViewer ? window.mrbpViewer.errors : [];");
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "the page never got ready: {errors}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    (browser, view)
+}
+
+/// No error on the browser's console, nor caught by the page (`state`, the page's own).
+fn assert_no_errors(browser: &Browser, state: &Value) {
+    let logs = browser.command("POST", "/se/log", Some(json!({ "type": "browser" })));
+    let severe: Vec<&Value> = logs
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|entry| entry["level"] == "SEVERE")
+        .collect();
+    assert!(severe.is_empty(), "console errors: {severe:?}");
+    assert_eq!(state["errors"], json!([]), "{state}");
+}
+
+/// A run of task sites: the page draws each site where the scenario puts it, rings the robots
+/// staffing them once every site is staffed, and its legend speaks of staffing, not chains.
+#[test]
+fn the_page_draws_the_task_sites_of_a_run_and_who_staffs_them() {
+    let Some((driver, chromium)) = browser() else {
+        eprintln!(
+            "skipped: no Chromium and ChromeDriver here (install the distribution's chromium and chromium-driver packages, as .ci/run does)"
+        );
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let status = Command::new(env!("CARGO_BIN_EXE_mrbp"))
+        .arg("sim")
+        .arg(project_root().join("scenarios/sites/four-sites.toml"))
+        .args(["--duration", "130", "--no-render", "--out"])
+        .arg(&run)
+        .env("MRBP_CACHE_DIR", dir.path().join("cache"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "four-sites is staffed within 130 s");
+    let (browser, _view) = open_replay(&run, &driver, &chromium);
+
+    let text = std::fs::read_to_string(run.join("scenario.toml")).unwrap();
+    let scenario: toml::Table = toml::from_str(&text).unwrap();
+    let expected: Vec<(f64, f64, i64)> = scenario["site"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|site| {
+            let at = site["at"].as_array().unwrap();
+            let coordinate = |v: &toml::Value| v.as_float().unwrap();
+            let need = site["robots"].as_integer().unwrap();
+            (coordinate(&at[0]), coordinate(&at[1]), need)
+        })
+        .collect();
+    assert_eq!(expected.len(), 4, "{text}");
+
+    let staffed = chain_formed_at(&run);
+    browser.script(&format!(
+        "window.mrbpViewer.setTime({staffed}); return null;"
+    ));
+    let state = browser.state();
+    let drawn = state["sites"].as_array().unwrap();
+    assert_eq!(drawn.len(), expected.len(), "{state}");
+    for (site, &(x, y, need)) in drawn.iter().zip(&expected) {
+        assert_eq!(site["x"].as_f64(), Some(x), "{site}");
+        assert_eq!(site["y"].as_f64(), Some(y), "{site}");
+        assert_eq!(site["robots"].as_i64(), Some(need), "{site}");
+        // The hexagon's red at its centre's left, clear of the white T.
+        let (px, py) = (site["px"].as_f64().unwrap(), site["py"].as_f64().unwrap());
+        let pixel = browser.script(&format!(
+            "return Array.from(document.getElementById('map').getContext('2d').getImageData({}, {}, 1, 1).data);",
+            (px - 6.0).round(),
+            py.round()
+        ));
+        assert_eq!(pixel, json!([198, 40, 40, 255]), "site at ({x}, {y})");
+    }
+    let staffing = state["chain"].as_array().expect("every site staffed then");
+    let needed: i64 = expected.iter().map(|s| s.2).sum();
+    assert_eq!(staffing.len() as i64, needed, "{state}");
+    let legend: Vec<&str> = state["legend"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|item| item.as_str().unwrap())
+        .collect();
+    assert!(legend.contains(&"staffing a site"), "{legend:?}");
+    assert!(legend.contains(&"every site staffed"), "{legend:?}");
+    assert!(
+        !legend.iter().any(|item| item.contains("chain")),
+        "{legend:?}"
+    );
+    assert_no_errors(&browser, &state);
 }
 
 fn base64_decode(text: &str) -> Vec<u8> {

@@ -1,5 +1,5 @@
-//! The one JSON document the page draws from (`/data`): the [`Scene`] (map, start, goals,
-//! ranges, lattice, colours) and the run's frames, events and belief samples. A replay reads them
+//! The one JSON document the page draws from (`/data`): the [`Scene`] (map, start, goals or
+//! task sites, ranges, lattice, colours) and the run's frames, events and belief samples. A replay reads them
 //! from a run folder; a live view sends the scene first and the rest in chunks of the same
 //! shape as they happen.
 
@@ -23,6 +23,9 @@ pub struct Scene {
     map: MapLayer,
     start: [f64; 2],
     goals: Vec<[f64; 2]>,
+    /// The task sites of a scenario that has them (then `goals` is empty and the frames'
+    /// `chain` lists the robots staffing them).
+    sites: Vec<SiteMark>,
     sight_range_m: f64,
     radio_range_m: Option<f64>,
     duration_s: f64,
@@ -31,6 +34,13 @@ pub struct Scene {
     colors: Vec<String>,
     /// The lattice, in the order of the belief samples' bytes.
     locations: Vec<[f64; 2]>,
+}
+
+/// A task site: where it is and how many robots it needs.
+#[derive(Debug, Serialize)]
+struct SiteMark {
+    at: [f64; 2],
+    robots: u32,
 }
 
 /// The occupancy grid: `occupied` is base64 of one byte a cell (1 occupied), rows from the
@@ -72,6 +82,12 @@ impl Scene {
             },
             start: [scenario.start.x, scenario.start.y],
             goals: scenario.goals.iter().map(|g| [g.x, g.y]).collect(),
+            sites: (scenario.sites.iter())
+                .map(|s| SiteMark {
+                    at: s.at,
+                    robots: s.robots,
+                })
+                .collect(),
             sight_range_m: scenario.mrbp.sight_range,
             radio_range_m: scenario.radio.range_m,
             duration_s: scenario.duration_s,
@@ -340,6 +356,23 @@ fn parse_frames(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_scene_carries_the_task_sites_of_a_scenario_that_has_them() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let sites = Scenario::load(&root.join("scenarios/sites/four-sites.toml"), None).unwrap();
+        let scene = serde_json::to_value(Scene::new(&sites, "sites", &[], false)).unwrap();
+        let expected: Vec<Value> = (sites.sites.iter())
+            .map(|s| json!({ "at": s.at, "robots": s.robots }))
+            .collect();
+        assert_eq!(expected.len(), 4);
+        assert_eq!(scene["sites"], Value::Array(expected));
+        assert_eq!(scene["goals"], json!([]));
+        let chain = Scenario::load(&root.join("scenarios/paper-1.toml"), None).unwrap();
+        let scene = serde_json::to_value(Scene::new(&chain, "chain", &[], false)).unwrap();
+        assert_eq!(scene["sites"], json!([]));
+        assert_eq!(scene["goals"].as_array().map(Vec::len), Some(1));
+    }
 
     #[test]
     fn poses_become_frames_with_the_chain_and_deaths_of_their_time() {

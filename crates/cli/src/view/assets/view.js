@@ -147,6 +147,7 @@
     const k = Math.max(0, lastAt(run.frames, t));
     const frame = run.frames.length ? run.frames[k] : null;
     const start = toPx(...run.start), goals = run.goals.map((g) => toPx(...g));
+    const sites = run.sites.map((s) => ({ at: s.at, robots: s.robots, px: toPx(...s.at) }));
     const drawn = [];
     if (frame) {
       const n = run.robots;
@@ -165,8 +166,10 @@
           line([posePx(frame.poses[i]), posePx(frame.poses[j])], RADIO, 1, [4, 4]);
         }
       }
-      // The chain of sight of the positions.
-      if (frame.chain) {
+      // The chain of sight of the positions; with task sites, the robots staffing them.
+      if (frame.chain && sites.length) {
+        for (const i of frame.chain) ring(posePx(frame.poses[i]), 11, CHAIN, 3);
+      } else if (frame.chain) {
         for (const links of chainLines(start, goals, frame.chain.map((i) => posePx(frame.poses[i])))) line(links, CHAIN, 4);
       }
       // Allocations.
@@ -189,7 +192,11 @@
     }
     drawPlace(start, "#2e7d32", "start");
     for (const goal of goals) drawPlace(goal, "#c62828", "goal");
-    viewer.drawn = { t, frameT: frame ? frame.t : null, robots: drawn, chain: frame ? frame.chain : null };
+    for (const site of sites) drawSite(site.px, site.robots);
+    viewer.drawn = {
+      t, frameT: frame ? frame.t : null, robots: drawn, chain: frame ? frame.chain : null,
+      sites: sites.map((s) => ({ x: s.at[0], y: s.at[1], robots: s.robots, px: s.px[0], py: s.px[1] })),
+    };
     $("clock").textContent = `${t.toFixed(1)} s`;
     scrubber.value = String(t);
     drawRobotButtons(frame);
@@ -242,6 +249,49 @@
     ctx.fillRect(px - 6, py - 6, 12, 12);
     ctx.font = "12px sans-serif";
     ctx.fillText(label, px + 8, py + 4);
+  }
+
+  function ring([px, py], r, color, width) {
+    ctx.strokeStyle = color;
+    ctx.lineWidth = width;
+    ctx.beginPath();
+    ctx.arc(px, py, r, 0, 2 * Math.PI);
+    ctx.stroke();
+  }
+
+  // A task site as the pictures draw it: a hexagon marked T, with the robots it needs.
+  function drawSite([px, py], robots) {
+    ctx.fillStyle = "#c62828";
+    ctx.beginPath();
+    for (let k = 0; k < 6; k++) {
+      const a = (Math.PI / 3) * k + Math.PI / 6;
+      ctx.lineTo(px + 9 * Math.cos(a), py + 9 * Math.sin(a));
+    }
+    ctx.closePath();
+    ctx.fill();
+    ctx.fillStyle = "#ffffff";
+    ctx.font = "bold 11px sans-serif";
+    ctx.textAlign = "center";
+    ctx.fillText("T", px, py + 4);
+    ctx.textAlign = "start";
+    ctx.fillStyle = "#c62828";
+    ctx.font = "12px sans-serif";
+    ctx.fillText(`needs ${robots}`, px + 11, py + 4);
+  }
+
+  // A run of task sites forms no chain: the legend and the timeline's marks say what its
+  // `chain` means there.
+  function nameTheTask() {
+    if (!run.sites.length) return;
+    MARKS.chain_formed = "every site staffed";
+    MARKS.chain_recovered = "every site staffed again";
+    MARKS.chain_lost = "a site left short";
+    for (const item of document.querySelectorAll("#legend li")) {
+      const swatch = item.querySelector(".chain, .chain_formed, .chain_recovered, .chain_lost");
+      if (!swatch) continue;
+      const kind = swatch.classList.contains("swatch") ? "staffing" : swatch.classList[1];
+      item.lastChild.textContent = kind === "staffing" ? "staffing a site" : MARKS[kind];
+    }
   }
 
   function drawRobotButtons(frame) {
@@ -414,6 +464,8 @@
     frameT: viewer.drawn ? viewer.drawn.frameT : null,
     robots: viewer.drawn ? viewer.drawn.robots : [],
     chain: viewer.drawn ? viewer.drawn.chain : null,
+    sites: viewer.drawn ? viewer.drawn.sites : [],
+    legend: [...document.querySelectorAll("#legend li")].map((li) => li.textContent),
     selected: viewer.selected,
     heatmaps: viewer.heatmaps || [],
     marks: index ? index.marks : [],
@@ -433,6 +485,7 @@
       $("title").textContent = run.title;
       $("status").textContent = run.live ? "live" : `${run.frames.length} frames, ${run.events.length} events, ${run.beliefs.length} belief samples`;
       buildMap();
+      nameTheTask();
       reindex();
       draw();
       if (run.live) followLive();
