@@ -43,7 +43,8 @@ const VIEW_CSS: &str = include_str!("assets/view.css");
 /// Arguments of `mrbp view`.
 #[derive(Debug, clap::Args)]
 pub struct ViewArgs {
-    /// A run folder written by `mrbp sim` (or `launch`, `experiment --keep-runs`).
+    /// A run folder written by `mrbp sim` or `mrbp launch` (or a trial's, under an
+    /// experiment's `trials/`).
     pub run_dir: PathBuf,
     /// The address to serve on; port 0 picks a free one (printed on standard error).
     #[arg(long, default_value = DEFAULT_ADDRESS)]
