@@ -129,6 +129,32 @@ fn five_robot_processes_form_a_chain_on_the_floor() {
     }
 }
 
+/// Task sites over UDP: seven robot processes run the same node over the task-site model and
+/// staff every site (four sites needing six robots), as the simulator's robots do.
+#[test]
+fn seven_robot_processes_staff_the_task_sites() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "sites/four-sites.toml",
+        out.path(),
+        &["--seed", SEED, "--time-scale", "10", "--duration", "200"],
+    );
+    assert_eq!(run["task"], "sites", "{run:#}");
+    assert_eq!(run["success"], true, "the sites were not staffed: {run:#}");
+    // The staff of every site, site by site: as many robots as the sites need.
+    let staff = run["chain"].as_array().expect("the staff at the end");
+    assert_eq!(staff.len(), 1 + 2 + 1 + 2, "{run:#}");
+    let robots = run["robots"].as_array().expect("robots");
+    assert_eq!(robots.len(), 7);
+    for r in robots {
+        assert!(r["pid"].as_u64().is_some_and(|p| p > 0), "{r}");
+        let net = &r["net"];
+        assert!(net["shares_sent"].as_u64().unwrap_or(0) > 0, "{r}");
+        assert!(net["beacons_received"].as_u64().unwrap_or(0) > 0, "{r}");
+    }
+}
+
 /// paper-3 (a chain of three) with the seed every launch test uses: the kill takes a robot of
 /// a chain of three processes, and a chain of processes must stand again.
 #[test]
@@ -506,8 +532,10 @@ fn a_launch_a_robot_could_not_run_is_refused_before_any_process_starts() {
         args.extend_from_slice(extra);
         assert!(!mrbp(&args, Duration::from_secs(30)), "{extra:?}");
     }
+    // CBBA's robot processes bid for a chain's places, and task sites have none.
     let sites = scenario("sites/four-sites.toml");
-    let args = ["launch", sites.to_str().expect("utf-8 path"), "--out", dir];
+    let sites = sites.to_str().expect("utf-8 path");
+    let args = ["launch", sites, "--out", dir, "--method", "cbba"];
     assert!(!mrbp(&args, Duration::from_secs(30)));
 }
 

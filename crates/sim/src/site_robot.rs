@@ -15,7 +15,7 @@
 //! let geometry = ChainOfSight::build(floor(), Point::new(2.0, 10.0), CosParams::default(), None)?;
 //! let sites = vec![Site { at: [10.0, 10.0], robots: 1 }];
 //! let model = Arc::new(TaskSites::new(Arc::new(geometry), sites)?);
-//! let mut robot = SiteRobot::new(RobotId(0), NodeConfig::default(), model, Instant::ZERO, 0.5)?;
+//! let mut robot: SiteRobot<u32> = SiteRobot::new(RobotId(0), NodeConfig::default(), model, Instant::ZERO, 0.5)?;
 //! let pose = Pose::new(4.0, 10.0, 0.0);
 //! // A scan of no beams: it sees nothing in the way.
 //! let scan = LaserScan { angle_min: 0.0, angle_increment: 0.0, range_max: 8.0, ranges: vec![] };
@@ -38,9 +38,10 @@ use crate::sensing::{blocked_locations, BlockedMemory, BLOCKED_HOLD_S};
 use crate::trial::EventKind;
 use crate::world::{LaserScan, Pose};
 
-/// One robot's node over the task sites, and the place it last drove to.
-pub struct SiteRobot {
-    node: Node<TaskSites, u32>,
+/// One robot's node over the task sites, and the place it last drove to; `P` is how its
+/// driver names a sender (a robot index in the simulator, a peer over UDP).
+pub struct SiteRobot<P: Copy + Eq + Ord> {
+    node: Node<TaskSites, P>,
     model: Arc<TaskSites>,
     observe_period_us: u64,
     next_observe_us: u64,
@@ -55,7 +56,7 @@ pub struct SiteRobot {
     events: std::collections::VecDeque<RobotEvent>,
 }
 
-impl SiteRobot {
+impl<P: Copy + Eq + Ord> SiteRobot<P> {
     /// Robot `id` with its node configured by `config`, started at `now`; it hands its node
     /// an observation at most every `observe_period_s`.
     pub fn new(
@@ -155,12 +156,12 @@ impl SiteRobot {
     }
 
     /// The node, for its timers, datagrams and counters.
-    pub fn node(&self) -> &Node<TaskSites, u32> {
+    pub fn node(&self) -> &Node<TaskSites, P> {
         &self.node
     }
 
     /// The node, to drive it.
-    pub fn node_mut(&mut self) -> &mut Node<TaskSites, u32> {
+    pub fn node_mut(&mut self) -> &mut Node<TaskSites, P> {
         &mut self.node
     }
 }

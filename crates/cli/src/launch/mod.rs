@@ -223,9 +223,9 @@ fn refuse_what_no_robot_runs(args: &LaunchArgs, scenario: &Scenario) -> anyhow::
         }
         _ => {}
     }
-    if !scenario.sites.is_empty() {
+    if args.method == Method::Cbba && !scenario.sites.is_empty() {
         bail!(
-            "{}: task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
+            "{}: --method cbba: CBBA's robot processes bid for a chain's places; task sites run CBBA in the simulator (`mrbp sim`, `mrbp experiment`)",
             args.scenario.display()
         );
     }

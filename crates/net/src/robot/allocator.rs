@@ -1,9 +1,11 @@
-//! What allocates a robot process: its MRBP node, or its CBBA agent. Both are sans-IO and
-//! take the same inputs (sensing, datagrams, time); the process drives either the same way.
+//! What allocates a robot process: its MRBP node (over a chain of sight, or over task
+//! sites), or its CBBA agent. All are sans-IO and take the same inputs (sensing, datagrams,
+//! time); the process drives each the same way.
 
 use mrbp_node::{Counters, Destination, Instant, Transmit};
 use mrbp_sim::cbba_robot::CbbaRobot;
 use mrbp_sim::robot::{Robot, RobotEvent};
+use mrbp_sim::site_robot::SiteRobot;
 use mrbp_sim::world::{LaserScan, Pose};
 
 use crate::peer::Peer;
@@ -12,6 +14,8 @@ use crate::peer::Peer;
 pub(super) enum Allocator {
     /// The robot's MRBP node and observation builder.
     Mrbp(Box<Robot<Peer>>),
+    /// The robot's MRBP node over task sites.
+    Sites(Box<SiteRobot<Peer>>),
     /// The robot's CBBA agent. Its bulletins are broadcasts through the world's relay, which
     /// names each sender's robot id (a datagram straight from a socket names no robot and is
     /// dropped; the agent counts the bulletins it refuses); it counts them as the node counts
@@ -29,6 +33,7 @@ impl Allocator {
     pub fn poll_timeout(&self) -> Option<Instant> {
         match self {
             Allocator::Mrbp(robot) => robot.node().poll_timeout(),
+            Allocator::Sites(robot) => robot.node().poll_timeout(),
             Allocator::Cbba { bidder, .. } => {
                 Some(Instant::from_micros(bidder.agent().poll_timeout()))
             }
@@ -39,6 +44,12 @@ impl Allocator {
     pub fn handle_timeout(&mut self, now: Instant) {
         match self {
             Allocator::Mrbp(robot) => {
+                let node = robot.node_mut();
+                if node.poll_timeout().is_some_and(|due| due <= now) {
+                    node.handle_timeout(now);
+                }
+            }
+            Allocator::Sites(robot) => {
                 let node = robot.node_mut();
                 if node.poll_timeout().is_some_and(|due| due <= now) {
                     node.handle_timeout(now);
@@ -60,6 +71,8 @@ impl Allocator {
                     robot.sense(now, pose, goal_seen, scan);
                 }
             }
+            // A site's robot needs no goal.
+            Allocator::Sites(robot) => robot.sense(now, pose, scan),
             Allocator::Cbba { bidder, .. } => bidder.sense(now, pose.position()),
         }
     }
@@ -68,6 +81,7 @@ impl Allocator {
     pub fn handle_datagram(&mut self, now: Instant, from: Peer, bytes: &[u8]) {
         match self {
             Allocator::Mrbp(robot) => robot.node_mut().handle_datagram(now, from, bytes),
+            Allocator::Sites(robot) => robot.node_mut().handle_datagram(now, from, bytes),
             Allocator::Cbba { bidder, .. } => {
                 if let Peer::Robot(j) = from {
                     // A refused bulletin is counted by the agent and changes nothing.
@@ -81,6 +95,7 @@ impl Allocator {
     pub fn poll_transmit(&mut self, now: Instant) -> Option<Transmit<Peer>> {
         match self {
             Allocator::Mrbp(robot) => robot.node_mut().poll_transmit(now),
+            Allocator::Sites(robot) => robot.node_mut().poll_transmit(now),
             Allocator::Cbba { bidder, sent, .. } => {
                 let payload = bidder.agent_mut().poll_transmit(now.as_micros())?;
                 *sent += 1;
@@ -96,6 +111,7 @@ impl Allocator {
     pub fn poll_event(&mut self) -> Option<RobotEvent> {
         match self {
             Allocator::Mrbp(robot) => robot.poll_event(),
+            Allocator::Sites(robot) => robot.poll_event(),
             Allocator::Cbba { bidder, .. } => bidder.poll_target().map(RobotEvent::Target),
         }
     }
@@ -104,6 +120,7 @@ impl Allocator {
     pub fn counters(&self) -> Counters {
         match self {
             Allocator::Mrbp(robot) => robot.node().counters().clone(),
+            Allocator::Sites(robot) => robot.node().counters().clone(),
             Allocator::Cbba { sent, .. } => {
                 let mut counters = Counters::default();
                 counters.shares_sent = *sent;

@@ -12,9 +12,11 @@ use mrbp_node::{Destination, RobotId};
 use mrbp_sim::cbba_robot::CbbaRobot;
 use mrbp_sim::nav::{robots_seen_reusing, NavSpace, Navigator, Route, RouteCache, SeenCache};
 use mrbp_sim::robot::{Robot, RobotEvent};
+use mrbp_sim::site_robot::SiteRobot;
 use mrbp_sim::trial::Method;
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
+use mrbp_sites::TaskSites;
 
 use super::allocator::Allocator;
 use super::direct_radio::DirectRadio;
@@ -64,9 +66,9 @@ pub fn run_robot(
         }
         _ => {}
     }
-    if !scenario.sites.is_empty() {
+    if config.method == Method::Cbba && !scenario.sites.is_empty() {
         return Err(refuse(
-            "task sites run in the simulator only (`mrbp sim`, `mrbp experiment`)",
+            "CBBA's robot processes bid for a chain's places; task sites run CBBA in the simulator (`mrbp sim`, `mrbp experiment`)",
         ));
     }
     let socket = UdpSocket::bind(config.bind).map_err(|source| RobotError::Bind {
@@ -98,6 +100,8 @@ struct RobotProcess {
     team: usize,
     /// CBBA: the places the team bids for (the chain it spans); empty for MRBP.
     cbba_tasks: Vec<mrbp_cos::LocationId>,
+    /// The task sites the robots staff, for a scenario of sites (then no chain is formed).
+    sites: Option<Arc<TaskSites>>,
     /// Direct mode's medium (the scenario's loss and latency, applied by the sender).
     direct: Option<DirectRadio>,
     phase: Phase,
@@ -146,6 +150,10 @@ impl RobotProcess {
             Method::Cbba => chain_the_team_spans(&model, &scenario.goals, scenario.poses.len())?.0,
             _ => Vec::new(),
         };
+        let sites = match scenario.sites.is_empty() {
+            true => None,
+            false => Some(Arc::new(scenario.sites_model(model.clone())?)),
+        };
         let direct = match &config.radio {
             RadioMode::Relay => None,
             RadioMode::Direct { peers } => {
@@ -170,6 +178,7 @@ impl RobotProcess {
             searching: !scenario.goal_known,
             team: scenario.poses.len(),
             cbba_tasks,
+            sites,
             direct,
             phase: Phase::Joining,
             scan: None,
@@ -444,6 +453,12 @@ impl RobotProcess {
                     bidder: Box::new(bidder),
                     sent: 0,
                 })
+            }
+            _ if self.sites.is_some() => {
+                let sites = self.sites.clone().expect("a scenario of sites");
+                let robot =
+                    SiteRobot::new(id, config, sites, now, period_s).map_err(|e| e.to_string())?;
+                Ok(Allocator::Sites(Box::new(robot)))
             }
             _ => {
                 let robot = Robot::new(id, config, self.model.clone(), now, period_s)

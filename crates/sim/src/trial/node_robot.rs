@@ -13,7 +13,7 @@ pub(super) enum NodeRobot {
     /// A chain-of-sight robot.
     Chain(Box<Robot<u32>>),
     /// A robot staffing task sites.
-    Sites(Box<SiteRobot>),
+    Sites(Box<SiteRobot<u32>>),
 }
 
 /// The same call on the node of either kind of robot.
