@@ -140,6 +140,35 @@ fn seven_robot_processes_staff_the_task_sites() {
         out.path(),
         &["--seed", SEED, "--time-scale", "10", "--duration", "200"],
     );
+    assert_sites_staffed(&run, &["shares_sent", "beacons_received"]);
+}
+
+/// CBBA's agents in the robot processes bid for the sites' places, as in the simulator.
+#[test]
+fn seven_cbba_processes_staff_the_task_sites() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let out = tempfile::tempdir().expect("temp dir");
+    let run = launch(
+        "sites/four-sites.toml",
+        out.path(),
+        &[
+            "--method",
+            "cbba",
+            "--seed",
+            SEED,
+            "--time-scale",
+            "10",
+            "--duration",
+            "100",
+        ],
+    );
+    // An agent's bulletins count as shares (it sends no beacons).
+    assert_sites_staffed(&run, &["shares_sent"]);
+}
+
+/// Every site of four-sites staffed at the end of a launch, by seven processes whose every
+/// counter of `talked` is above zero.
+fn assert_sites_staffed(run: &Value, talked: &[&str]) {
     assert_eq!(run["task"], "sites", "{run:#}");
     assert_eq!(run["success"], true, "the sites were not staffed: {run:#}");
     // The staff of every site, site by site: as many robots as the sites need.
@@ -149,9 +178,12 @@ fn seven_robot_processes_staff_the_task_sites() {
     assert_eq!(robots.len(), 7);
     for r in robots {
         assert!(r["pid"].as_u64().is_some_and(|p| p > 0), "{r}");
-        let net = &r["net"];
-        assert!(net["shares_sent"].as_u64().unwrap_or(0) > 0, "{r}");
-        assert!(net["beacons_received"].as_u64().unwrap_or(0) > 0, "{r}");
+        for counter in talked {
+            assert!(
+                r["net"][counter].as_u64().unwrap_or(0) > 0,
+                "{counter}: {r}"
+            );
+        }
     }
 }
 
@@ -532,11 +564,6 @@ fn a_launch_a_robot_could_not_run_is_refused_before_any_process_starts() {
         args.extend_from_slice(extra);
         assert!(!mrbp(&args, Duration::from_secs(30)), "{extra:?}");
     }
-    // CBBA's robot processes bid for a chain's places, and task sites have none.
-    let sites = scenario("sites/four-sites.toml");
-    let sites = sites.to_str().expect("utf-8 path");
-    let args = ["launch", sites, "--out", dir, "--method", "cbba"];
-    assert!(!mrbp(&args, Duration::from_secs(30)));
 }
 
 /// The goal to be found first, over real processes: each robot process searches with its own

@@ -130,7 +130,7 @@ const EXIT_GRACE: Duration = Duration::from_secs(5);
 /// Runs `mrbp launch`.
 pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     let mut scenario = Scenario::load(&args.scenario, args.seed)?;
-    refuse_what_no_robot_runs(&args, &scenario)?;
+    refuse_what_no_robot_runs(&args)?;
     if !args.kill.is_empty() {
         // Checked here, before any process starts; the world checks them again.
         scenario.replace_faults(&args.kill)?;
@@ -210,7 +210,7 @@ struct Launch {
 }
 
 /// What every robot process would refuse, refused before any process starts.
-fn refuse_what_no_robot_runs(args: &LaunchArgs, scenario: &Scenario) -> anyhow::Result<()> {
+fn refuse_what_no_robot_runs(args: &LaunchArgs) -> anyhow::Result<()> {
     match (args.method, args.radio) {
         (Method::Optimal | Method::Greedy, _) => {
             bail!(
@@ -222,12 +222,6 @@ fn refuse_what_no_robot_runs(args: &LaunchArgs, scenario: &Scenario) -> anyhow::
             bail!("--method cbba: CBBA's bulletins name no sender: they travel through the world's relay (--radio relay)")
         }
         _ => {}
-    }
-    if args.method == Method::Cbba && !scenario.sites.is_empty() {
-        bail!(
-            "{}: --method cbba: CBBA's robot processes bid for a chain's places; task sites run CBBA in the simulator (`mrbp sim`, `mrbp experiment`)",
-            args.scenario.display()
-        );
     }
     Ok(())
 }

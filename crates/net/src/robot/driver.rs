@@ -66,11 +66,6 @@ pub fn run_robot(
         }
         _ => {}
     }
-    if config.method == Method::Cbba && !scenario.sites.is_empty() {
-        return Err(refuse(
-            "CBBA's robot processes bid for a chain's places; task sites run CBBA in the simulator (`mrbp sim`, `mrbp experiment`)",
-        ));
-    }
     let socket = UdpSocket::bind(config.bind).map_err(|source| RobotError::Bind {
         addr: config.bind,
         source,
@@ -98,7 +93,8 @@ struct RobotProcess {
     searching: bool,
     /// Robots in the team.
     team: usize,
-    /// CBBA: the places the team bids for (the chain it spans); empty for MRBP.
+    /// CBBA: the places the team bids for (the chain it spans, or the sites' places); empty
+    /// for MRBP.
     cbba_tasks: Vec<mrbp_cos::LocationId>,
     /// The task sites the robots staff, for a scenario of sites (then no chain is formed).
     sites: Option<Arc<TaskSites>>,
@@ -146,13 +142,18 @@ impl RobotProcess {
             ..params.node_config(seed)
         };
         node_config.validate()?;
-        let cbba_tasks = match config.method {
-            Method::Cbba => chain_the_team_spans(&model, &scenario.goals, scenario.poses.len())?.0,
-            _ => Vec::new(),
-        };
         let sites = match scenario.sites.is_empty() {
             true => None,
             false => Some(Arc::new(scenario.sites_model(model.clone())?)),
+        };
+        // CBBA's tasks, as the simulator's: the places of the chain the team spans, or of
+        // every site.
+        let cbba_tasks = match (config.method, &sites) {
+            (Method::Cbba, Some(sites)) => sites.staffing_places(),
+            (Method::Cbba, None) => {
+                chain_the_team_spans(&model, &scenario.goals, scenario.poses.len())?.0
+            }
+            _ => Vec::new(),
         };
         let direct = match &config.radio {
             RadioMode::Relay => None,
