@@ -49,7 +49,9 @@ fn mrbp(args: &[&str], limit: Duration) -> bool {
 /// node and navigation code, forms the chain within 10 s and re-forms it after the cut-vertex
 /// kill (seeds 5, 7 and 9 do; the faithful model does not on every seed, see docs/model.md, section 9).
 /// These tests are about the processes and the sockets, so they take a seed the model
-/// handles and leave the model's statistics to the experiment suites.
+/// handles and leave the model's statistics to the experiment suites. The task-site tests
+/// took it as it was, before their outcome was known (the simulator staffs four-sites with it
+/// at 54.9 s; MRBP's processes at about the same time, CBBA's at 28 s).
 const SEED: &str = "9";
 
 fn launch(scenario_name: &str, out: &Path, extra: &[&str]) -> Value {
@@ -140,7 +142,7 @@ fn seven_robot_processes_staff_the_task_sites() {
         out.path(),
         &["--seed", SEED, "--time-scale", "10", "--duration", "200"],
     );
-    assert_sites_staffed(&run, &["shares_sent", "beacons_received"]);
+    assert_sites_staffed(&run, &["advice_sent", "beacons_received"]);
 }
 
 /// CBBA's agents in the robot processes bid for the sites' places, as in the simulator.
@@ -166,13 +168,14 @@ fn seven_cbba_processes_staff_the_task_sites() {
     assert_sites_staffed(&run, &["shares_sent"]);
 }
 
-/// Every site of four-sites staffed at the end of a launch, by seven processes whose every
-/// counter of `talked` is above zero.
+/// Every site of four-sites staffed by a launch (standing its hold) and still at the end,
+/// by seven processes whose every counter of `talked` is above zero.
 fn assert_sites_staffed(run: &Value, talked: &[&str]) {
     assert_eq!(run["task"], "sites", "{run:#}");
     assert_eq!(run["success"], true, "the sites were not staffed: {run:#}");
-    // The staff of every site, site by site: as many robots as the sites need.
-    let staff = run["chain"].as_array().expect("the staff at the end");
+    assert_eq!(run["chain_at_end"], true, "staffed, then left: {run:#}");
+    // The staff when every site was first staffed, site by site: the robots they need.
+    let staff = run["chain"].as_array().expect("the staff at formation");
     assert_eq!(staff.len(), 1 + 2 + 1 + 2, "{run:#}");
     let robots = run["robots"].as_array().expect("robots");
     assert_eq!(robots.len(), 7);
@@ -564,6 +567,24 @@ fn a_launch_a_robot_could_not_run_is_refused_before_any_process_starts() {
         args.extend_from_slice(extra);
         assert!(!mrbp(&args, Duration::from_secs(30)), "{extra:?}");
     }
+    // Five robots cannot stand 0.8 m apart within a metre of one point: refused, naming the
+    // site, before any robot process would fail on it.
+    let floor = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/floor.yaml");
+    let crowded = out.path().join("crowded.toml");
+    let text = format!(
+        "map = {:?}\nstart = [2.0, 10.0]\nduration_s = 60\n\n[team]\nrobots = 6\n\n[[site]]\nat = [20.0, 10.0]\nrobots = 5\n",
+        floor.to_str().expect("utf-8")
+    );
+    std::fs::write(&crowded, text).expect("written");
+    let output = Command::new(env!("CARGO_BIN_EXE_mrbp"))
+        .args(["launch", crowded.to_str().expect("utf-8"), "--out", dir])
+        .env("MRBP_CACHE_DIR", cache_dir())
+        .output()
+        .expect("mrbp runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "{stderr}");
+    assert!(stderr.contains("site[0]"), "{stderr}");
+    assert!(!Path::new(dir).join("robot-0.log").exists(), "{stderr}");
 }
 
 /// The goal to be found first, over real processes: each robot process searches with its own

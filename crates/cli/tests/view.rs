@@ -26,10 +26,15 @@ impl Drop for Reaped {
 
 /// `mrbp sim` of paper-1 for 70 s (the chain forms at about 51 s) into `out`.
 fn simulate(out: &Path, extra: &[&str]) -> Command {
+    simulate_scenario("paper-1.toml", "70", out, extra)
+}
+
+/// `mrbp sim` of the shipped scenario `name` for `duration` seconds into `out`.
+fn simulate_scenario(name: &str, duration: &str, out: &Path, extra: &[&str]) -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_mrbp"));
     cmd.arg("sim")
-        .arg(project_root().join("scenarios/paper-1.toml"))
-        .args(["--duration", "70", "--out"])
+        .arg(project_root().join("scenarios").join(name))
+        .args(["--duration", duration, "--out"])
         .arg(out)
         .args(extra)
         .env("MRBP_CACHE_DIR", out.join("cache"));
@@ -267,7 +272,7 @@ fn chain_formed_at(dir: &Path) -> f64 {
         .map(|line| serde_json::from_str::<Value>(line).unwrap())
         .find(|e| e["event"] == "chain_formed")
         .and_then(|e| e["t"].as_f64())
-        .expect("the chain forms in 70 s of paper-1")
+        .unwrap_or_else(|| panic!("{}: no chain_formed event", dir.display()))
 }
 
 #[test]
@@ -422,12 +427,7 @@ fn the_page_draws_the_task_sites_of_a_run_and_who_staffs_them() {
     };
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
-    let status = Command::new(env!("CARGO_BIN_EXE_mrbp"))
-        .arg("sim")
-        .arg(project_root().join("scenarios/sites/four-sites.toml"))
-        .args(["--duration", "130", "--no-render", "--out"])
-        .arg(&run)
-        .env("MRBP_CACHE_DIR", dir.path().join("cache"))
+    let status = simulate_scenario("sites/four-sites.toml", "130", &run, &["--no-render"])
         .status()
         .unwrap();
     assert!(status.success(), "four-sites is staffed within 130 s");
@@ -471,6 +471,30 @@ fn the_page_draws_the_task_sites_of_a_run_and_who_staffs_them() {
     let staffing = state["chain"].as_array().expect("every site staffed then");
     let needed: i64 = expected.iter().map(|s| s.2).sum();
     assert_eq!(staffing.len() as i64, needed, "{state}");
+    // A ring round each of them, in the chain's blue on the canvas at the four points of
+    // the compass (the rings are drawn last, over everything).
+    let rings = state["rings"].as_array().unwrap();
+    let mut ringed: Vec<&Value> = rings.iter().map(|r| &r["id"]).collect();
+    let mut staff: Vec<&Value> = staffing.iter().collect();
+    ringed.sort_by_key(|v| v.as_u64());
+    staff.sort_by_key(|v| v.as_u64());
+    assert_eq!(ringed, staff, "{state}");
+    for ring in rings {
+        let at = |k: &str| ring[k].as_f64().unwrap();
+        let (px, py, r) = (at("px"), at("py"), at("r"));
+        let blue = [(r, 0.0), (-r, 0.0), (0.0, r), (0.0, -r)]
+            .iter()
+            .filter(|(dx, dy)| {
+                let pixel = browser.script(&format!(
+                    "return Array.from(document.getElementById('map').getContext('2d').getImageData({}, {}, 1, 1).data);",
+                    (px + dx).round(),
+                    (py + dy).round()
+                ));
+                pixel == json!([21, 101, 192, 255])
+            })
+            .count();
+        assert_eq!(blue, 4, "ring {ring}: {blue} of 4 points blue");
+    }
     let legend: Vec<&str> = state["legend"]
         .as_array()
         .unwrap()

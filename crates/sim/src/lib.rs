@@ -20,6 +20,7 @@ pub mod cbba_robot;
 pub mod experiment;
 mod fault;
 pub mod nav;
+pub mod node_robot;
 mod params;
 mod plan_in_place;
 pub mod radio;

@@ -69,8 +69,9 @@ pub enum Variant {
     /// The first-specified model with the parameters tuned to hold the chain (see [`MrbpParams::tuned`]).
     #[default]
     Tuned,
-    /// The tuned parameters with the paper's broadcast advice: no chain rule (the default
-    /// before the chain rules; see [`MrbpParams::broadcast`]).
+    /// The paper's parameters with `sigma_goal_m` 0.25 and the tuned navigation: the paper's
+    /// broadcast advice, no chain rule, the geodesic psi target (the defaults before the
+    /// chain rules; see [`MrbpParams::broadcast`]).
     Broadcast,
 }
 
@@ -231,8 +232,9 @@ impl MrbpParams {
         }
     }
 
-    /// The tuned parameters without the chain rules: every robot advises a random
-    /// neighbour and multiplies all advice it holds, as in the paper.
+    /// The paper's parameters with `sigma_goal_m` 0.25 (and, by its variant, the tuned
+    /// navigation): every robot advises a random neighbour and multiplies all advice it
+    /// holds, as in the paper, with no chain rule and the geodesic psi target.
     pub fn broadcast() -> Self {
         Self {
             variant: Variant::Broadcast,

@@ -285,7 +285,7 @@ impl<'a> Planner<'a> {
 }
 
 /// What a node believes now, for the paper's Fig. 4.
-pub(crate) fn snapshot(node: &Node<ChainOfSight, u32>) -> BeliefSnapshot {
+pub(crate) fn snapshot<P: Copy + Eq + Ord>(node: &Node<ChainOfSight, P>) -> BeliefSnapshot {
     BeliefSnapshot {
         robot: node.id().0,
         local_evidence: node

@@ -392,6 +392,17 @@ impl Scenario {
         Ok(model)
     }
 
+    /// The node configuration of robot `robot`: [`MrbpParams::site_node_config`] for a
+    /// scenario of task sites, [`MrbpParams::node_config`] for a chain, each seeded from
+    /// the scenario's seed and the robot.
+    pub fn node_config(&self, robot: u32) -> mrbp_node::NodeConfig {
+        let seed = crate::derive_seed(self.seed, "node", u64::from(robot));
+        match self.sites.is_empty() {
+            true => self.mrbp.node_config(seed),
+            false => self.mrbp.site_node_config(seed),
+        }
+    }
+
     /// The task-site model of a scenario with `[[site]]` tables, on `geometry` (its
     /// [`model`](Self::model)); an error names the site that has no room for its robots.
     pub fn sites_model(&self, geometry: Arc<ChainOfSight>) -> Result<TaskSites, ScenarioError> {

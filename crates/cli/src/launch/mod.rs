@@ -137,8 +137,12 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<ExitCode> {
     }
     let dir = RunDir::create(&args.out)?;
     let cache = dir.cache_dir();
-    // Build (or check) the psi cache once, so the processes only read it.
-    scenario.model(Some(&cache))?;
+    // Build (or check) the psi cache once, so the processes only read it; and the task
+    // sites, so that a site with no room for its robots is refused here, not in every robot.
+    let model = scenario.model(Some(&cache))?;
+    if !scenario.sites.is_empty() {
+        scenario.sites_model(std::sync::Arc::new(model))?;
+    }
     let n = scenario.poses.len();
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let mut children = Children::new();

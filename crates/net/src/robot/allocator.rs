@@ -4,18 +4,16 @@
 
 use mrbp_node::{Counters, Destination, Instant, Transmit};
 use mrbp_sim::cbba_robot::CbbaRobot;
-use mrbp_sim::robot::{Robot, RobotEvent};
-use mrbp_sim::site_robot::SiteRobot;
+use mrbp_sim::node_robot::NodeRobot;
+use mrbp_sim::robot::RobotEvent;
 use mrbp_sim::world::{LaserScan, Pose};
 
 use crate::peer::Peer;
 
 /// A robot process's allocator.
 pub(super) enum Allocator {
-    /// The robot's MRBP node and observation builder.
-    Mrbp(Box<Robot<Peer>>),
-    /// The robot's MRBP node over task sites.
-    Sites(Box<SiteRobot<Peer>>),
+    /// The robot's MRBP node and observation builder, for either problem.
+    Mrbp(Box<NodeRobot<Peer>>),
     /// The robot's CBBA agent. Its bulletins are broadcasts through the world's relay, which
     /// names each sender's robot id (a datagram straight from a socket names no robot and is
     /// dropped; the agent counts the bulletins it refuses); it counts them as the node counts
@@ -32,8 +30,7 @@ impl Allocator {
     /// When the allocator's next timer is due.
     pub fn poll_timeout(&self) -> Option<Instant> {
         match self {
-            Allocator::Mrbp(robot) => robot.node().poll_timeout(),
-            Allocator::Sites(robot) => robot.node().poll_timeout(),
+            Allocator::Mrbp(robot) => robot.poll_timeout(),
             Allocator::Cbba { bidder, .. } => {
                 Some(Instant::from_micros(bidder.agent().poll_timeout()))
             }
@@ -43,18 +40,7 @@ impl Allocator {
     /// Runs the timers due at `now`.
     pub fn handle_timeout(&mut self, now: Instant) {
         match self {
-            Allocator::Mrbp(robot) => {
-                let node = robot.node_mut();
-                if node.poll_timeout().is_some_and(|due| due <= now) {
-                    node.handle_timeout(now);
-                }
-            }
-            Allocator::Sites(robot) => {
-                let node = robot.node_mut();
-                if node.poll_timeout().is_some_and(|due| due <= now) {
-                    node.handle_timeout(now);
-                }
-            }
+            Allocator::Mrbp(robot) => robot.handle_timeout_if_due(now),
             Allocator::Cbba { bidder, .. } => {
                 if bidder.agent().poll_timeout() <= now.as_micros() {
                     bidder.agent_mut().handle_timeout(now.as_micros());
@@ -71,8 +57,6 @@ impl Allocator {
                     robot.sense(now, pose, goal_seen, scan);
                 }
             }
-            // A site's robot needs no goal.
-            Allocator::Sites(robot) => robot.sense(now, pose, scan),
             Allocator::Cbba { bidder, .. } => bidder.sense(now, pose.position()),
         }
     }
@@ -80,8 +64,7 @@ impl Allocator {
     /// A datagram from `from`. A CBBA bulletin is taken only from a robot the relay names.
     pub fn handle_datagram(&mut self, now: Instant, from: Peer, bytes: &[u8]) {
         match self {
-            Allocator::Mrbp(robot) => robot.node_mut().handle_datagram(now, from, bytes),
-            Allocator::Sites(robot) => robot.node_mut().handle_datagram(now, from, bytes),
+            Allocator::Mrbp(robot) => robot.handle_datagram(now, from, bytes),
             Allocator::Cbba { bidder, .. } => {
                 if let Peer::Robot(j) = from {
                     // A refused bulletin is counted by the agent and changes nothing.
@@ -94,8 +77,7 @@ impl Allocator {
     /// What the allocator sends now.
     pub fn poll_transmit(&mut self, now: Instant) -> Option<Transmit<Peer>> {
         match self {
-            Allocator::Mrbp(robot) => robot.node_mut().poll_transmit(now),
-            Allocator::Sites(robot) => robot.node_mut().poll_transmit(now),
+            Allocator::Mrbp(robot) => robot.poll_transmit(now),
             Allocator::Cbba { bidder, sent, .. } => {
                 let payload = bidder.agent_mut().poll_transmit(now.as_micros())?;
                 *sent += 1;
@@ -111,7 +93,6 @@ impl Allocator {
     pub fn poll_event(&mut self) -> Option<RobotEvent> {
         match self {
             Allocator::Mrbp(robot) => robot.poll_event(),
-            Allocator::Sites(robot) => robot.poll_event(),
             Allocator::Cbba { bidder, .. } => bidder.poll_target().map(RobotEvent::Target),
         }
     }
@@ -119,8 +100,7 @@ impl Allocator {
     /// The counters the world adds up: the node's, or the agent's bulletins as shares.
     pub fn counters(&self) -> Counters {
         match self {
-            Allocator::Mrbp(robot) => robot.node().counters().clone(),
-            Allocator::Sites(robot) => robot.node().counters().clone(),
+            Allocator::Mrbp(robot) => robot.counters().clone(),
             Allocator::Cbba { sent, .. } => {
                 let mut counters = Counters::default();
                 counters.shares_sent = *sent;

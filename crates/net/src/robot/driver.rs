@@ -11,8 +11,8 @@ use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
 use mrbp_sim::cbba_robot::CbbaRobot;
 use mrbp_sim::nav::{robots_seen_reusing, NavSpace, Navigator, Route, RouteCache, SeenCache};
-use mrbp_sim::robot::{Robot, RobotEvent};
-use mrbp_sim::site_robot::SiteRobot;
+use mrbp_sim::node_robot::NodeRobot;
+use mrbp_sim::robot::RobotEvent;
 use mrbp_sim::trial::Method;
 use mrbp_sim::world::{LaserScan, Pose};
 use mrbp_sim::{derive_seed, Scenario};
@@ -135,16 +135,19 @@ impl RobotProcess {
             Arc::new(params.nav_free_space(&scenario.map)),
             nav.wall_cost,
         );
-        let seed = derive_seed(scenario.seed, "node", u64::from(config.id));
+        // The simulator's configuration of this robot (a chain's, or a site's), sealed with
+        // the team's key in this process's epoch.
         let node_config = mrbp_node::NodeConfig {
             team_key: config.team_key,
             epoch: config.epoch,
-            ..params.node_config(seed)
+            ..scenario.node_config(config.id)
         };
         node_config.validate()?;
         let sites = match scenario.sites.is_empty() {
             true => None,
-            false => Some(Arc::new(scenario.sites_model(model.clone())?)),
+            false => Some(Arc::new(
+                (scenario.sites_model(model.clone())).map_err(RobotError::Sites)?,
+            )),
         };
         // CBBA's tasks, as the simulator's: the places of the chain the team spans, or of
         // every site.
@@ -455,20 +458,17 @@ impl RobotProcess {
                     sent: 0,
                 })
             }
-            _ if self.sites.is_some() => {
-                let sites = self.sites.clone().expect("a scenario of sites");
-                let robot =
-                    SiteRobot::new(id, config, sites, now, period_s).map_err(|e| e.to_string())?;
-                Ok(Allocator::Sites(Box::new(robot)))
-            }
             _ => {
-                let robot = Robot::new(id, config, self.model.clone(), now, period_s)
-                    .map_err(|e| e.to_string())?;
-                let robot = if self.searching {
-                    robot.searching()
-                } else {
-                    robot
-                };
+                let robot = NodeRobot::new(
+                    &self.model,
+                    self.sites.as_ref(),
+                    self.searching,
+                    id.0,
+                    config,
+                    now,
+                    period_s,
+                )
+                .map_err(|e| e.to_string())?;
                 Ok(Allocator::Mrbp(Box::new(robot)))
             }
         }

@@ -111,8 +111,8 @@ pub enum RobotError {
         reason: &'static str,
     },
     /// The scenario's task sites cannot be set up on its floor.
-    #[error("{0}")]
-    Scenario(#[from] mrbp_sim::ScenarioError),
+    #[error("task sites: {0}")]
+    Sites(mrbp_sim::ScenarioError),
     /// CBBA's team has no chain to bid for.
     #[error("CBBA's tasks: {0}")]
     Tasks(#[from] mrbp_cos::AssignmentError),

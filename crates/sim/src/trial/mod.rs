@@ -17,7 +17,6 @@ mod chain_watch;
 mod kills;
 mod measurement;
 mod method;
-mod node_robot;
 mod record;
 mod report;
 mod runner;

@@ -6,22 +6,21 @@ use std::sync::Arc;
 
 use mrbp_cbba::AgentConfig;
 use mrbp_cos::{chain_the_team_spans, AssignmentError, ChainOfSight, Clearance, FreeSpace, Point};
-use mrbp_node::{ConfigError, Destination, Instant, RobotId};
+use mrbp_node::{ConfigError, Destination, Instant};
 use thiserror::Error;
 
-use super::node_robot::NodeRobot;
 use super::{
     BaselinePlan, BeliefFrame, Counts, EventKind, Frame, Measurement, Method, Records, RunEvent,
     RunReport, SAMPLE_PERIOD_S,
 };
+use crate::node_robot::NodeRobot;
 
 use crate::cbba_robot::CbbaRobot;
 use crate::nav::Fleet;
 use crate::plan_in_place::BeliefSnapshot;
 use crate::radio::{self, Radio, RadioError};
-use crate::robot::{Robot, RobotEvent};
+use crate::robot::RobotEvent;
 use crate::seed::derive_seed;
-use crate::site_robot::SiteRobot;
 use crate::world::{RayCaster, World, WorldError};
 use crate::{Scenario, ScenarioError};
 use mrbp_sites::TaskSites;
@@ -145,7 +144,7 @@ struct Trial<'a> {
     fleet: Fleet,
     radio: Radio,
     /// Every robot's node and observation builder (none unless the method is MRBP).
-    robots: Vec<NodeRobot>,
+    robots: Vec<NodeRobot<u32>>,
     /// Every robot's CBBA agent (none unless the method is CBBA).
     bidders: Vec<CbbaRobot>,
     messages: u64,
@@ -430,7 +429,7 @@ impl<'a> Trial<'a> {
         self.counts.datagrams_dropped_by_nodes = self
             .robots
             .iter()
-            .map(NodeRobot::dropped_total)
+            .map(|robot| robot.counters().dropped_total())
             .chain(self.bidders.iter().map(|b| b.agent().counters().refused))
             .sum();
         let (mut report, records) = self.measurement.finish(
@@ -462,24 +461,12 @@ fn node_robots(
     sites: Option<&Arc<TaskSites>>,
     options: &TrialOptions,
     t0: Instant,
-) -> Result<Vec<NodeRobot>, ConfigError> {
-    let params = &scenario.mrbp;
-    let period = options.observe_period_s;
-    (0..scenario.poses.len())
+) -> Result<Vec<NodeRobot<u32>>, ConfigError> {
+    let (period, searching) = (options.observe_period_s, !scenario.goal_known);
+    (0..scenario.poses.len() as u32)
         .map(|i| {
-            let seed = derive_seed(scenario.seed, "node", i as u64);
-            let id = RobotId(i as u32);
-            if let Some(sites) = sites {
-                let config = params.site_node_config(seed);
-                let robot = SiteRobot::new(id, config, sites.clone(), t0, period)?;
-                return Ok(NodeRobot::Sites(Box::new(robot)));
-            }
-            let robot = Robot::new(id, params.node_config(seed), model.clone(), t0, period)?;
-            Ok(NodeRobot::Chain(Box::new(if scenario.goal_known {
-                robot
-            } else {
-                robot.searching()
-            })))
+            let config = scenario.node_config(i);
+            NodeRobot::new(model, sites, searching, i, config, t0, period)
         })
         .collect()
 }

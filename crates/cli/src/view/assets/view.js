@@ -148,7 +148,7 @@
     const frame = run.frames.length ? run.frames[k] : null;
     const start = toPx(...run.start), goals = run.goals.map((g) => toPx(...g));
     const sites = run.sites.map((s) => ({ at: s.at, robots: s.robots, px: toPx(...s.at) }));
-    const drawn = [];
+    const drawn = [], rings = [];
     if (frame) {
       const n = run.robots;
       // Paths so far.
@@ -166,9 +166,13 @@
           line([posePx(frame.poses[i]), posePx(frame.poses[j])], RADIO, 1, [4, 4]);
         }
       }
-      // The chain of sight of the positions; with task sites, the robots staffing them.
+      // The chain of sight of the positions; with task sites, a ring round each robot
+      // staffing them (clear of its body and heading), drawn last.
       if (frame.chain && sites.length) {
-        for (const i of frame.chain) ring(posePx(frame.poses[i]), 11, CHAIN, 3);
+        for (const i of frame.chain) {
+          const [px, py] = posePx(frame.poses[i]);
+          rings.push({ id: i, px, py, r: 2.2 * robotRadius() });
+        }
       } else if (frame.chain) {
         for (const links of chainLines(start, goals, frame.chain.map((i) => posePx(frame.poses[i])))) line(links, CHAIN, 4);
       }
@@ -193,9 +197,12 @@
     drawPlace(start, "#2e7d32", "start");
     for (const goal of goals) drawPlace(goal, "#c62828", "goal");
     for (const site of sites) drawSite(site.px, site.robots);
+    // Over the sites' marks, which a robot on staff stands beside.
+    for (const { px, py, r } of rings) ring([px, py], r, CHAIN, 3);
     viewer.drawn = {
       t, frameT: frame ? frame.t : null, robots: drawn, chain: frame ? frame.chain : null,
       sites: sites.map((s) => ({ x: s.at[0], y: s.at[1], robots: s.robots, px: s.px[0], py: s.px[1] })),
+      rings,
     };
     $("clock").textContent = `${t.toFixed(1)} s`;
     scrubber.value = String(t);
@@ -224,8 +231,11 @@
     });
   }
 
+  // A robot's body on the canvas: its 0.25 m, and never under 5 pixels.
+  const robotRadius = () => Math.max(5, 0.25 * scale);
+
   function drawRobot(i, px, py, theta, alive) {
-    const r = Math.max(5, 0.25 * scale);
+    const r = robotRadius();
     ctx.fillStyle = alive ? run.colors[i] : "#9e9e9e";
     ctx.beginPath();
     ctx.arc(px, py, r, 0, 2 * Math.PI);
@@ -291,6 +301,8 @@
       if (!swatch) continue;
       const kind = swatch.classList.contains("swatch") ? "staffing" : swatch.classList[1];
       item.lastChild.textContent = kind === "staffing" ? "staffing a site" : MARKS[kind];
+      // The map rings the robots staffing sites: so does the legend.
+      if (kind === "staffing") swatch.classList.replace("chain", "ring");
     }
   }
 
@@ -325,7 +337,11 @@
     const samples = index.beliefs[i];
     const b = samples[lastAt(samples, t)];
     if (!b) {
-      box.textContent = run.beliefs.length ? "no belief sampled yet" : "this run recorded no beliefs (mrbp sim records them unless run with --no-render; over UDP they stay in the robots' processes)";
+      box.textContent = run.beliefs.length
+        ? "no belief sampled yet"
+        : run.sites.length
+          ? "a robot staffing sites believes over the sites, not over the floor's locations: nothing to draw on the map"
+          : "this run recorded no beliefs (mrbp sim records them unless run with --no-render; over UDP they stay in the robots' processes)";
       $("mind-time").textContent = "";
       return;
     }
@@ -465,6 +481,7 @@
     robots: viewer.drawn ? viewer.drawn.robots : [],
     chain: viewer.drawn ? viewer.drawn.chain : null,
     sites: viewer.drawn ? viewer.drawn.sites : [],
+    rings: viewer.drawn ? viewer.drawn.rings : [],
     legend: [...document.querySelectorAll("#legend li")].map((li) => li.textContent),
     selected: viewer.selected,
     heatmaps: viewer.heatmaps || [],
@@ -486,6 +503,7 @@
       $("status").textContent = run.live ? "live" : `${run.frames.length} frames, ${run.events.length} events, ${run.beliefs.length} belief samples`;
       buildMap();
       nameTheTask();
+      $("map").setAttribute("aria-label", run.sites.length ? "the floor, the robots and the task sites" : "the floor, the robots and the chain");
       reindex();
       draw();
       if (run.live) followLive();
