@@ -163,6 +163,17 @@ fn browser() -> Option<(PathBuf, PathBuf)> {
     Some((driver, chromium))
 }
 
+/// [`browser`], or `None` after saying on standard error that the test skips and why.
+fn browser_or_skip() -> Option<(PathBuf, PathBuf)> {
+    let found = browser();
+    if found.is_none() {
+        eprintln!(
+            "skipped: no Chromium and ChromeDriver here (install the distribution's chromium and chromium-driver packages, as .ci/run does)"
+        );
+    }
+    found
+}
+
 /// A WebDriver session.
 struct Browser {
     driver: String,
@@ -277,10 +288,7 @@ fn chain_formed_at(dir: &Path) -> f64 {
 
 #[test]
 fn the_page_in_chromium_draws_the_run_as_its_files_have_it() {
-    let Some((driver, chromium)) = browser() else {
-        eprintln!(
-            "skipped: no Chromium and ChromeDriver here (install the distribution's chromium and chromium-driver packages, as .ci/run does)"
-        );
+    let Some((driver, chromium)) = browser_or_skip() else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -419,10 +427,7 @@ fn assert_no_errors(browser: &Browser, state: &Value) {
 /// staffing them once every site is staffed, and its legend speaks of staffing, not chains.
 #[test]
 fn the_page_draws_the_task_sites_of_a_run_and_who_staffs_them() {
-    let Some((driver, chromium)) = browser() else {
-        eprintln!(
-            "skipped: no Chromium and ChromeDriver here (install the distribution's chromium and chromium-driver packages, as .ci/run does)"
-        );
+    let Some((driver, chromium)) = browser_or_skip() else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

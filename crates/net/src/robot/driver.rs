@@ -76,6 +76,47 @@ pub fn run_robot(
     Ok(robot.status())
 }
 
+/// What the robot allocates over besides its chain-of-sight model: the task sites of a
+/// scenario of sites, and CBBA's tasks as the simulator's agents have them (the places of the
+/// chain the team spans, or of every site; none for MRBP).
+fn allocation_tasks(
+    scenario: &Scenario,
+    model: &Arc<ChainOfSight>,
+    method: Method,
+) -> Result<(Option<Arc<TaskSites>>, Vec<mrbp_cos::LocationId>), RobotError> {
+    let sites = match scenario.sites.is_empty() {
+        true => None,
+        false => Some(Arc::new(
+            (scenario.sites_model(model.clone())).map_err(RobotError::Sites)?,
+        )),
+    };
+    let cbba_tasks = match (method, &sites) {
+        (Method::Cbba, Some(sites)) => sites.staffing_places(),
+        (Method::Cbba, None) => {
+            chain_the_team_spans(model, &scenario.goals, scenario.poses.len())?.0
+        }
+        _ => Vec::new(),
+    };
+    Ok((sites, cbba_tasks))
+}
+
+/// Direct mode's medium for robot `config.id` (the scenario's loss and latency, applied by
+/// the sender); `None` in relay mode.
+fn direct_radio(
+    scenario: &Scenario,
+    config: &RobotConfig,
+) -> Result<Option<DirectRadio>, RobotError> {
+    match &config.radio {
+        RadioMode::Relay => Ok(None),
+        RadioMode::Direct { peers } => {
+            let seed = derive_seed(scenario.seed, "direct-radio", u64::from(config.id));
+            let me = config.id as usize;
+            let radio = DirectRadio::new(scenario.radio.clone(), peers.clone(), me, seed)?;
+            Ok(Some(radio))
+        }
+    }
+}
+
 /// One robot process's state.
 struct RobotProcess {
     config: RobotConfig,
@@ -143,34 +184,8 @@ impl RobotProcess {
             ..scenario.node_config(config.id)
         };
         node_config.validate()?;
-        let sites = match scenario.sites.is_empty() {
-            true => None,
-            false => Some(Arc::new(
-                (scenario.sites_model(model.clone())).map_err(RobotError::Sites)?,
-            )),
-        };
-        // CBBA's tasks, as the simulator's: the places of the chain the team spans, or of
-        // every site.
-        let cbba_tasks = match (config.method, &sites) {
-            (Method::Cbba, Some(sites)) => sites.staffing_places(),
-            (Method::Cbba, None) => {
-                chain_the_team_spans(&model, &scenario.goals, scenario.poses.len())?.0
-            }
-            _ => Vec::new(),
-        };
-        let direct = match &config.radio {
-            RadioMode::Relay => None,
-            RadioMode::Direct { peers } => {
-                let seed = derive_seed(scenario.seed, "direct-radio", u64::from(config.id));
-                let me = config.id as usize;
-                Some(DirectRadio::new(
-                    scenario.radio.clone(),
-                    peers.clone(),
-                    me,
-                    seed,
-                )?)
-            }
-        };
+        let (sites, cbba_tasks) = allocation_tasks(scenario, &model, config.method)?;
+        let direct = direct_radio(scenario, &config)?;
         Ok(Self {
             link: Link::new(config.team_key.map(TeamKey::new), config.epoch),
             world_window: None,
