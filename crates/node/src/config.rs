@@ -51,6 +51,10 @@ pub struct NodeConfig {
     pub max_senders: usize,
     /// How advice folds the sender's states (Eq. 2): the paper's sum, or max-product.
     pub inference: Inference,
+    /// How many robots the team has, when the node knows it: no chain has more stages than
+    /// robots, so a predecessor must declare a stage below it. `None`: the bound is twice the
+    /// robots this node has heard.
+    pub team_size: Option<u32>,
 }
 
 impl Default for NodeConfig {
@@ -71,6 +75,7 @@ impl Default for NodeConfig {
             seed: 0,
             max_senders: 1024,
             inference: Inference::SumProduct,
+            team_size: None,
         }
     }
 }

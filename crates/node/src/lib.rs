@@ -61,6 +61,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod beacon_loss;
 mod config;
 mod counters;
 mod event;
@@ -76,12 +77,13 @@ pub mod wire;
 #[cfg(feature = "testing")]
 pub mod testing;
 
+pub use beacon_loss::BeaconLoss;
 pub use config::{ConfigError, NodeConfig, MIN_BUDGET};
 pub use counters::{Counters, DropReason};
 pub use event::Event;
 pub use node::Node;
 pub use robot_id::RobotId;
 pub use role::Role;
-pub use rules::{ChainRules, ROOT_SUCCESSION};
+pub use rules::{ChainRules, MAX_TIMEOUT_PERIODS, ROOT_SUCCESSION, TIMEOUT_FALSE_DROP};
 pub use time::Instant;
 pub use transmit::{Destination, Transmit};

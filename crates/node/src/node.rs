@@ -145,9 +145,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     model: Arc<M>,
     rng: ChaCha8Rng,
     neighbours: BTreeMap<RobotId, Neighbour<A>>,
-    /// Every neighbour by when it was last heard, oldest first: the next one to time out is
-    /// the first, so [`poll_timeout`](Self::poll_timeout), asked every step, does not look
-    /// over the whole table.
+    /// Every neighbour by when it times out unless heard again, soonest first: the next one
+    /// to time out is the first, so [`poll_timeout`](Self::poll_timeout), asked every step,
+    /// does not look over the whole table.
     heard: BTreeSet<(Instant, RobotId)>,
     replay: BTreeMap<RobotId, ReplayWindow>,
     observation: Option<M::Observation>,
@@ -337,23 +337,43 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let neighbour = match self.neighbours.entry(h.sender) {
             std::collections::btree_map::Entry::Occupied(e) => {
                 let n = e.into_mut();
-                self.heard.remove(&(n.last_heard, h.sender));
+                self.heard.remove(&(n.deadline, h.sender));
                 n
             }
             std::collections::btree_map::Entry::Vacant(e) => {
                 self.events.push_back(Event::NeighbourUp(h.sender));
-                let timeout = self.config.neighbour_timeout;
-                self.next_expiry = self.next_expiry.min(now + timeout);
-                e.insert(Neighbour::new(from, now))
+                let deadline = now + self.config.neighbour_timeout;
+                e.insert(Neighbour::new(from, now, deadline))
             }
         };
         neighbour.address = from;
         neighbour.last_heard = now;
-        self.heard.insert((now, h.sender));
+        if let Message::Beacon(_) = datagram.message {
+            neighbour.beacons.heard(now, self.config.beacon_period);
+        }
+        let timeout = if self.config.rules.adaptive_timeout {
+            (neighbour.beacons).timeout(self.config.beacon_period, self.config.neighbour_timeout)
+        } else {
+            self.config.neighbour_timeout
+        };
+        neighbour.deadline = now + timeout;
+        self.next_expiry = self.next_expiry.min(neighbour.deadline);
+        self.heard.insert((neighbour.deadline, h.sender));
         match datagram.message {
             Message::Beacon(beacon) => {
                 self.counters.beacons_received += 1;
                 let allocation = beacon.allocation.map(|s| s as usize);
+                let successor = beacon.successor.map(RobotId);
+                // Committed advice: the sender still advises this node from where it did.
+                if self.config.rules.committed_advice
+                    && successor == Some(self.id)
+                    && neighbour.advice.is_some()
+                    && allocation.is_some()
+                    && allocation == neighbour.advised_from
+                {
+                    neighbour.advice_at = now;
+                }
+                neighbour.successor = successor;
                 let news = (beacon.stage, allocation, beacon.anchor)
                     != (neighbour.stage, neighbour.allocation, neighbour.anchor);
                 if self.config.rules.stages && news {
@@ -373,6 +393,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                             _ => advice,
                         });
                         neighbour.advice_at = now;
+                        neighbour.advised_from = Some(m.belief.argmax());
                         self.belief_found = None;
                         if let Some(expiry) = self.config.rules.advice_expiry {
                             self.next_expiry = self.next_expiry.min(now + expiry);
@@ -464,7 +485,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             let (destination, outgoing) = match pending {
                 Pending::Beacon => (Destination::Broadcast, None),
                 Pending::Message { to: j, advise } => match self.neighbours.get(&j) {
-                    Some(n) if now < n.last_heard + self.config.neighbour_timeout => (
+                    Some(n) if now < n.deadline => (
                         Destination::Unicast(n.address),
                         Some((j, advise.then(|| self.advice_to(j)))),
                     ),
@@ -523,8 +544,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// When the neighbour heard longest ago times out (none without neighbours).
     fn first_timeout(&self) -> Option<Instant> {
         debug_assert_eq!(self.heard.len(), self.neighbours.len());
-        let timeout = self.config.neighbour_timeout;
-        self.heard.first().map(|&(heard, _)| heard + timeout)
+        self.heard.first().map(|&(deadline, _)| deadline)
     }
 
     /// What the beacon declares: under the stage rules the stage, the allocation and the
@@ -539,6 +559,10 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             stage: self.role.stage(),
             allocation: self.allocation.and_then(|s| u32::try_from(s).ok()),
             anchor: self.anchor(),
+            successor: (self.config.rules.committed_advice)
+                .then_some(self.successor)
+                .flatten()
+                .map(|s| s.0),
         }
     }
 
@@ -571,9 +595,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if now < self.next_expiry {
             return;
         }
-        let timeout = self.config.neighbour_timeout;
         let mut gone: Vec<RobotId> = (self.heard.iter())
-            .take_while(|&&(heard, _)| heard + timeout <= now)
+            .take_while(|&&(deadline, _)| deadline <= now)
             .map(|&(_, id)| id)
             .collect();
         // Dropped in the order of their ids, the table's.
@@ -582,7 +605,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             let lost = self.neighbours.remove(id);
             self.belief_found = None;
             if let Some(n) = &lost {
-                self.heard.remove(&(n.last_heard, *id));
+                self.heard.remove(&(n.deadline, *id));
                 if n.belief.is_some() {
                     self.evidence_terms = None;
                 }
@@ -603,11 +626,29 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         let mut expired = false;
         if let Some(expiry) = self.config.rules.advice_expiry {
-            for n in self.neighbours.values_mut() {
+            let root = match self.role {
+                Role::Recruit {
+                    predecessor,
+                    stage: 1,
+                } => Some(predecessor),
+                _ => None,
+            };
+            let silent = self.config.neighbour_timeout;
+            for (&j, n) in self.neighbours.iter_mut() {
                 if n.advice.is_some() && n.advice_at + expiry <= now {
                     n.advice = None;
                     expired = true;
                     self.belief_found = None;
+                    // A root whose advice ran out while it was silent is lost as surely as
+                    // one dropped: an adaptive timeout can outlast the advice.
+                    let lost_root = root == Some(j) && now >= n.last_heard + silent;
+                    if lost_root && self.config.rules.root_succession {
+                        self.inherited = n.belief.clone().map(|belief| Inherited {
+                            belief,
+                            until: now + crate::ROOT_SUCCESSION,
+                            standing: None,
+                        });
+                    }
                 }
             }
         }
@@ -765,13 +806,18 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
     }
 
-    /// Stages a predecessor may have: at most twice the robots this node ever heard, and
-    /// never [`MAX_STAGE`]. Stale advice around a loop of robots counts stages up, as
+    /// Stages a predecessor may have: below the team's size when the node knows it (a chain
+    /// has no more stages than robots), else at most twice the robots this node ever heard,
+    /// and never [`MAX_STAGE`]. The count of robots heard alone refused, with a 15 m radio,
+    /// the one robot near the start that heard only the last of a chain of four. Stale advice around a loop of robots counts stages up, as
     /// distance-vector routing counts to infinity; the bound breaks the loop within a few
     /// messages. It cannot be the robots heard alone: with a short radio range the end of a
     /// chain hears its predecessor and little else (a bound of one refused every recruit
     /// at stage 2 and beyond, and robots at the far end of the floor never joined).
     fn stage_bound(&self) -> u32 {
+        if let Some(team) = self.config.team_size {
+            return team.min(MAX_STAGE);
+        }
         u32::try_from(self.replay.len()).map_or(MAX_STAGE, |heard| {
             heard.saturating_mul(2).saturating_add(1).min(MAX_STAGE)
         })

@@ -55,7 +55,26 @@ pub struct ChainRules {
     /// recruit, and the one it does not follow waits on it for ever instead of recruiting a
     /// free robot. With one anchor (one goal) it changes nothing.
     pub anchored_successor: bool,
+    /// With `successor`: beacons declare the successor the sender advises, and a recruit
+    /// keeps the advice it holds from a neighbour fresh (its expiry restarted) while that
+    /// neighbour's beacons name it as successor and declare the allocation it advised from.
+    /// Without it a successor advised every other second, whose two advice messages in a row
+    /// are lost, loses its advice and its stage, and the chain behind it comes apart.
+    pub committed_advice: bool,
+    /// A neighbour's timeout adapts to the loss of its beacons as this node measures it (the
+    /// gaps between the beacons it hears): long enough that a live neighbour's beacons are all
+    /// lost within it less than once in [`TIMEOUT_FALSE_DROP`]'s inverse, never shorter than
+    /// the configured timeout, never longer than [`MAX_TIMEOUT_PERIODS`] beacon periods. On a
+    /// clean radio it is the configured timeout, so that a dead robot is noticed as quickly.
+    pub adaptive_timeout: bool,
 }
+
+/// The chance, per timeout, that a live neighbour is dropped because every beacon it sent
+/// in the timeout was lost, that an adaptive timeout aims for.
+pub const TIMEOUT_FALSE_DROP: f32 = 1e-4;
+
+/// The longest adaptive timeout, in beacon periods.
+pub const MAX_TIMEOUT_PERIODS: u32 = 16;
 
 /// How long a successor follows a lost root's last belief.
 pub const ROOT_SUCCESSION: Duration = Duration::from_secs(120);
@@ -72,6 +91,8 @@ impl ChainRules {
         root_succession: false,
         advise_from_allocation: false,
         anchored_successor: false,
+        committed_advice: false,
+        adaptive_timeout: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -85,6 +106,8 @@ impl ChainRules {
         root_succession: true,
         advise_from_allocation: true,
         anchored_successor: true,
+        committed_advice: true,
+        adaptive_timeout: true,
     };
 }
 

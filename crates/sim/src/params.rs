@@ -156,6 +156,15 @@ pub struct MrbpParams {
     /// Chain rule: no candidate successor belongs to another anchor's chain
     /// ([`ChainRules::anchored_successor`]).
     pub anchored_successor: bool,
+    /// Chain rule: beacons declare the successor, whose advice they keep fresh
+    /// ([`ChainRules::committed_advice`]).
+    pub committed_advice: bool,
+    /// Each neighbour's timeout adapts to the loss of its beacons
+    /// ([`ChainRules::adaptive_timeout`]).
+    pub adaptive_timeout: bool,
+    /// A robot that sees no goal and hears of no chain searches for the goal as a team whose
+    /// goal is not known does (docs/model.md, section 13), also when the goal is known.
+    pub search_without_root: bool,
 }
 
 impl Default for MrbpParams {
@@ -196,6 +205,9 @@ impl MrbpParams {
             root_succession: false,
             advise_from_allocation: false,
             anchored_successor: false,
+            committed_advice: false,
+            adaptive_timeout: false,
+            search_without_root: false,
         }
     }
 
@@ -228,6 +240,9 @@ impl MrbpParams {
             root_succession: rules.root_succession,
             advise_from_allocation: rules.advise_from_allocation,
             anchored_successor: rules.anchored_successor,
+            committed_advice: rules.committed_advice,
+            adaptive_timeout: rules.adaptive_timeout,
+            search_without_root: true,
             ..Self::paper()
         }
     }
@@ -285,6 +300,9 @@ struct MrbpTable {
     root_succession: Option<bool>,
     advise_from_allocation: Option<bool>,
     anchored_successor: Option<bool>,
+    committed_advice: Option<bool>,
+    adaptive_timeout: Option<bool>,
+    search_without_root: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -319,6 +337,9 @@ impl From<MrbpTable> for MrbpParams {
             root_succession: t.root_succession.unwrap_or(d.root_succession),
             advise_from_allocation: t.advise_from_allocation.unwrap_or(d.advise_from_allocation),
             anchored_successor: t.anchored_successor.unwrap_or(d.anchored_successor),
+            committed_advice: t.committed_advice.unwrap_or(d.committed_advice),
+            adaptive_timeout: t.adaptive_timeout.unwrap_or(d.adaptive_timeout),
+            search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
         }
     }
 }
@@ -542,6 +563,8 @@ impl MrbpParams {
             root_succession: self.root_succession,
             advise_from_allocation: self.advise_from_allocation,
             anchored_successor: self.anchored_successor,
+            committed_advice: self.committed_advice,
+            adaptive_timeout: self.adaptive_timeout,
         }
     }
 }

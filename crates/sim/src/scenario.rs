@@ -392,14 +392,25 @@ impl Scenario {
         Ok(model)
     }
 
+    /// Whether a chain-of-sight robot searches for the goal while it sees none and hears of
+    /// no chain (docs/model.md, section 13): always when the goal is not known, and under
+    /// `search_without_root` when it is (a team whose root is lost, or that hears none).
+    pub fn robots_search(&self) -> bool {
+        !self.goal_known || self.mrbp.search_without_root
+    }
+
     /// The node configuration of robot `robot`: [`MrbpParams::site_node_config`] for a
     /// scenario of task sites, [`MrbpParams::node_config`] for a chain, each seeded from
     /// the scenario's seed and the robot.
     pub fn node_config(&self, robot: u32) -> mrbp_node::NodeConfig {
         let seed = crate::derive_seed(self.seed, "node", u64::from(robot));
-        match self.sites.is_empty() {
+        let config = match self.sites.is_empty() {
             true => self.mrbp.node_config(seed),
             false => self.mrbp.site_node_config(seed),
+        };
+        mrbp_node::NodeConfig {
+            team_size: u32::try_from(self.poses.len()).ok(),
+            ..config
         }
     }
 

@@ -65,6 +65,30 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
             p.chart.title, p.name, p.caption, p.name
         );
     }
+    let idle: Vec<&ResultRow> = (rows.iter())
+        .filter(|r| r.idle_team_s.is_some_and(|s| s > IDLE_FLAG_S))
+        .collect();
+    if !idle.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Teams that stood idle
+
+Trials in which no chain stood and no robot moved for more than {IDLE_FLAG_S} s (`idle_team_s`): the team stopped trying.
+
+| trial | idle, s | success |\n|---|---|---|"
+        );
+        for r in idle {
+            let success = if r.success { "yes" } else { "no" };
+            let _ = writeln!(
+                md,
+                "| {} | {:.1} | {} |",
+                r.id,
+                r.idle_team_s.unwrap_or(0.0),
+                success
+            );
+        }
+        md.push('\n');
+    }
     let failed: Vec<&ResultRow> = rows.iter().filter(|r| r.status != Status::Ok).collect();
     if !failed.is_empty() {
         let _ = writeln!(
@@ -87,6 +111,9 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
     }
     md
 }
+
+/// A trial whose team stood idle longer than this is listed in the report.
+const IDLE_FLAG_S: f64 = 30.0;
 
 fn table(md: &mut String, groups: &[GroupFigures], fault: bool) {
     let _ = writeln!(

@@ -194,7 +194,7 @@ impl RobotProcess {
             socket,
             model,
             node_config,
-            searching: !scenario.goal_known,
+            searching: scenario.robots_search(),
             team: scenario.poses.len(),
             cbba_tasks,
             sites,

@@ -59,6 +59,9 @@ pub struct BeaconMessage {
     /// The anchor of the sender's chain (for chain-of-sight, which goal its root sees): a
     /// root's own, a recruit's predecessor's. Only roots of the same anchor compete.
     pub anchor: Option<u32>,
+    /// The robot the sender advises now (its successor), so that the successor knows between
+    /// two advice messages that the advice it holds still stands (the committed-advice rule).
+    pub successor: Option<u32>,
 }
 
 /// A decoded message.
@@ -456,7 +459,7 @@ mod tests {
     }
 
     #[test]
-    fn a_beacon_is_a_header_two_options_and_a_tag() {
+    fn a_beacon_is_a_header_four_options_and_a_tag() {
         let key = TeamKey::new([2; 32]);
         let bare = encode(
             stamp(),
@@ -464,14 +467,15 @@ mod tests {
             Some(&key),
             1200,
         );
-        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 3 + TAG_LEN);
+        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 4 + TAG_LEN);
         let declared = BeaconMessage {
             stage: Some(2),
             allocation: Some(9),
             anchor: Some(3),
+            successor: Some(4),
         };
         let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
-        assert_eq!(e.bytes.len(), HEADER_LEN + 6 + TAG_LEN);
+        assert_eq!(e.bytes.len(), HEADER_LEN + 8 + TAG_LEN);
         let d = decode(&e.bytes, Some(&key), 10).unwrap();
         assert_eq!(d.message, Message::Beacon(declared));
         assert_eq!(d.header.sequence, 9);

@@ -7,7 +7,7 @@ use super::row::ResultRow;
 use super::ExperimentError;
 
 /// The columns of `results.csv`, in order.
-pub const COLUMNS: [&str; 32] = [
+pub const COLUMNS: [&str; 33] = [
     "id",
     "group",
     "method",
@@ -40,6 +40,7 @@ pub const COLUMNS: [&str; 32] = [
     "collisions",
     "robot_contacts",
     "longest_stuck_s",
+    "idle_team_s",
 ];
 
 /// The header line, with its newline.

@@ -100,6 +100,8 @@ pub struct ResultRow {
     pub robot_contacts: Option<u64>,
     /// The longest time one robot went without progress, seconds.
     pub longest_stuck_s: Option<f64>,
+    /// The longest span without a chain in which no robot moved, seconds.
+    pub idle_team_s: Option<f64>,
     /// Wall-clock seconds the trial took. Not a column of `results.csv`, which holds only
     /// what the seed decides (so that a suite run twice, or in shards, gives the same file):
     /// the binary writes it to `timings.csv`; 0 in a row read back.
@@ -143,6 +145,7 @@ impl ResultRow {
             collisions: None,
             robot_contacts: None,
             longest_stuck_s: None,
+            idle_team_s: None,
             wall_s,
         }
     }
@@ -180,6 +183,7 @@ impl ResultRow {
             collisions: Some(r.counts.collisions),
             robot_contacts: Some(r.counts.robot_contacts),
             longest_stuck_s: Some(r.counts.longest_stuck_s),
+            idle_team_s: Some(r.counts.idle_team_s),
             ..Self::failed(spec, Status::Ok, "", wall_s)
         }
     }

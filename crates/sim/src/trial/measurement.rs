@@ -14,8 +14,8 @@ use mrbp_cos::{chain, ChainOfSight, Point};
 use mrbp_sites::{every_site_staffed, staff, Site};
 
 use super::{
-    cut_vertex_victim, ChainAt, ChainChange, ChainWatch, Counts, EventKind, Frame, KillSchedule,
-    PoseLog, RunEvent, RunMeasures, RunReport, StuckSpells, Victim,
+    cut_vertex_victim, ChainAt, ChainChange, ChainWatch, Counts, EventKind, Frame, IdleTeam,
+    KillSchedule, PoseLog, RunEvent, RunMeasures, RunReport, StuckSpells, Victim,
 };
 use crate::world::{StepReport, World};
 use crate::Scenario;
@@ -49,6 +49,7 @@ pub struct Measurement {
     collisions: u64,
     robot_contacts: u64,
     stuck: StuckSpells,
+    idle: IdleTeam,
     poses: PoseLog,
     events: Vec<RunEvent>,
     frames: Vec<Frame>,
@@ -113,6 +114,7 @@ impl Measurement {
             collisions: 0,
             robot_contacts: 0,
             stuck: StuckSpells::new(&scenario.mrbp.nav_config()),
+            idle: IdleTeam::default(),
             poses: PoseLog::new(),
             events: Vec::new(),
             frames: Vec::new(),
@@ -224,6 +226,11 @@ impl Measurement {
                 robots: chain.clone(),
             });
         }
+        let live: Vec<Point> = (0..world.len())
+            .filter(|&i| world.alive(i))
+            .map(|i| world.pose(i).position())
+            .collect();
+        self.idle.sample(t, &live, chain.is_some());
         for i in 0..world.len() {
             let pose = world.pose(i);
             self.poses.push(t, i, pose);
@@ -317,6 +324,7 @@ impl Measurement {
         counts.collisions = self.collisions;
         counts.robot_contacts = self.robot_contacts;
         counts.longest_stuck_s = self.stuck.longest_s();
+        counts.idle_team_s = self.idle.longest_s();
         let measured = RunMeasures {
             method,
             watch: &self.watch,

@@ -14,6 +14,7 @@
 
 mod belief_log;
 mod chain_watch;
+mod idle_team;
 mod kills;
 mod measurement;
 mod method;
@@ -25,6 +26,7 @@ mod victim;
 
 pub use belief_log::{BeliefFrame, Heat};
 pub use chain_watch::{ChainWatch, Formation, HOLD_S};
+pub use idle_team::{IdleTeam, IDLE_MOVE_M};
 pub use kills::{KillSchedule, Victim};
 pub use measurement::{Measurement, Records, SAMPLE_PERIOD_S};
 pub use method::{BaselinePlan, Method, UnknownMethod};

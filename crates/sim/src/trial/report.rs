@@ -119,6 +119,9 @@ pub struct Counts {
     /// The longest time one robot went without progress toward its target, seconds
     /// ([`StuckSpells`](crate::trial::StuckSpells)); 0 when none was ever stuck.
     pub longest_stuck_s: f64,
+    /// The longest span in which no chain stood and no robot moved, seconds
+    /// ([`IdleTeam`](crate::trial::IdleTeam)).
+    pub idle_team_s: f64,
 }
 
 /// What a run measured beyond the world's own state: the ingredients of a [`RunReport`]

@@ -462,7 +462,7 @@ fn node_robots(
     options: &TrialOptions,
     t0: Instant,
 ) -> Result<Vec<NodeRobot<u32>>, ConfigError> {
-    let (period, searching) = (options.observe_period_s, !scenario.goal_known);
+    let (period, searching) = (options.observe_period_s, scenario.robots_search());
     (0..scenario.poses.len() as u32)
         .map(|i| {
             let config = scenario.node_config(i);
