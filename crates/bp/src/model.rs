@@ -86,4 +86,19 @@ pub trait AllocationModel {
     fn root_anchor(&self, _observation: &Self::Observation) -> Option<u32> {
         None
     }
+
+    /// The state nearest where the robot that observed `observation` stands (for
+    /// chain-of-sight: the lattice location nearest its position), which its beacons declare
+    /// so that a chain recruits the robot nearest the place it needs. `None` by default: the
+    /// model has no places.
+    fn standing_state(&self, _observation: &Self::Observation) -> Option<usize> {
+        None
+    }
+
+    /// How far a robot standing at state `from` is from state `to` (for chain-of-sight: the
+    /// straight-line distance between the locations, metres). Used only with
+    /// [`standing_state`](Self::standing_state); 0 by default.
+    fn travel(&self, _from: usize, _to: usize) -> f32 {
+        0.0
+    }
 }

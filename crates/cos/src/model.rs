@@ -336,6 +336,20 @@ impl AllocationModel for ChainOfSight {
         observation.goal_seen()
     }
 
+    fn standing_state(&self, observation: &CosObservation) -> Option<usize> {
+        self.lattice
+            .nearest(observation.position())
+            .map(LocationId::index)
+    }
+
+    fn travel(&self, from: usize, to: usize) -> f32 {
+        let point = |s: usize| self.lattice.point(LocationId(s as u32));
+        if from.max(to) >= self.lattice.len() {
+            return f32::INFINITY;
+        }
+        point(from).distance(point(to)) as f32
+    }
+
     fn root_rank(&self, state: usize) -> f32 {
         self.start_distance
             .get(state)

@@ -35,6 +35,8 @@ pub(crate) struct Neighbour<A> {
     pub anchor: Option<u32>,
     /// The successor it advises, as its last beacon declared it.
     pub successor: Option<RobotId>,
+    /// The state it stands at, as its last beacon declared it.
+    pub at: Option<usize>,
 }
 
 impl<A> Neighbour<A> {
@@ -53,6 +55,7 @@ impl<A> Neighbour<A> {
             stage: None,
             anchor: None,
             successor: None,
+            at: None,
         }
     }
 }

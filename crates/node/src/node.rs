@@ -293,6 +293,30 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             || self.neighbours.values().any(|n| n.stage.is_some())
     }
 
+    /// For a free robot: the allocation of the chain's member it hears that is farthest from
+    /// the root (the highest stage, ties to the lower id) when that member advises a
+    /// successor this node does not hear. The chain goes on out of this node's radio range,
+    /// where it may still need robots, and nobody in range will recruit this one: with a
+    /// short radio, robots parked beyond the chain's end stood idle for the rest of the run.
+    /// `None` for a robot in a chain, without the stage rules and [`ChainRules::rally`]
+    /// (crate::ChainRules::rally), or when this node hears the chain's end.
+    pub fn chain_beyond_range(&self) -> Option<usize> {
+        let rules = self.config.rules;
+        if !(rules.stages && rules.rally) || self.role != Role::Free {
+            return None;
+        }
+        let (_, last) = (self.neighbours.iter())
+            .filter_map(|(&j, n)| n.stage.map(|s| (s, j)))
+            .fold(None, |best: Option<(u32, RobotId)>, c| match best {
+                Some(b) if b.0 >= c.0 => Some(b),
+                _ => Some(c),
+            })?;
+        let n = self.neighbours.get(&last)?;
+        let successor = n.successor?;
+        let out_of_range = successor != self.id && !self.neighbours.contains_key(&successor);
+        out_of_range.then_some(n.allocation).flatten()
+    }
+
     /// The current neighbours, sorted by id.
     pub fn neighbours(&self) -> Vec<RobotId> {
         self.neighbours.keys().copied().collect()
@@ -374,6 +398,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                     neighbour.advice_at = now;
                 }
                 neighbour.successor = successor;
+                neighbour.at = beacon.at.map(|s| s as usize);
                 let news = (beacon.stage, allocation, beacon.anchor)
                     != (neighbour.stage, neighbour.allocation, neighbour.anchor);
                 if self.config.rules.stages && news {
@@ -563,6 +588,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 .then_some(self.successor)
                 .flatten()
                 .map(|s| s.0),
+            at: (self.config.rules.nearest_successor)
+                .then_some(self.observation.as_ref())
+                .flatten()
+                .and_then(|o| self.model.standing_state(o))
+                .and_then(|s| u32::try_from(s).ok()),
         }
     }
 
@@ -735,6 +765,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 || !matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b)
         };
         let (columns, weights) = psi.row(state);
+        if self.config.rules.nearest_successor {
+            if let Some(chosen) = self.nearest_candidate(columns, weights, predecessor, next) {
+                return Some(chosen);
+            }
+        }
         let score = |n: &Neighbour<A>| -> f32 {
             n.belief.as_ref().map_or(0.0, |b| {
                 columns
@@ -768,6 +803,49 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             Some(c) if best.1 <= SUCCESSOR_SWITCH * c.1 || best.1 <= 0.0 => Some(c.0),
             _ if best.1 > 0.0 => Some(best.0),
             _ => Some(candidates[self.rng.random_range(0..candidates.len())].0),
+        }
+    }
+
+    /// Under `nearest_successor`: of the candidates that declared where they stand, the one
+    /// nearest the place this node's advice points to (its `psi` row's peak), the current
+    /// successor kept unless another is [`SUCCESSOR_SWITCH`] times nearer; `None` when no
+    /// candidate declared a place.
+    fn nearest_candidate(
+        &self,
+        columns: &[u32],
+        weights: &[f32],
+        predecessor: Option<RobotId>,
+        next: Option<u32>,
+    ) -> Option<RobotId> {
+        let peak = (columns.iter().zip(weights))
+            .fold(None, |best: Option<(u32, f32)>, (&c, &w)| match best {
+                Some(b) if b.1 >= w => Some(b),
+                _ => Some((c, w)),
+            })
+            .map(|(c, _)| c as usize)?;
+        let stages = self.config.rules.stages;
+        let anchor = self.anchor();
+        let candidates: Vec<(RobotId, f32)> = (self.neighbours.iter())
+            .filter(|(&j, n)| {
+                Some(j) != predecessor
+                    && (!stages || n.stage.is_none() || n.stage == next)
+                    && !(self.config.rules.anchored_successor
+                        && matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b))
+            })
+            .filter_map(|(&j, n)| n.at.map(|at| (j, self.model.travel(at, peak))))
+            .collect();
+        let best =
+            (candidates.iter().copied()).fold(
+                None,
+                |best: Option<(RobotId, f32)>, c| match best {
+                    Some(b) if b.1 <= c.1 => Some(b),
+                    _ => Some(c),
+                },
+            )?;
+        let current = (self.successor).and_then(|s| candidates.iter().find(|c| c.0 == s));
+        match current {
+            Some(&(s, far)) if best.1 * SUCCESSOR_SWITCH >= far => Some(s),
+            _ => Some(best.0),
         }
     }
 

@@ -67,6 +67,18 @@ pub struct ChainRules {
     /// the configured timeout, never longer than [`MAX_TIMEOUT_PERIODS`] beacon periods. On a
     /// clean radio it is the configured timeout, so that a dead robot is noticed as quickly.
     pub adaptive_timeout: bool,
+    /// With `successor`: beacons declare the state the sender stands at (the model's
+    /// [`standing_state`](mrbp_bp::AllocationModel::standing_state)), and a robot advises
+    /// the candidate standing nearest the place its advice points to, rather than the one
+    /// whose belief already leans there (at the start nobody's does, and a successor drawn
+    /// at random drove 25 m past a free robot 3 m away).
+    pub nearest_successor: bool,
+    /// With `stages` and `committed_advice`: a free robot that hears a chain whose farthest
+    /// member it hears advises a successor it does not hear drives toward that member's
+    /// place (the driver adds the pull to its evidence: [`Node::chain_beyond_range`]
+    /// (crate::Node::chain_beyond_range)), until it is in range of the chain's end and is
+    /// recruited.
+    pub rally: bool,
 }
 
 /// The chance, per timeout, that a live neighbour is dropped because every beacon it sent
@@ -93,6 +105,8 @@ impl ChainRules {
         anchored_successor: false,
         committed_advice: false,
         adaptive_timeout: false,
+        nearest_successor: false,
+        rally: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -108,6 +122,8 @@ impl ChainRules {
         anchored_successor: true,
         committed_advice: true,
         adaptive_timeout: true,
+        nearest_successor: true,
+        rally: true,
     };
 }
 

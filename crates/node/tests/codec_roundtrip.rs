@@ -62,9 +62,10 @@ proptest! {
         allocation in prop::option::of(0u32..7),
         anchor in prop::option::of(any::<u32>()),
         successor in prop::option::of(any::<u32>()),
+        at in prop::option::of(0u32..7),
     ) {
         let stamp = Stamp { sender: RobotId(sender), epoch, sequence };
-        let beacon = BeaconMessage { stage, allocation, anchor, successor };
+        let beacon = BeaconMessage { stage, allocation, anchor, successor, at };
         let e = encode(stamp, &Outgoing::Beacon(beacon), None, 1200).expect("fits");
         let d = decode(&e.bytes, None, 7).expect("decodes");
         prop_assert_eq!(d.message, Message::Beacon(beacon));

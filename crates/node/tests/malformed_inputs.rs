@@ -323,6 +323,7 @@ fn beacon_declaring_an_allocation_beyond_l() {
         allocation: Some(STATES as u32),
         anchor: None,
         successor: None,
+        at: None,
     };
     let bytes = encode(stamp, &Outgoing::Beacon(beacon), None, 1200)
         .expect("fits")

@@ -162,6 +162,12 @@ pub struct MrbpParams {
     /// Each neighbour's timeout adapts to the loss of its beacons
     /// ([`ChainRules::adaptive_timeout`]).
     pub adaptive_timeout: bool,
+    /// Chain rule: a robot advises the candidate standing nearest where its advice points
+    /// ([`ChainRules::nearest_successor`]).
+    pub nearest_successor: bool,
+    /// Chain rule: a free robot drives toward a chain that goes on out of its range
+    /// ([`ChainRules::rally`]).
+    pub rally: bool,
     /// A robot that sees no goal and hears of no chain searches for the goal as a team whose
     /// goal is not known does (docs/model.md, section 13), also when the goal is known.
     pub search_without_root: bool,
@@ -207,6 +213,8 @@ impl MrbpParams {
             anchored_successor: false,
             committed_advice: false,
             adaptive_timeout: false,
+            nearest_successor: false,
+            rally: false,
             search_without_root: false,
         }
     }
@@ -242,6 +250,8 @@ impl MrbpParams {
             anchored_successor: rules.anchored_successor,
             committed_advice: rules.committed_advice,
             adaptive_timeout: rules.adaptive_timeout,
+            nearest_successor: rules.nearest_successor,
+            rally: rules.rally,
             search_without_root: true,
             ..Self::paper()
         }
@@ -302,6 +312,8 @@ struct MrbpTable {
     anchored_successor: Option<bool>,
     committed_advice: Option<bool>,
     adaptive_timeout: Option<bool>,
+    nearest_successor: Option<bool>,
+    rally: Option<bool>,
     search_without_root: Option<bool>,
 }
 
@@ -339,6 +351,8 @@ impl From<MrbpTable> for MrbpParams {
             anchored_successor: t.anchored_successor.unwrap_or(d.anchored_successor),
             committed_advice: t.committed_advice.unwrap_or(d.committed_advice),
             adaptive_timeout: t.adaptive_timeout.unwrap_or(d.adaptive_timeout),
+            nearest_successor: t.nearest_successor.unwrap_or(d.nearest_successor),
+            rally: t.rally.unwrap_or(d.rally),
             search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
         }
     }
@@ -565,6 +579,8 @@ impl MrbpParams {
             anchored_successor: self.anchored_successor,
             committed_advice: self.committed_advice,
             adaptive_timeout: self.adaptive_timeout,
+            nearest_successor: self.nearest_successor,
+            rally: self.rally,
         }
     }
 }

@@ -31,7 +31,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{ChainOfSight, CosObservation, Exploration, LocationId, Point};
+use mrbp_cos::{rally_factor, ChainOfSight, CosObservation, Exploration, LocationId, Point};
 use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
 
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
@@ -50,6 +50,8 @@ pub struct Robot<P: Copy + Eq + Ord> {
     last: Option<CosObservation>,
     /// What the robot has seen, when it searches for a goal nobody knows the place of.
     exploration: Option<Exploration>,
+    /// The pull toward a chain out of radio range, and the location it pulls to.
+    rally: Option<(usize, Arc<Vec<f32>>)>,
 }
 
 /// What the node's events mean to a driver.
@@ -83,6 +85,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             next_observe_us: 0,
             last: None,
             exploration: None,
+            rally: None,
         })
     }
 
@@ -125,10 +128,30 @@ impl<P: Copy + Eq + Ord> Robot<P> {
                     .collect();
                 o.exploring(e.factor_beside(&self.model, &others))
             }
-            _ => o,
+            _ => match self
+                .node
+                .chain_beyond_range()
+                .filter(|_| goal_seen.is_none())
+            {
+                Some(place) => o.exploring(self.rally_toward(place)),
+                None => o,
+            },
         };
         self.last = Some(o.clone());
         self.node.observe(now, o);
+    }
+
+    /// The factor that pulls this robot toward location `place` (docs/model.md, section
+    /// 13), the same `Arc` while the place is the same, so that the node keeps its evidence.
+    fn rally_toward(&mut self, place: usize) -> Arc<Vec<f32>> {
+        match &self.rally {
+            Some((p, factor)) if *p == place => factor.clone(),
+            _ => {
+                let factor = Arc::new(rally_factor(&self.model, LocationId(place as u32)));
+                self.rally = Some((place, factor.clone()));
+                factor
+            }
+        }
     }
 
     /// Whether an observation is due at `now` (a driver that builds a scan only for the node

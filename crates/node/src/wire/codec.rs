@@ -62,6 +62,9 @@ pub struct BeaconMessage {
     /// The robot the sender advises now (its successor), so that the successor knows between
     /// two advice messages that the advice it holds still stands (the committed-advice rule).
     pub successor: Option<u32>,
+    /// The state nearest where the sender stands (for chain-of-sight: the location nearest
+    /// its position), below the model's state count: a chain recruits the nearest robot.
+    pub at: Option<u32>,
 }
 
 /// A decoded message.
@@ -308,12 +311,15 @@ fn decode_beacon(payload: &[u8], states: usize) -> Result<BeaconMessage, DecodeE
             extra: rest.len(),
         });
     }
-    match beacon.allocation {
-        Some(allocation) if allocation as usize >= states => {
-            Err(DecodeError::AllocationOutOfRange { allocation, states })
+    for state in [beacon.allocation, beacon.at].into_iter().flatten() {
+        if state as usize >= states {
+            return Err(DecodeError::AllocationOutOfRange {
+                allocation: state,
+                states,
+            });
         }
-        _ => Ok(beacon),
     }
+    Ok(beacon)
 }
 
 fn decode_advice(payload: &[u8], states: usize) -> Result<AdviceMessage, DecodeError> {
@@ -459,7 +465,7 @@ mod tests {
     }
 
     #[test]
-    fn a_beacon_is_a_header_four_options_and_a_tag() {
+    fn a_beacon_is_a_header_five_options_and_a_tag() {
         let key = TeamKey::new([2; 32]);
         let bare = encode(
             stamp(),
@@ -467,15 +473,16 @@ mod tests {
             Some(&key),
             1200,
         );
-        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 4 + TAG_LEN);
+        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 5 + TAG_LEN);
         let declared = BeaconMessage {
             stage: Some(2),
             allocation: Some(9),
             anchor: Some(3),
             successor: Some(4),
+            at: Some(8),
         };
         let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
-        assert_eq!(e.bytes.len(), HEADER_LEN + 8 + TAG_LEN);
+        assert_eq!(e.bytes.len(), HEADER_LEN + 10 + TAG_LEN);
         let d = decode(&e.bytes, Some(&key), 10).unwrap();
         assert_eq!(d.message, Message::Beacon(declared));
         assert_eq!(d.header.sequence, 9);
