@@ -95,6 +95,9 @@ pub struct Counters {
     pub degenerate_updates: u64,
     /// Probability mass left out by the encoder, summed over sent advice and beliefs.
     pub mass_dropped: f64,
+    /// Messages not sent because the recipient had already been told the same
+    /// ([`ChainRules::quiet_when_settled`](crate::ChainRules::quiet_when_settled)).
+    pub messages_withheld: u64,
     dropped: BTreeMap<DropReason, u64>,
 }
 

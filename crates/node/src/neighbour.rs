@@ -37,6 +37,8 @@ pub(crate) struct Neighbour<A> {
     pub successor: Option<RobotId>,
     /// The state it stands at, as its last beacon declared it.
     pub at: Option<usize>,
+    /// What this node last sent it: the version of the belief, and whether with advice.
+    pub told: Option<(u64, bool)>,
 }
 
 impl<A> Neighbour<A> {
@@ -56,6 +58,7 @@ impl<A> Neighbour<A> {
             anchor: None,
             successor: None,
             at: None,
+            told: None,
         }
     }
 }

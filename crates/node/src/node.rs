@@ -170,6 +170,11 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     inherited: Option<Inherited>,
     successor: Option<RobotId>,
     message_rounds: u64,
+    /// Raised whenever the belief or the role changes: a recipient told this version has
+    /// heard what a message would say.
+    belief_version: u64,
+    /// When this node last sent a message (advice or share).
+    last_message_at: Option<Instant>,
     next_beacon: Instant,
     startup_beacons_left: u32,
     next_message: Instant,
@@ -228,6 +233,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             inherited: None,
             successor: None,
             message_rounds: 0,
+            belief_version: 0,
+            last_message_at: None,
             next_beacon: now,
             next_message: Instant::from_micros(now.as_micros().saturating_add(phase)),
             sequence: 0,
@@ -493,8 +500,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         if self.next_message <= now {
             if self.observation.is_some() && !self.neighbours.is_empty() {
-                if let Some(message) = self.next_message_to_send() {
-                    self.pending.push_back(message);
+                match self.next_message_to_send() {
+                    Some(Pending::Message { to, advise }) if self.settled(now, to, advise) => {
+                        self.counters.messages_withheld += 1;
+                    }
+                    Some(message) => self.pending.push_back(message),
+                    None => {}
                 }
             }
             self.next_message = next_due(self.next_message, self.config.message_period, now);
@@ -538,7 +549,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 Ok(encoded) => {
                     self.sequence += 1;
                     match &outgoing {
-                        Some((_, advice)) => {
+                        Some((j, advice)) => {
+                            let version = self.belief_version;
+                            if let Some(n) = self.neighbours.get_mut(j) {
+                                n.told = Some((version, advice.is_some()));
+                            }
+                            self.last_message_at = Some(now);
                             if advice.is_some() {
                                 self.counters.advice_sent += 1;
                             } else {
@@ -726,6 +742,19 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 Some(Pending::Message { to, advise: false })
             }
         }
+    }
+
+    /// Whether a message to `to` (with advice when `advise`) would tell it nothing new under
+    /// [`ChainRules::quiet_when_settled`](crate::ChainRules::quiet_when_settled): it was
+    /// last sent this very belief the same way, and the node has sent a message within
+    /// [`QUIET_REFRESH`](crate::QUIET_REFRESH).
+    fn settled(&self, now: Instant, to: RobotId, advise: bool) -> bool {
+        self.config.rules.quiet_when_settled
+            && self
+                .last_message_at
+                .is_some_and(|t| now < t + crate::QUIET_REFRESH)
+            && (self.neighbours.get(&to))
+                .is_some_and(|n| n.told == Some((self.belief_version, advise)))
     }
 
     /// A neighbour drawn uniformly, other than `except`.
@@ -979,6 +1008,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if role != self.role {
             // The advice used may be another's.
             self.belief_found = None;
+            self.belief_version += 1;
             self.events.push_back(Event::RoleChanged {
                 from: self.role,
                 to: role,
@@ -1037,6 +1067,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let inherited = self.inherited.as_ref().map(|h| &h.belief);
         let messages = self.used_advice().map(|(_, a)| a).chain(inherited);
         let (b, how) = belief(&self.evidence, messages, self.model.allowed());
+        if !b.same_support_and_values(&self.belief) {
+            self.belief_version += 1;
+        }
         self.belief = b;
         let found = BeliefFound {
             degenerate: how == Normalisation::Degenerate,

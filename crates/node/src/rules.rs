@@ -79,7 +79,17 @@ pub struct ChainRules {
     /// (crate::Node::chain_beyond_range)), until it is in range of the chain's end and is
     /// recruited.
     pub rally: bool,
+    /// With `committed_advice`: a message whose recipient was last sent the same belief (and
+    /// advice, or a share, as now) is withheld, unless the node has sent nothing for
+    /// [`QUIET_REFRESH`]: a settled team, whose beliefs do not change, says so once every
+    /// few seconds instead of every second. Beacons keep the successor's advice fresh.
+    pub quiet_when_settled: bool,
 }
+
+/// The longest a node with `quiet_when_settled` goes without sending a message: shorter
+/// than the tuned advice expiry, so that a successor whose predecessor's beacons are all
+/// lost still hears its advice again before it runs out.
+pub const QUIET_REFRESH: Duration = Duration::from_secs(4);
 
 /// The chance, per timeout, that a live neighbour is dropped because every beacon it sent
 /// in the timeout was lost, that an adaptive timeout aims for.
@@ -107,6 +117,7 @@ impl ChainRules {
         adaptive_timeout: false,
         nearest_successor: false,
         rally: false,
+        quiet_when_settled: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -124,6 +135,7 @@ impl ChainRules {
         adaptive_timeout: true,
         nearest_successor: true,
         rally: true,
+        quiet_when_settled: true,
     };
 }
 

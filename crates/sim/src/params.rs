@@ -168,6 +168,9 @@ pub struct MrbpParams {
     /// Chain rule: a free robot drives toward a chain that goes on out of its range
     /// ([`ChainRules::rally`]).
     pub rally: bool,
+    /// A robot withholds a message that would tell its recipient nothing new
+    /// ([`ChainRules::quiet_when_settled`]).
+    pub quiet_when_settled: bool,
     /// A robot that sees no goal and hears of no chain searches for the goal as a team whose
     /// goal is not known does (docs/model.md, section 13), also when the goal is known.
     pub search_without_root: bool,
@@ -215,6 +218,7 @@ impl MrbpParams {
             adaptive_timeout: false,
             nearest_successor: false,
             rally: false,
+            quiet_when_settled: false,
             search_without_root: false,
         }
     }
@@ -252,6 +256,7 @@ impl MrbpParams {
             adaptive_timeout: rules.adaptive_timeout,
             nearest_successor: rules.nearest_successor,
             rally: rules.rally,
+            quiet_when_settled: rules.quiet_when_settled,
             search_without_root: true,
             ..Self::paper()
         }
@@ -314,6 +319,7 @@ struct MrbpTable {
     adaptive_timeout: Option<bool>,
     nearest_successor: Option<bool>,
     rally: Option<bool>,
+    quiet_when_settled: Option<bool>,
     search_without_root: Option<bool>,
 }
 
@@ -353,6 +359,7 @@ impl From<MrbpTable> for MrbpParams {
             adaptive_timeout: t.adaptive_timeout.unwrap_or(d.adaptive_timeout),
             nearest_successor: t.nearest_successor.unwrap_or(d.nearest_successor),
             rally: t.rally.unwrap_or(d.rally),
+            quiet_when_settled: t.quiet_when_settled.unwrap_or(d.quiet_when_settled),
             search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
         }
     }
@@ -581,6 +588,7 @@ impl MrbpParams {
             adaptive_timeout: self.adaptive_timeout,
             nearest_successor: self.nearest_successor,
             rally: self.rally,
+            quiet_when_settled: self.quiet_when_settled,
         }
     }
 }
