@@ -333,6 +333,14 @@ fn rescale(out: &mut [f32], max: f32) -> f32 {
 
 /// `D(x) = eps + (1 - eps) (d_max - d) / (d_max - d_min)` over reachable locations, 0 for
 /// unreachable ones; 1 everywhere reachable when all distances are equal.
+/// `D` of a location the lattice graph does not reach from the robot, as a share of the
+/// floor `eps`. Every location of the lattice is reachable in free space (the lattice holds
+/// only those), so a location the graph does not reach lies behind a passage too narrow for
+/// the graph's straight segments, not beyond reach: farther than every location the graph
+/// reaches. With `D = 0` there, two robots in a room whose door the graph missed could never
+/// be advised out of it (two of thirty chains on a generated office never formed).
+pub const UNLINKED_SHARE: f32 = 0.5;
+
 fn distance_factor(distance: &[f32], eps: f32) -> Vec<f32> {
     let (d_min, d_max) = reachable_range(distance);
     let span = d_max - d_min;
@@ -340,7 +348,7 @@ fn distance_factor(distance: &[f32], eps: f32) -> Vec<f32> {
         .iter()
         .map(|&d| {
             if !d.is_finite() {
-                0.0
+                UNLINKED_SHARE * eps
             } else if span <= 0.0 {
                 1.0
             } else {
@@ -411,7 +419,7 @@ mod tests {
         assert_eq!(f[0], 1.0);
         assert!((f[1] - 0.505).abs() < 1e-6);
         assert!((f[2] - 0.01).abs() < 1e-7);
-        assert_eq!(f[3], 0.0);
+        assert_eq!(f[3], UNLINKED_SHARE * 0.01);
     }
 
     #[test]
