@@ -101,4 +101,12 @@ pub trait AllocationModel {
     fn travel(&self, _from: usize, _to: usize) -> f32 {
         0.0
     }
+
+    /// Whether robots allocated to states `a` and `b` are linked (for chain-of-sight: the
+    /// locations see each other with the planning margin). A branch of the structure whose
+    /// end is linked to a robot of a branch of lower anchor has reached the structure: it
+    /// needs no successor. `false` by default.
+    fn linked(&self, _a: usize, _b: usize) -> bool {
+        false
+    }
 }

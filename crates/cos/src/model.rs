@@ -342,6 +342,16 @@ impl AllocationModel for ChainOfSight {
             .map(LocationId::index)
     }
 
+    fn linked(&self, a: usize, b: usize) -> bool {
+        let n = self.lattice.len();
+        a < n
+            && b < n
+            && self.links(
+                self.lattice.point(LocationId(a as u32)),
+                self.lattice.point(LocationId(b as u32)),
+            )
+    }
+
     fn travel(&self, from: usize, to: usize) -> f32 {
         let point = |s: usize| self.lattice.point(LocationId(s as u32));
         if from.max(to) >= self.lattice.len() {

@@ -784,6 +784,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if stages && (self.role.stage().is_none() || psi.is_uniform_row(state)) {
             return None;
         }
+        if stages && self.config.rules.join_lower_anchor && self.joined_lower_anchor(state) {
+            return None;
+        }
         let predecessor = self.role.predecessor();
         let next = self.role.stage().map(|s| s + 1);
         let anchor = self.anchor();
@@ -833,6 +836,20 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             _ if best.1 > 0.0 => Some(best.0),
             _ => Some(candidates[self.rng.random_range(0..candidates.len())].0),
         }
+    }
+
+    /// Whether this node's allocation `state` links to the allocation of a staged neighbour
+    /// whose chain's anchor is lower than this node's ([`ChainRules::join_lower_anchor`]
+    /// (crate::ChainRules::join_lower_anchor)).
+    fn joined_lower_anchor(&self, state: usize) -> bool {
+        let Some(mine) = self.anchor() else {
+            return false;
+        };
+        self.neighbours.values().any(|n| {
+            n.stage.is_some()
+                && n.anchor.is_some_and(|a| a < mine)
+                && n.allocation.is_some_and(|s| self.model.linked(state, s))
+        })
     }
 
     /// Under `nearest_successor`: of the candidates that declared where they stand, the one

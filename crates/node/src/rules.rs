@@ -84,6 +84,14 @@ pub struct ChainRules {
     /// [`QUIET_REFRESH`]: a settled team, whose beliefs do not change, says so once every
     /// few seconds instead of every second. Beacons keep the successor's advice fresh.
     pub quiet_when_settled: bool,
+    /// With `stages` and anchors: a chain whose end's allocation links (the model's
+    /// [`linked`](mrbp_bp::AllocationModel::linked)) to the allocation of a robot in the
+    /// chain of a lower anchor has joined that chain, which reaches the start for both: its
+    /// end needs no successor. The chain of the lowest anchor always grows to the start, so
+    /// two chains never end on each other. Without it every goal's chain grew its own way to
+    /// the start, and a team that spans the tree of several goals only when they share a
+    /// trunk ran out of robots.
+    pub join_lower_anchor: bool,
 }
 
 /// The longest a node with `quiet_when_settled` goes without sending a message: shorter
@@ -118,6 +126,7 @@ impl ChainRules {
         nearest_successor: false,
         rally: false,
         quiet_when_settled: false,
+        join_lower_anchor: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -136,6 +145,7 @@ impl ChainRules {
         nearest_successor: true,
         rally: true,
         quiet_when_settled: true,
+        join_lower_anchor: true,
     };
 }
 

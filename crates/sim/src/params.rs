@@ -171,6 +171,9 @@ pub struct MrbpParams {
     /// A robot withholds a message that would tell its recipient nothing new
     /// ([`ChainRules::quiet_when_settled`]).
     pub quiet_when_settled: bool,
+    /// Chain rule: a chain that links to the chain of a lower anchor needs no more robots
+    /// ([`ChainRules::join_lower_anchor`]).
+    pub join_lower_anchor: bool,
     /// A robot that sees no goal and hears of no chain searches for the goal as a team whose
     /// goal is not known does (docs/model.md, section 13), also when the goal is known.
     pub search_without_root: bool,
@@ -219,6 +222,7 @@ impl MrbpParams {
             nearest_successor: false,
             rally: false,
             quiet_when_settled: false,
+            join_lower_anchor: false,
             search_without_root: false,
         }
     }
@@ -257,6 +261,7 @@ impl MrbpParams {
             nearest_successor: rules.nearest_successor,
             rally: rules.rally,
             quiet_when_settled: rules.quiet_when_settled,
+            join_lower_anchor: rules.join_lower_anchor,
             search_without_root: true,
             ..Self::paper()
         }
@@ -320,6 +325,7 @@ struct MrbpTable {
     nearest_successor: Option<bool>,
     rally: Option<bool>,
     quiet_when_settled: Option<bool>,
+    join_lower_anchor: Option<bool>,
     search_without_root: Option<bool>,
 }
 
@@ -360,6 +366,7 @@ impl From<MrbpTable> for MrbpParams {
             nearest_successor: t.nearest_successor.unwrap_or(d.nearest_successor),
             rally: t.rally.unwrap_or(d.rally),
             quiet_when_settled: t.quiet_when_settled.unwrap_or(d.quiet_when_settled),
+            join_lower_anchor: t.join_lower_anchor.unwrap_or(d.join_lower_anchor),
             search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
         }
     }
@@ -589,6 +596,7 @@ impl MrbpParams {
             nearest_successor: self.nearest_successor,
             rally: self.rally,
             quiet_when_settled: self.quiet_when_settled,
+            join_lower_anchor: self.join_lower_anchor,
         }
     }
 }
