@@ -95,11 +95,12 @@ pub trait AllocationModel {
         None
     }
 
-    /// How far a robot standing at state `from` is from state `to` (for chain-of-sight: the
-    /// straight-line distance between the locations, metres). Used only with
-    /// [`standing_state`](Self::standing_state); 0 by default.
-    fn travel(&self, _from: usize, _to: usize) -> f32 {
-        0.0
+    /// How far a robot standing at each state is from state `to`, one entry per state (for
+    /// chain-of-sight: the geodesic distance on the lattice graph, metres; a location the
+    /// graph does not reach is farther than every one it does). Used only with
+    /// [`standing_state`](Self::standing_state); empty by default (no state is nearer).
+    fn travel_to(&self, _to: usize) -> Vec<f32> {
+        Vec::new()
     }
 
     /// Whether robots allocated to states `a` and `b` are linked (for chain-of-sight: the

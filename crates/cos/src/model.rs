@@ -352,12 +352,25 @@ impl AllocationModel for ChainOfSight {
             )
     }
 
-    fn travel(&self, from: usize, to: usize) -> f32 {
-        let point = |s: usize| self.lattice.point(LocationId(s as u32));
-        if from.max(to) >= self.lattice.len() {
-            return f32::INFINITY;
+    fn travel_to(&self, to: usize) -> Vec<f32> {
+        if to >= self.lattice.len() {
+            return Vec::new();
         }
-        point(from).distance(point(to)) as f32
+        let target = self.lattice.point(LocationId(to as u32));
+        let mut d = self.graph.from_location(LocationId(to as u32));
+        // Behind a passage the graph misses: farther than all it reaches, in the order of the
+        // straight line.
+        let reached = d
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(0.0f32, f32::max);
+        for (x, p) in d.iter_mut().zip(self.lattice.points()) {
+            if !x.is_finite() {
+                *x = reached + p.distance(target) as f32;
+            }
+        }
+        d
     }
 
     fn root_rank(&self, state: usize) -> f32 {

@@ -67,6 +67,7 @@ mod counters;
 mod event;
 mod neighbour;
 mod node;
+pub mod recruit;
 mod robot_id;
 mod role;
 mod rules;

@@ -17,6 +17,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::neighbour::Neighbour;
+use crate::recruit;
 use crate::rules::MAX_STAGE;
 use crate::wire::{self, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
 use crate::{
@@ -101,6 +102,11 @@ impl Inherited {
 /// A successor is replaced only by a neighbour whose score is this many times its own.
 const SUCCESSOR_SWITCH: f32 = 2.0;
 
+/// Under the nearest-successor rule, a successor is replaced only by a candidate whose
+/// assignment's total travel is this many times less than its own: a recruit driving to its
+/// place is not dropped for a marginally better one.
+const RECRUIT_SWITCH: f32 = 1.25;
+
 /// One robot's MRBP node (docs/model.md, section 5): neighbours from beacons, advice to one random
 /// neighbour every message period, belief and allocation from what arrives; or, under the
 /// [`ChainRules`](crate::ChainRules) of its configuration, advice to one chosen successor,
@@ -175,6 +181,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     belief_version: u64,
     /// When this node last sent a message (advice or share).
     last_message_at: Option<Instant>,
+    /// How far every state is from each place the chain needs (the model's `travel_to`),
+    /// by place: the places ahead change only when this node's allocation does.
+    travel: BTreeMap<usize, Vec<f32>>,
     next_beacon: Instant,
     startup_beacons_left: u32,
     next_message: Instant,
@@ -235,6 +244,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             message_rounds: 0,
             belief_version: 0,
             last_message_at: None,
+            travel: BTreeMap::new(),
             next_beacon: now,
             next_message: Instant::from_micros(now.as_micros().saturating_add(phase)),
             sequence: 0,
@@ -789,6 +799,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         let predecessor = self.role.predecessor();
         let next = self.role.stage().map(|s| s + 1);
+        if self.config.rules.nearest_successor {
+            if let Some(chosen) = self.nearest_candidate(state, predecessor, next) {
+                return Some(chosen);
+            }
+        }
         let anchor = self.anchor();
         let same_chain = |n: &Neighbour<A>| {
             // Only a known anchor other than this chain's excludes (an anchor not heard yet
@@ -796,12 +811,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             !self.config.rules.anchored_successor
                 || !matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b)
         };
+        let psi = self.model.compatibility();
         let (columns, weights) = psi.row(state);
-        if self.config.rules.nearest_successor {
-            if let Some(chosen) = self.nearest_candidate(columns, weights, predecessor, next) {
-                return Some(chosen);
-            }
-        }
         let score = |n: &Neighbour<A>| -> f32 {
             n.belief.as_ref().map_or(0.0, |b| {
                 columns
@@ -853,44 +864,60 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     }
 
     /// Under `nearest_successor`: of the candidates that declared where they stand, the one
-    /// nearest the place this node's advice points to (its `psi` row's peak), the current
-    /// successor kept unless another is [`SUCCESSOR_SWITCH`] times nearer; `None` when no
-    /// candidate declared a place.
+    /// that the best assignment of them to the places the chain still needs from `state`
+    /// ([`recruit::places_ahead`]) gives the first place ([`recruit::totals_for_first`]),
+    /// the current successor kept unless another's total is [`RECRUIT_SWITCH`] times less;
+    /// `None` when no candidate declared a place.
     fn nearest_candidate(
-        &self,
-        columns: &[u32],
-        weights: &[f32],
+        &mut self,
+        state: usize,
         predecessor: Option<RobotId>,
         next: Option<u32>,
     ) -> Option<RobotId> {
-        let peak = (columns.iter().zip(weights))
-            .fold(None, |best: Option<(u32, f32)>, (&c, &w)| match best {
-                Some(b) if b.1 >= w => Some(b),
-                _ => Some((c, w)),
-            })
-            .map(|(c, _)| c as usize)?;
+        let places = recruit::places_ahead(self.model.compatibility(), state);
+        if places.is_empty() {
+            return None;
+        }
+        if self.travel.len() > 4 * recruit::MAX_PLACES_AHEAD {
+            self.travel.clear();
+        }
+        for &p in &places {
+            if !self.travel.contains_key(&p) {
+                let travel = self.model.travel_to(p);
+                self.travel.insert(p, travel);
+            }
+        }
+        let travel = |at: usize| -> Vec<f32> {
+            (places.iter())
+                .map(|p| self.travel[p].get(at).copied().unwrap_or(0.0))
+                .collect()
+        };
         let stages = self.config.rules.stages;
         let anchor = self.anchor();
-        let candidates: Vec<(RobotId, f32)> = (self.neighbours.iter())
+        let mut candidates: Vec<(RobotId, Vec<f32>)> = (self.neighbours.iter())
             .filter(|(&j, n)| {
                 Some(j) != predecessor
                     && (!stages || n.stage.is_none() || n.stage == next)
                     && !(self.config.rules.anchored_successor
                         && matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b))
             })
-            .filter_map(|(&j, n)| n.at.map(|at| (j, self.model.travel(at, peak))))
+            .filter_map(|(&j, n)| n.at.map(|at| (j, travel(at))))
             .collect();
+        if candidates.len() > recruit::MAX_CANDIDATES {
+            let nearest = |t: &[f32]| t.iter().copied().fold(f32::INFINITY, f32::min);
+            candidates.sort_by(|a, b| nearest(&a.1).total_cmp(&nearest(&b.1)).then(a.0.cmp(&b.0)));
+            candidates.truncate(recruit::MAX_CANDIDATES);
+            candidates.sort_by_key(|c| c.0);
+        }
+        let totals = recruit::totals_for_first(&candidates);
         let best =
-            (candidates.iter().copied()).fold(
-                None,
-                |best: Option<(RobotId, f32)>, c| match best {
-                    Some(b) if b.1 <= c.1 => Some(b),
-                    _ => Some(c),
-                },
-            )?;
-        let current = (self.successor).and_then(|s| candidates.iter().find(|c| c.0 == s));
+            (totals.iter().copied()).fold(None, |best: Option<(RobotId, f32)>, c| match best {
+                Some(b) if b.1 <= c.1 => Some(b),
+                _ => Some(c),
+            })?;
+        let current = (self.successor).and_then(|s| totals.iter().find(|c| c.0 == s));
         match current {
-            Some(&(s, far)) if best.1 * SUCCESSOR_SWITCH >= far => Some(s),
+            Some(&(s, total)) if best.1 * RECRUIT_SWITCH >= total => Some(s),
             _ => Some(best.0),
         }
     }
