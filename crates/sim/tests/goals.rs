@@ -47,16 +47,21 @@ fn mrbp_links_the_start_to_both_goals_by_one_tree_and_keeps_it() {
     );
     assert!(outcome.report.chain_at_end);
     assert!(links_every_goal(&s, &outcome));
-    // No single goal's chain is the whole tree: both goals need robots of their own.
+    // The tree is more than one goal's chain: some goal's chain leaves out robots of the
+    // other's branch (the branches may share a trunk: a chain that links to the chain of a
+    // lower goal ends there, docs/model.md, section 6).
     let tree = outcome.records.final_chain.clone().unwrap();
-    for &goal in &s.goals {
-        let finals: Vec<_> = tree
-            .iter()
-            .map(|&r| *outcome.records.trajectories[r].last().unwrap())
-            .collect();
-        let one = chain(&s.map, s.start, &[goal], &finals, s.mrbp.sight_range).unwrap();
-        assert!(one.len() < tree.len(), "goal {goal:?}: {one:?} of {tree:?}");
-    }
+    let finals: Vec<_> = tree
+        .iter()
+        .map(|&r| *outcome.records.trajectories[r].last().unwrap())
+        .collect();
+    let chains: Vec<Vec<usize>> = (s.goals.iter())
+        .map(|&goal| chain(&s.map, s.start, &[goal], &finals, s.mrbp.sight_range).unwrap())
+        .collect();
+    assert!(
+        chains.iter().any(|one| one.len() < tree.len()),
+        "{chains:?} of {tree:?}"
+    );
 }
 
 #[test]
