@@ -1,10 +1,10 @@
 //! One robot's MRBP node as a sans-IO state machine.
 //!
-//! The file is long (about 1,030 lines before its tests) because the node is one state machine
+//! The file is long (about 1,220 lines before its tests) because the node is one state machine
 //! whose parts read and write the same state: observing, receiving beacons, advice and shared
 //! beliefs, the stage rules, timers and transmissions. The pieces that stand alone (the
-//! neighbour table, the wire codec, the counters, the stage rules' role) live in files of
-//! their own.
+//! neighbour table, the wire codec, the counters, the stage rules' role, a beacon loss
+//! estimate, the recruit assignment) live in files of their own.
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::sync::Arc;
@@ -797,20 +797,11 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if stages && self.config.rules.join_lower_anchor && self.joined_lower_anchor(state) {
             return None;
         }
-        let predecessor = self.role.predecessor();
-        let next = self.role.stage().map(|s| s + 1);
         if self.config.rules.nearest_successor {
-            if let Some(chosen) = self.nearest_candidate(state, predecessor, next) {
+            if let Some(chosen) = self.nearest_candidate(state) {
                 return Some(chosen);
             }
         }
-        let anchor = self.anchor();
-        let same_chain = |n: &Neighbour<A>| {
-            // Only a known anchor other than this chain's excludes (an anchor not heard yet
-            // is no evidence of another chain).
-            !self.config.rules.anchored_successor
-                || !matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b)
-        };
         let psi = self.model.compatibility();
         let (columns, weights) = psi.row(state);
         let score = |n: &Neighbour<A>| -> f32 {
@@ -822,16 +813,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                     .sum()
             })
         };
-        let candidates: Vec<(RobotId, f32)> = self
-            .neighbours
-            .iter()
-            .filter(|(&j, n)| {
-                Some(j) != predecessor
-                    && (!stages || n.stage.is_none() || n.stage == next)
-                    && same_chain(n)
-            })
-            .map(|(&j, n)| (j, score(n)))
-            .collect();
+        let candidates: Vec<(RobotId, f32)> =
+            (self.candidates()).map(|(j, n)| (j, score(n))).collect();
         let best = candidates
             .iter()
             .copied()
@@ -847,6 +830,25 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             _ if best.1 > 0.0 => Some(best.0),
             _ => Some(candidates[self.rng.random_range(0..candidates.len())].0),
         }
+    }
+
+    /// The neighbours that may be this node's successor: not its predecessor; under the stage
+    /// rules of no stage or of the next one; under `anchored_successor`, in no other anchor's
+    /// chain (only a known anchor other than this chain's excludes: an anchor not heard yet
+    /// is no evidence of another chain).
+    fn candidates(&self) -> impl Iterator<Item = (RobotId, &Neighbour<A>)> {
+        let rules = self.config.rules;
+        let predecessor = self.role.predecessor();
+        let next = self.role.stage().map(|s| s + 1);
+        let anchor = self.anchor();
+        (self.neighbours.iter())
+            .filter(move |(&j, n)| {
+                Some(j) != predecessor
+                    && (!rules.stages || n.stage.is_none() || n.stage == next)
+                    && !(rules.anchored_successor
+                        && matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b))
+            })
+            .map(|(&j, n)| (j, n))
     }
 
     /// Whether this node's allocation `state` links to the allocation of a staged neighbour
@@ -868,12 +870,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// ([`recruit::places_ahead`]) gives the first place ([`recruit::totals_for_first`]),
     /// the current successor kept unless another's total is [`RECRUIT_SWITCH`] times less;
     /// `None` when no candidate declared a place.
-    fn nearest_candidate(
-        &mut self,
-        state: usize,
-        predecessor: Option<RobotId>,
-        next: Option<u32>,
-    ) -> Option<RobotId> {
+    fn nearest_candidate(&mut self, state: usize) -> Option<RobotId> {
         let places = recruit::places_ahead(self.model.compatibility(), state);
         if places.is_empty() {
             return None;
@@ -892,16 +889,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 .map(|p| self.travel[p].get(at).copied().unwrap_or(0.0))
                 .collect()
         };
-        let stages = self.config.rules.stages;
-        let anchor = self.anchor();
-        let mut candidates: Vec<(RobotId, Vec<f32>)> = (self.neighbours.iter())
-            .filter(|(&j, n)| {
-                Some(j) != predecessor
-                    && (!stages || n.stage.is_none() || n.stage == next)
-                    && !(self.config.rules.anchored_successor
-                        && matches!((anchor, n.anchor), (Some(a), Some(b)) if a != b))
-            })
-            .filter_map(|(&j, n)| n.at.map(|at| (j, travel(at))))
+        let mut candidates: Vec<(RobotId, Vec<f32>)> = (self.candidates())
+            .filter_map(|(j, n)| n.at.map(|at| (j, travel(at))))
             .collect();
         if candidates.len() > recruit::MAX_CANDIDATES {
             let nearest = |t: &[f32]| t.iter().copied().fold(f32::INFINITY, f32::min);
