@@ -96,11 +96,10 @@ pub trait AllocationModel {
     }
 
     /// How far a robot standing at each state is from state `to`, one entry per state (for
-    /// chain-of-sight: the geodesic distance on the lattice graph, metres; a location the
-    /// graph does not reach is farther than every one it does). Used only with
-    /// [`standing_state`](Self::standing_state); empty by default (no state is nearer).
-    fn travel_to(&self, _to: usize) -> Vec<f32> {
-        Vec::new()
+    /// chain-of-sight: the geodesic distance on the lattice graph, metres). Used only with
+    /// [`standing_state`](Self::standing_state); `None` by default (every state as near).
+    fn travel_to(&self, _to: usize) -> Option<std::sync::Arc<Vec<f32>>> {
+        None
     }
 
     /// Whether robots allocated to states `a` and `b` are linked (for chain-of-sight: the

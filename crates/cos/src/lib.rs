@@ -40,6 +40,7 @@ mod psi;
 mod psi_cache;
 mod rally;
 mod search_cells;
+mod travel_memo;
 mod visibility;
 mod wall_cost;
 

@@ -181,9 +181,6 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     belief_version: u64,
     /// When this node last sent a message (advice or share).
     last_message_at: Option<Instant>,
-    /// How far every state is from each place the chain needs (the model's `travel_to`),
-    /// by place: the places ahead change only when this node's allocation does.
-    travel: BTreeMap<usize, Vec<f32>>,
     next_beacon: Instant,
     startup_beacons_left: u32,
     next_message: Instant,
@@ -244,7 +241,6 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             message_rounds: 0,
             belief_version: 0,
             last_message_at: None,
-            travel: BTreeMap::new(),
             next_beacon: now,
             next_message: Instant::from_micros(now.as_micros().saturating_add(phase)),
             sequence: 0,
@@ -870,23 +866,15 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// ([`recruit::places_ahead`]) gives the first place ([`recruit::totals_for_first`]),
     /// the current successor kept unless another's total is [`RECRUIT_SWITCH`] times less;
     /// `None` when no candidate declared a place.
-    fn nearest_candidate(&mut self, state: usize) -> Option<RobotId> {
+    fn nearest_candidate(&self, state: usize) -> Option<RobotId> {
         let places = recruit::places_ahead(self.model.compatibility(), state);
         if places.is_empty() {
             return None;
         }
-        if self.travel.len() > 4 * recruit::MAX_PLACES_AHEAD {
-            self.travel.clear();
-        }
-        for &p in &places {
-            if !self.travel.contains_key(&p) {
-                let travel = self.model.travel_to(p);
-                self.travel.insert(p, travel);
-            }
-        }
+        let from_places: Vec<_> = places.iter().map(|&p| self.model.travel_to(p)).collect();
         let travel = |at: usize| -> Vec<f32> {
-            (places.iter())
-                .map(|p| self.travel[p].get(at).copied().unwrap_or(0.0))
+            (from_places.iter())
+                .map(|t| t.as_ref().and_then(|t| t.get(at)).copied().unwrap_or(0.0))
                 .collect()
         };
         let mut candidates: Vec<(RobotId, Vec<f32>)> = (self.candidates())
