@@ -311,8 +311,9 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// successor this node does not hear. The chain goes on out of this node's radio range,
     /// where it may still need robots, and nobody in range will recruit this one: with a
     /// short radio, robots parked beyond the chain's end stood idle for the rest of the run.
-    /// `None` for a robot in a chain, without the stage rules and [`ChainRules::rally`]
-    /// (crate::ChainRules::rally), or when this node hears the chain's end.
+    /// `None` for a robot in a chain, without the stage rules and
+    /// [`ChainRules::rally`](crate::ChainRules::rally), or when this node hears the chain's
+    /// end.
     pub fn chain_beyond_range(&self) -> Option<usize> {
         let rules = self.config.rules;
         if !(rules.stages && rules.rally) || self.role != Role::Free {
@@ -848,8 +849,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     }
 
     /// Whether this node's allocation `state` links to the allocation of a staged neighbour
-    /// whose chain's anchor is lower than this node's ([`ChainRules::join_lower_anchor`]
-    /// (crate::ChainRules::join_lower_anchor)).
+    /// whose chain's anchor is lower than this node's
+    /// ([`ChainRules::join_lower_anchor`](crate::ChainRules::join_lower_anchor)).
     fn joined_lower_anchor(&self, state: usize) -> bool {
         let Some(mine) = self.anchor() else {
             return false;

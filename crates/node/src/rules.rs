@@ -75,9 +75,9 @@ pub struct ChainRules {
     pub nearest_successor: bool,
     /// With `stages` and `committed_advice`: a free robot that hears a chain whose farthest
     /// member it hears advises a successor it does not hear drives toward that member's
-    /// place (the driver adds the pull to its evidence: [`Node::chain_beyond_range`]
-    /// (crate::Node::chain_beyond_range)), until it is in range of the chain's end and is
-    /// recruited.
+    /// place (the driver adds the pull to its evidence:
+    /// [`Node::chain_beyond_range`](crate::Node::chain_beyond_range)), until it is in range
+    /// of the chain's end and is recruited.
     pub rally: bool,
     /// With `committed_advice`: a message whose recipient was last sent the same belief (and
     /// advice, or a share, as now) is withheld, unless the node has sent nothing for
