@@ -76,9 +76,11 @@ impl CosObservation {
         }
     }
 
-    /// This observation of a robot searching for a goal nobody has seen: `factor` is its
-    /// exploration factor `E` (one entry per location, see [`Exploration`](crate::Exploration)).
-    /// A robot that sees a goal has nothing left to search: `E` is then ignored.
+    /// This observation of a robot in no chain that goes somewhere of its own: `factor` is
+    /// its exploration factor `E` when it searches for a goal nobody has seen (one entry per
+    /// location, see [`Exploration`](crate::Exploration)), or the pull toward a chain out of
+    /// its radio range when it rallies ([`rally_factor`](crate::rally_factor)). A robot that
+    /// sees a goal has nothing left to search: the factor is then ignored.
     pub fn exploring(mut self, factor: Arc<Vec<f32>>) -> CosObservation {
         self.exploration = Some(factor);
         self
