@@ -276,6 +276,20 @@ fn advice_senders(dir: &Path, robot: u64, t: f64) -> Vec<u64> {
     senders
 }
 
+/// The robots of the chain when it first stood, from the start side.
+fn formed_chain(dir: &Path) -> Vec<u64> {
+    std::fs::read_to_string(dir.join("events.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|line| serde_json::from_str::<Value>(line).unwrap())
+        .find(|e| e["event"] == "chain_formed")
+        .and_then(|e| e["chain"].as_array().cloned())
+        .unwrap_or_else(|| panic!("{}: no chain_formed event", dir.display()))
+        .iter()
+        .map(|r| r.as_u64().expect("a robot id"))
+        .collect()
+}
+
 fn chain_formed_at(dir: &Path) -> f64 {
     std::fs::read_to_string(dir.join("events.jsonl"))
         .unwrap()
@@ -344,18 +358,22 @@ fn the_page_in_chromium_draws_the_run_as_its_files_have_it() {
         "window.mrbpViewer.setTime({formed}); return null;"
     ));
 
-    // Selecting a robot shows its belief, its evidence and its neighbour's advice.
-    browser.click("#robots button[data-robot='1']");
+    // Selecting a robot shows its belief, its evidence and its neighbour's advice: the first
+    // robot of the formed chain (from the start side) that holds advice, a recruit.
+    let recruit = formed_chain(&run)
+        .into_iter()
+        .find(|&r| !advice_senders(&run, r, formed).is_empty())
+        .expect("a robot of the formed chain holds advice");
+    browser.click(&format!("#robots button[data-robot='{recruit}']"));
     let state = browser.state();
-    assert_eq!(state["selected"], 1, "{state}");
+    assert_eq!(state["selected"], recruit, "{state}");
     let names: Vec<&str> = state["heatmaps"]
         .as_array()
         .unwrap()
         .iter()
         .map(|h| h["name"].as_str().unwrap())
         .collect();
-    let heard = advice_senders(&run, 1, formed);
-    assert!(!heard.is_empty(), "robot 1 has advice at formation");
+    let heard = advice_senders(&run, recruit, formed);
     let mut expected = vec!["belief".to_owned(), "local evidence".to_owned()];
     expected.extend(heard.iter().map(|j| format!("advice from {j}")));
     assert_eq!(names, expected, "{state}");
