@@ -19,7 +19,9 @@ use rand_chacha::ChaCha8Rng;
 use crate::neighbour::Neighbour;
 use crate::recruit;
 use crate::rules::MAX_STAGE;
-use crate::wire::{self, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp, TeamKey};
+use crate::wire::{
+    self, AdviceMessage, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp, TeamKey,
+};
 use crate::{
     ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Role,
     Transmit,
@@ -372,21 +374,33 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if let Err(reason) = self.admit(h) {
             return self.counters.drop_one(reason);
         }
-        let neighbour = match self.neighbours.entry(h.sender) {
+        let beacon = matches!(datagram.message, Message::Beacon(_));
+        self.hear(now, h.sender, from, beacon);
+        match datagram.message {
+            Message::Beacon(b) => self.take_beacon(now, h.sender, b),
+            Message::Advice(m) => self.take_message(now, h.sender, m),
+        }
+    }
+
+    /// `sender` was heard at `now` from `from` (by a beacon when `beacon`): a neighbour from
+    /// now on, with its deadline moved by its timeout (adaptive to its beacons' loss under
+    /// the rule).
+    fn hear(&mut self, now: Instant, sender: RobotId, from: A, beacon: bool) {
+        let neighbour = match self.neighbours.entry(sender) {
             std::collections::btree_map::Entry::Occupied(e) => {
                 let n = e.into_mut();
-                self.heard.remove(&(n.deadline, h.sender));
+                self.heard.remove(&(n.deadline, sender));
                 n
             }
             std::collections::btree_map::Entry::Vacant(e) => {
-                self.events.push_back(Event::NeighbourUp(h.sender));
+                self.events.push_back(Event::NeighbourUp(sender));
                 let deadline = now + self.config.neighbour_timeout;
                 e.insert(Neighbour::new(from, now, deadline))
             }
         };
         neighbour.address = from;
         neighbour.last_heard = now;
-        if let Message::Beacon(_) = datagram.message {
+        if beacon {
             neighbour.beacons.heard(now, self.config.beacon_period);
         }
         let timeout = if self.config.rules.adaptive_timeout {
@@ -396,63 +410,71 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         };
         neighbour.deadline = now + timeout;
         self.next_expiry = self.next_expiry.min(neighbour.deadline);
-        self.heard.insert((neighbour.deadline, h.sender));
-        match datagram.message {
-            Message::Beacon(beacon) => {
-                self.counters.beacons_received += 1;
-                let allocation = beacon.allocation.map(|s| s as usize);
-                let successor = beacon.successor.map(RobotId);
-                // Committed advice: the sender still advises this node from where it did.
-                if self.config.rules.committed_advice
-                    && successor == Some(self.id)
-                    && neighbour.advice.is_some()
-                    && allocation.is_some()
-                    && allocation == neighbour.advised_from
-                {
-                    neighbour.advice_at = now;
-                }
-                neighbour.successor = successor;
-                neighbour.at = beacon.at.map(|s| s as usize);
-                let news = (beacon.stage, allocation, beacon.anchor)
-                    != (neighbour.stage, neighbour.allocation, neighbour.anchor);
-                if self.config.rules.stages && news {
-                    neighbour.stage = beacon.stage;
-                    neighbour.allocation = allocation;
-                    neighbour.anchor = beacon.anchor;
-                    self.refresh_due = Some(now);
-                }
-            }
-            Message::Advice(m) => {
-                match m.advice {
-                    Some(mut advice) if m.recipient == self.id => {
-                        advice.mix_uniform(self.config.advice_floor);
-                        let lambda = self.config.advice_damping;
-                        neighbour.advice = Some(match neighbour.advice.take() {
-                            Some(old) if lambda > 0.0 => damped(&advice, &old, lambda),
-                            _ => advice,
-                        });
-                        neighbour.advice_at = now;
-                        neighbour.advised_from = Some(m.belief.argmax());
-                        self.belief_found = None;
-                        if let Some(expiry) = self.config.rules.advice_expiry {
-                            self.next_expiry = self.next_expiry.min(now + expiry);
-                        }
-                        self.counters.advice_received += 1;
-                    }
-                    None if m.recipient == self.id => self.counters.shares_received += 1,
-                    _ => self.counters.advice_overheard += 1,
-                }
-                neighbour.stage = m.stage;
-                neighbour.allocation = Some(m.belief.argmax());
-                let unchanged = (neighbour.belief.as_ref())
-                    .is_some_and(|b| b.same_support_and_values(&m.belief));
-                if !unchanged {
-                    self.evidence_terms = None;
-                }
-                neighbour.belief = Some(m.belief);
-                self.refresh_due = Some(now);
-            }
+        self.heard.insert((neighbour.deadline, sender));
+    }
+
+    /// A beacon of neighbour `sender`, heard at `now`: what it declares.
+    fn take_beacon(&mut self, now: Instant, sender: RobotId, beacon: BeaconMessage) {
+        self.counters.beacons_received += 1;
+        let Some(neighbour) = self.neighbours.get_mut(&sender) else {
+            return;
+        };
+        let allocation = beacon.allocation.map(|s| s as usize);
+        let successor = beacon.successor.map(RobotId);
+        // Committed advice: the sender still advises this node from where it did.
+        if self.config.rules.committed_advice
+            && successor == Some(self.id)
+            && neighbour.advice.is_some()
+            && allocation.is_some_and(|a| neighbour.advised_from == Some(a))
+        {
+            neighbour.advice_at = now;
         }
+        neighbour.successor = successor;
+        neighbour.at = beacon.at.map(|s| s as usize);
+        let news = (beacon.stage, allocation, beacon.anchor)
+            != (neighbour.stage, neighbour.allocation, neighbour.anchor);
+        if self.config.rules.stages && news {
+            neighbour.stage = beacon.stage;
+            neighbour.allocation = allocation;
+            neighbour.anchor = beacon.anchor;
+            self.refresh_due = Some(now);
+        }
+    }
+
+    /// An advice message or a share from neighbour `sender`, heard at `now`: its advice when
+    /// addressed to this node, and its sender's stage and belief in any case.
+    fn take_message(&mut self, now: Instant, sender: RobotId, m: AdviceMessage) {
+        let Some(neighbour) = self.neighbours.get_mut(&sender) else {
+            return;
+        };
+        match m.advice {
+            Some(mut advice) if m.recipient == self.id => {
+                advice.mix_uniform(self.config.advice_floor);
+                let lambda = self.config.advice_damping;
+                neighbour.advice = Some(match neighbour.advice.take() {
+                    Some(old) if lambda > 0.0 => damped(&advice, &old, lambda),
+                    _ => advice,
+                });
+                neighbour.advice_at = now;
+                neighbour.advised_from = Some(m.belief.argmax());
+                self.belief_found = None;
+                if let Some(expiry) = self.config.rules.advice_expiry {
+                    self.next_expiry = self.next_expiry.min(now + expiry);
+                }
+                self.counters.advice_received += 1;
+            }
+            None if m.recipient == self.id => self.counters.shares_received += 1,
+            _ => self.counters.advice_overheard += 1,
+        }
+        neighbour.stage = m.stage;
+        neighbour.allocation = Some(m.belief.argmax());
+        let unchanged =
+            (neighbour.belief.as_ref()).is_some_and(|b| b.same_support_and_values(&m.belief));
+        if !unchanged {
+            self.evidence_terms = None;
+        }
+        neighbour.belief = Some(m.belief);
+        self.refresh_due = Some(now);
     }
 
     /// Whether a datagram with header `h` is taken: not from this node's own id, not a replay
@@ -648,63 +670,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         if now < self.next_expiry {
             return;
         }
-        let mut gone: Vec<RobotId> = (self.heard.iter())
-            .take_while(|&&(deadline, _)| deadline <= now)
-            .map(|&(_, id)| id)
-            .collect();
-        // Dropped in the order of their ids, the table's.
-        gone.sort_unstable();
-        for id in &gone {
-            let lost = self.neighbours.remove(id);
-            self.belief_found = None;
-            if let Some(n) = &lost {
-                self.heard.remove(&(n.deadline, *id));
-                if n.belief.is_some() {
-                    self.evidence_terms = None;
-                }
-            }
-            let was_root =
-                matches!(self.role, Role::Recruit { predecessor, stage: 1 } if predecessor == *id);
-            if was_root && self.config.rules.root_succession {
-                self.inherited = lost.and_then(|n| n.belief).map(|belief| Inherited {
-                    belief,
-                    until: now + crate::ROOT_SUCCESSION,
-                    standing: None,
-                });
-            }
-            self.events.push_back(Event::NeighbourDown(*id));
-            if self.successor == Some(*id) {
-                self.successor = None;
-            }
-        }
-        let mut expired = false;
-        if let Some(expiry) = self.config.rules.advice_expiry {
-            let root = match self.role {
-                Role::Recruit {
-                    predecessor,
-                    stage: 1,
-                } => Some(predecessor),
-                _ => None,
-            };
-            let silent = self.config.neighbour_timeout;
-            for (&j, n) in self.neighbours.iter_mut() {
-                if n.advice.is_some() && n.advice_at + expiry <= now {
-                    n.advice = None;
-                    expired = true;
-                    self.belief_found = None;
-                    // A root whose advice ran out while it was silent is lost as surely as
-                    // one dropped: an adaptive timeout can outlast the advice.
-                    let lost_root = root == Some(j) && now >= n.last_heard + silent;
-                    if lost_root && self.config.rules.root_succession {
-                        self.inherited = n.belief.clone().map(|belief| Inherited {
-                            belief,
-                            until: now + crate::ROOT_SUCCESSION,
-                            standing: None,
-                        });
-                    }
-                }
-            }
-        }
+        let dropped = self.drop_silent_neighbours(now);
+        let expired = self.expire_advice(now);
         let advice_expiry = self.config.rules.advice_expiry.and_then(|e| {
             (self.neighbours.values())
                 .filter(|n| n.advice.is_some())
@@ -715,8 +682,86 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .chain(advice_expiry)
             .min()
             .unwrap_or(Instant::from_micros(u64::MAX));
-        if !gone.is_empty() || expired {
+        if dropped || expired {
             self.refresh(now);
+        }
+    }
+
+    /// Drops every neighbour whose deadline has come at `now`, in the order of their ids;
+    /// whether any was.
+    fn drop_silent_neighbours(&mut self, now: Instant) -> bool {
+        let mut gone: Vec<RobotId> = (self.heard.iter())
+            .take_while(|&&(deadline, _)| deadline <= now)
+            .map(|&(_, id)| id)
+            .collect();
+        gone.sort_unstable();
+        for id in &gone {
+            let lost = self.neighbours.remove(id);
+            self.belief_found = None;
+            if let Some(n) = &lost {
+                self.heard.remove(&(n.deadline, *id));
+                if n.belief.is_some() {
+                    self.evidence_terms = None;
+                }
+            }
+            if self.root_predecessor() == Some(*id) {
+                self.inherit_root(lost.and_then(|n| n.belief), now);
+            }
+            self.events.push_back(Event::NeighbourDown(*id));
+            if self.successor == Some(*id) {
+                self.successor = None;
+            }
+        }
+        !gone.is_empty()
+    }
+
+    /// Drops advice not refreshed for the chain rules' expiry at `now`; whether any was. A
+    /// root whose advice ran out while it was silent is lost as surely as one dropped: an
+    /// adaptive timeout can outlast the advice.
+    fn expire_advice(&mut self, now: Instant) -> bool {
+        let Some(expiry) = self.config.rules.advice_expiry else {
+            return false;
+        };
+        let (root, silent) = (self.root_predecessor(), self.config.neighbour_timeout);
+        let mut lost_root = None;
+        let mut expired = false;
+        for (&j, n) in self.neighbours.iter_mut() {
+            if n.advice.is_some() && n.advice_at + expiry <= now {
+                n.advice = None;
+                expired = true;
+                if root == Some(j) && now >= n.last_heard + silent {
+                    lost_root = Some(n.belief.clone());
+                }
+            }
+        }
+        if expired {
+            self.belief_found = None;
+        }
+        if let Some(belief) = lost_root {
+            self.inherit_root(belief, now);
+        }
+        expired
+    }
+
+    /// The root this node is a stage-1 recruit of, if it is one.
+    fn root_predecessor(&self) -> Option<RobotId> {
+        match self.role {
+            Role::Recruit {
+                predecessor,
+                stage: 1,
+            } => Some(predecessor),
+            _ => None,
+        }
+    }
+
+    /// Under root succession, searches `belief`, the lost root's last shared one, from `now`.
+    fn inherit_root(&mut self, belief: Option<Distribution>, now: Instant) {
+        if self.config.rules.root_succession {
+            self.inherited = belief.map(|belief| Inherited {
+                belief,
+                until: now + crate::ROOT_SUCCESSION,
+                standing: None,
+            });
         }
     }
 

@@ -70,14 +70,6 @@ pub fn totals_for_first(candidates: &[(RobotId, Vec<f32>)]) -> Vec<(RobotId, f32
         .collect()
 }
 
-/// The candidate of [`totals_for_first`] with the least total, ties to the earlier one.
-pub fn recruit_for_first(candidates: &[(RobotId, Vec<f32>)]) -> Option<(RobotId, f32)> {
-    (totals_for_first(candidates).into_iter()).fold(None, |best, c| match best {
-        Some(b) if b.1 <= c.1 => Some(b),
-        _ => Some(c),
-    })
-}
-
 /// The total travel, given each candidate's travel to every remaining place, of the best
 /// assignment of one candidate to a place (as many pairs as the fewer of the two).
 pub fn least_total(travel: &[&[f32]]) -> f32 {
@@ -117,7 +109,10 @@ mod tests {
             (RobotId(1), vec![10.0, 1.0]),
             (RobotId(2), vec![12.0, 36.0]),
         ];
-        assert_eq!(recruit_for_first(&candidates), Some((RobotId(2), 13.0)));
+        assert_eq!(
+            totals_for_first(&candidates),
+            vec![(RobotId(1), 46.0), (RobotId(2), 13.0)]
+        );
     }
 
     #[test]
@@ -129,6 +124,6 @@ mod tests {
         let one: &[f32] = &[5.0, 2.0, 7.0];
         assert_eq!(least_total(&[one]), 2.0);
         assert_eq!(least_total(&[]), 0.0);
-        assert_eq!(recruit_for_first(&[]), None);
+        assert_eq!(totals_for_first(&[]), vec![]);
     }
 }

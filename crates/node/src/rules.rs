@@ -69,9 +69,10 @@ pub struct ChainRules {
     pub adaptive_timeout: bool,
     /// With `successor`: beacons declare the state the sender stands at (the model's
     /// [`standing_state`](mrbp_bp::AllocationModel::standing_state)), and a robot advises
-    /// the candidate standing nearest the place its advice points to, rather than the one
-    /// whose belief already leans there (at the start nobody's does, and a successor drawn
-    /// at random drove 25 m past a free robot 3 m away).
+    /// the candidate that the best assignment of the candidates to the places the chain still
+    /// needs gives the next place ([`recruit`](crate::recruit)), rather than the one whose
+    /// belief already leans there (at the start nobody's does, and a successor drawn at
+    /// random drove 25 m past a free robot 3 m away).
     pub nearest_successor: bool,
     /// With `stages` and `committed_advice`: a free robot that hears a chain whose farthest
     /// member it hears advises a successor it does not hear drives toward that member's
@@ -79,10 +80,11 @@ pub struct ChainRules {
     /// [`Node::chain_beyond_range`](crate::Node::chain_beyond_range)), until it is in range
     /// of the chain's end and is recruited.
     pub rally: bool,
-    /// With `committed_advice`: a message whose recipient was last sent the same belief (and
-    /// advice, or a share, as now) is withheld, unless the node has sent nothing for
+    /// A message whose recipient was last sent the same belief (and advice, or a share, as
+    /// now) is withheld, unless the node has sent nothing for
     /// [`QUIET_REFRESH`]: a settled team, whose beliefs do not change, says so once every
-    /// few seconds instead of every second. Beacons keep the successor's advice fresh.
+    /// few seconds instead of every second. With `committed_advice`, beacons keep the
+    /// successor's advice fresh meanwhile.
     pub quiet_when_settled: bool,
     /// With `stages` and anchors: a chain whose end's allocation links (the model's
     /// [`linked`](mrbp_bp::AllocationModel::linked)) to the allocation of a robot in the

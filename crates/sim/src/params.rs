@@ -162,8 +162,8 @@ pub struct MrbpParams {
     /// Each neighbour's timeout adapts to the loss of its beacons
     /// ([`ChainRules::adaptive_timeout`]).
     pub adaptive_timeout: bool,
-    /// Chain rule: a robot advises the candidate standing nearest where its advice points
-    /// ([`ChainRules::nearest_successor`]).
+    /// Chain rule: a robot advises the candidate an assignment to the places the chain still
+    /// needs gives the next place ([`ChainRules::nearest_successor`]).
     pub nearest_successor: bool,
     /// Chain rule: a free robot drives toward a chain that goes on out of its range
     /// ([`ChainRules::rally`]).

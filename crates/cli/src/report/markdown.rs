@@ -65,30 +65,7 @@ pub fn markdown(summary: &Summary, rows: &[ResultRow], plots: &[Plot]) -> String
             p.chart.title, p.name, p.caption, p.name
         );
     }
-    let idle: Vec<&ResultRow> = (rows.iter())
-        .filter(|r| r.idle_team_s.is_some_and(|s| s > IDLE_FLAG_S))
-        .collect();
-    if !idle.is_empty() {
-        let _ = writeln!(
-            md,
-            "## Teams that stood idle
-
-Trials in which no chain stood and no robot moved for more than {IDLE_FLAG_S} s (`idle_team_s`): the team stopped trying.
-
-| trial | idle, s | success |\n|---|---|---|"
-        );
-        for r in idle {
-            let success = if r.success { "yes" } else { "no" };
-            let _ = writeln!(
-                md,
-                "| {} | {:.1} | {} |",
-                r.id,
-                r.idle_team_s.unwrap_or(0.0),
-                success
-            );
-        }
-        md.push('\n');
-    }
+    idle_teams(&mut md, rows);
     let failed: Vec<&ResultRow> = rows.iter().filter(|r| r.status != Status::Ok).collect();
     if !failed.is_empty() {
         let _ = writeln!(
@@ -110,6 +87,28 @@ Trials in which no chain stood and no robot moved for more than {IDLE_FLAG_S} s 
         }
     }
     md
+}
+
+/// The trials whose team stood idle longer than [`IDLE_FLAG_S`], if any.
+fn idle_teams(md: &mut String, rows: &[ResultRow]) {
+    let idle: Vec<&ResultRow> = (rows.iter())
+        .filter(|r| r.idle_team_s.is_some_and(|s| s > IDLE_FLAG_S))
+        .collect();
+    if idle.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "## Teams that stood idle\n\nTrials in which no chain stood and no robot moved for \
+         more than {IDLE_FLAG_S} s (`idle_team_s`): the team stopped trying.\n\n\
+         | trial | idle, s | success |\n|---|---|---|"
+    );
+    for r in idle {
+        let success = if r.success { "yes" } else { "no" };
+        let idle_s = r.idle_team_s.unwrap_or(0.0);
+        let _ = writeln!(md, "| {} | {idle_s:.1} | {success} |", r.id);
+    }
+    md.push('\n');
 }
 
 /// A trial whose team stood idle longer than this is listed in the report.
