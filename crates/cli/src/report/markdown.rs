@@ -171,3 +171,32 @@ fn range(s: &Option<Stats>) -> String {
         format!("{:.0} ({:.0}-{:.0})", s.median, s.min, s.max)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two rows of a run of `experiments/edge.toml`: one whose team stood idle 268.1 s, one
+    /// whose longest idle span was 1.3 s.
+    const RESULTS: &str = "id,group,method,scenario,seed,overrides,fault,robots,radio_loss,radio_range_m,duration_s,status,error,success,chain_formed_at_s,goal_sighted_at_s,messages_until_allocation_chain,messages_until_position_chain,messages_until_agreement,messages_total,bytes_sent,chain_robots,minimal_chain_robots,distance_m,chain_held_fraction,chain_at_end,killed,killed_at_s,recovered_at_s,collisions,robot_contacts,longest_stuck_s,idle_team_s
+root-at-the-edge-mrbp-s1,base,mrbp,root-at-the-edge,1,,,5,0.0,,300.0,ok,,true,32.2,0.0,22,154,,557,266108,5,5,43.007166060799,1.0,true,,,,0,0,8.0,1.3
+root-by-a-door-mrbp-s0,base,mrbp,root-by-a-door,0,,,5,0.0,,300.0,ok,,false,,0.0,,,,549,334459,0,5,38.21147932749825,0.0,false,,,,0,0,0.0,268.1
+";
+
+    #[test]
+    fn a_team_idle_longer_than_30_s_is_listed_and_a_busy_one_is_not() {
+        let rows = mrbp_sim::experiment::csv::parse("results.csv", RESULTS).unwrap();
+        assert_eq!(rows.len(), 2);
+        let mut md = String::new();
+        idle_teams(&mut md, &rows);
+        assert!(md.starts_with("## Teams that stood idle\n"), "{md}");
+        assert!(
+            md.contains("| root-by-a-door-mrbp-s0 | 268.1 | no |"),
+            "{md}"
+        );
+        assert!(!md.contains("root-at-the-edge"), "{md}");
+        let mut none = String::new();
+        idle_teams(&mut none, &rows[..1]);
+        assert_eq!(none, "");
+    }
+}
