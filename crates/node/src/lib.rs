@@ -86,7 +86,8 @@ pub use node::Node;
 pub use robot_id::RobotId;
 pub use role::Role;
 pub use rules::{
-    ChainRules, MAX_TIMEOUT_PERIODS, QUIET_REFRESH, ROOT_SUCCESSION, TIMEOUT_FALSE_DROP,
+    ChainRules, ACKNOWLEDGED_REFRESH, MAX_ACKS, MAX_TIMEOUT_PERIODS, QUIET_REFRESH,
+    ROOT_SUCCESSION, TIMEOUT_FALSE_DROP,
 };
 pub use time::Instant;
 pub use transmit::{Destination, Transmit};

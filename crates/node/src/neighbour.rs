@@ -37,8 +37,50 @@ pub(crate) struct Neighbour<A> {
     pub successor: Option<RobotId>,
     /// The state it stands at, as its last beacon declared it.
     pub at: Option<usize>,
-    /// What this node last sent it: the version of the belief, and whether with advice.
-    pub told: Option<(u64, bool)>,
+    /// What this node last sent it, and in which datagram.
+    pub told: Option<Told>,
+    /// What the last message of this node that it acknowledged said.
+    pub acked: Option<Said>,
+    /// The sequence number of the last message it addressed to this node, and when that
+    /// arrived: what this node's beacons acknowledge.
+    pub last_message: Option<(u64, Instant)>,
+}
+
+/// What a message said, as far as the quiet rules compare messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Said {
+    /// The version of the sender's belief.
+    pub version: u64,
+    /// The sender's allocation.
+    pub allocation: Option<usize>,
+    /// The sender's stage.
+    pub stage: Option<u32>,
+    /// Whether it advised (else it shared).
+    pub advised: bool,
+}
+
+impl Said {
+    /// Whether a recipient told `self` has heard what a message saying `now` would tell it:
+    /// the same belief version the same way, or (`by_role`) the same stage and kind, and for
+    /// a robot in a chain the same allocation. A free robot's belief is its spread evidence,
+    /// whose argmax follows it as it drives: where it believes it stands weighs little in
+    /// anyone's occupancy, and repeating it would cost a message a period.
+    pub fn covers(&self, now: &Said, by_role: bool) -> bool {
+        if (self.stage, self.advised) != (now.stage, now.advised) {
+            return false;
+        }
+        if !by_role {
+            return self.version == now.version;
+        }
+        now.stage.is_none() || self.allocation == now.allocation
+    }
+}
+
+/// A message sent: what it said and the sequence number of its datagram.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Told {
+    pub said: Said,
+    pub sequence: u64,
 }
 
 impl<A> Neighbour<A> {
@@ -59,6 +101,8 @@ impl<A> Neighbour<A> {
             successor: None,
             at: None,
             told: None,
+            acked: None,
+            last_message: None,
         }
     }
 }

@@ -16,11 +16,12 @@ use mrbp_bp::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::neighbour::Neighbour;
+use crate::neighbour::{Neighbour, Said, Told};
 use crate::recruit;
 use crate::rules::MAX_STAGE;
 use crate::wire::{
-    self, AdviceMessage, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp, TeamKey,
+    self, Ack, AdviceMessage, BeaconMessage, Header, Message, Outgoing, ReplayWindow, Stamp,
+    TeamKey,
 };
 use crate::{
     ConfigError, Counters, Destination, DropReason, Event, Instant, NodeConfig, RobotId, Role,
@@ -378,7 +379,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         self.hear(now, h.sender, from, beacon);
         match datagram.message {
             Message::Beacon(b) => self.take_beacon(now, h.sender, b),
-            Message::Advice(m) => self.take_message(now, h.sender, m),
+            Message::Advice(m) => self.take_message(now, h.sender, h.sequence, m),
         }
     }
 
@@ -416,6 +417,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// A beacon of neighbour `sender`, heard at `now`: what it declares.
     fn take_beacon(&mut self, now: Instant, sender: RobotId, beacon: BeaconMessage) {
         self.counters.beacons_received += 1;
+        let acknowledging = self.acknowledging();
         let Some(neighbour) = self.neighbours.get_mut(&sender) else {
             return;
         };
@@ -431,6 +433,14 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
         neighbour.successor = successor;
         neighbour.at = beacon.at.map(|s| s as usize);
+        if acknowledging {
+            // What it holds now: a message it dropped (with its sender, or as expired advice)
+            // is acknowledged no more.
+            let holds = |t: &Told| {
+                (beacon.acks.iter()).any(|a| a.sender == self.id.0 && a.sequence == t.sequence)
+            };
+            neighbour.acked = neighbour.told.filter(holds).map(|t| t.said);
+        }
         let news = (beacon.stage, allocation, beacon.anchor)
             != (neighbour.stage, neighbour.allocation, neighbour.anchor);
         if self.config.rules.stages && news {
@@ -443,10 +453,13 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
 
     /// An advice message or a share from neighbour `sender`, heard at `now`: its advice when
     /// addressed to this node, and its sender's stage and belief in any case.
-    fn take_message(&mut self, now: Instant, sender: RobotId, m: AdviceMessage) {
+    fn take_message(&mut self, now: Instant, sender: RobotId, sequence: u64, m: AdviceMessage) {
         let Some(neighbour) = self.neighbours.get_mut(&sender) else {
             return;
         };
+        if m.recipient == self.id {
+            neighbour.last_message = Some((sequence, now));
+        }
         match m.advice {
             Some(mut advice) if m.recipient == self.id => {
                 advice.mix_uniform(self.config.advice_floor);
@@ -579,9 +592,12 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                     self.sequence += 1;
                     match &outgoing {
                         Some((j, advice)) => {
-                            let version = self.belief_version;
+                            let said = self.said(advice.is_some());
                             if let Some(n) = self.neighbours.get_mut(j) {
-                                n.told = Some((version, advice.is_some()));
+                                n.told = Some(Told {
+                                    said,
+                                    sequence: stamp.sequence,
+                                });
                             }
                             self.last_message_at = Some(now);
                             if advice.is_some() {
@@ -638,7 +654,33 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
                 .flatten()
                 .and_then(|o| self.model.standing_state(o))
                 .and_then(|s| u32::try_from(s).ok()),
+            acks: self.acks(),
         }
+    }
+
+    /// The acknowledgements a beacon carries under
+    /// [`ChainRules::acknowledged_quiet`](crate::ChainRules::acknowledged_quiet): the last
+    /// message of each neighbour that addressed one to this node and whose content this node
+    /// still holds, the latest first, at most [`MAX_ACKS`](crate::MAX_ACKS).
+    fn acks(&self) -> Vec<Ack> {
+        if !self.acknowledging() {
+            return Vec::new();
+        }
+        let mut recent: Vec<(Instant, Ack)> = (self.neighbours.iter())
+            .filter_map(|(id, n)| {
+                let (sequence, at) = n.last_message?;
+                Some((
+                    at,
+                    Ack {
+                        sender: id.0,
+                        sequence,
+                    },
+                ))
+            })
+            .collect();
+        recent.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.sender.cmp(&b.1.sender)));
+        recent.truncate(crate::MAX_ACKS);
+        recent.into_iter().map(|(_, ack)| ack).collect()
     }
 
     /// The anchor of this node's chain: a root's own (the model's), a recruit's predecessor's
@@ -728,6 +770,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         for (&j, n) in self.neighbours.iter_mut() {
             if n.advice.is_some() && n.advice_at + expiry <= now {
                 n.advice = None;
+                // No longer held, no longer acknowledged: the sender advises again.
+                n.last_message = None;
                 expired = true;
                 if root == Some(j) && now >= n.last_heard + silent {
                     lost_root = Some(n.belief.clone());
@@ -796,17 +840,48 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         }
     }
 
+    /// Whether beacons acknowledge messages: acknowledged quiet, which needs quiet.
+    fn acknowledging(&self) -> bool {
+        self.config.rules.quiet_when_settled && self.config.rules.acknowledged_quiet
+    }
+
+    /// What a message sent now would say.
+    fn said(&self, advised: bool) -> Said {
+        Said {
+            version: self.belief_version,
+            allocation: self.allocation,
+            stage: self.role.stage(),
+            advised,
+        }
+    }
+
     /// Whether a message to `to` (with advice when `advise`) would tell it nothing new under
-    /// [`ChainRules::quiet_when_settled`](crate::ChainRules::quiet_when_settled): it was
-    /// last sent this very belief the same way, and the node has sent a message within
-    /// [`QUIET_REFRESH`](crate::QUIET_REFRESH).
+    /// [`ChainRules::quiet_when_settled`](crate::ChainRules::quiet_when_settled): the node has
+    /// sent a message within [`QUIET_REFRESH`](crate::QUIET_REFRESH), and `to` was last sent
+    /// this very belief the same way; or, under
+    /// [`ChainRules::acknowledged_quiet`](crate::ChainRules::acknowledged_quiet), within
+    /// [`ACKNOWLEDGED_REFRESH`](crate::ACKNOWLEDGED_REFRESH), and `to` acknowledges a
+    /// message of the same stage and kind (and allocation, from a robot in a chain).
     fn settled(&self, now: Instant, to: RobotId, advise: bool) -> bool {
-        self.config.rules.quiet_when_settled
-            && self
-                .last_message_at
-                .is_some_and(|t| now < t + crate::QUIET_REFRESH)
-            && (self.neighbours.get(&to))
-                .is_some_and(|n| n.told == Some((self.belief_version, advise)))
+        let rules = &self.config.rules;
+        let refresh = if rules.acknowledged_quiet {
+            crate::ACKNOWLEDGED_REFRESH
+        } else {
+            crate::QUIET_REFRESH
+        };
+        if !rules.quiet_when_settled || self.last_message_at.is_none_or(|t| now >= t + refresh) {
+            return false;
+        }
+        let Some(n) = self.neighbours.get(&to) else {
+            return false;
+        };
+        let said = self.said(advise);
+        let heard = if rules.acknowledged_quiet {
+            n.acked
+        } else {
+            n.told.map(|t| t.said)
+        };
+        heard.is_some_and(|h| h.covers(&said, rules.acknowledged_quiet))
     }
 
     /// A neighbour drawn uniformly, other than `except`.
@@ -1365,7 +1440,7 @@ mod tests {
         use crate::ChainRules;
         let corridor = Arc::new(Corridor::new(16, 4).unwrap());
         let (mut checked, mut kept, mut inheriting) = (0, 0, 0);
-        for seed in 0..3u64 {
+        for seed in 0..6u64 {
             let positions = [14, 1, 3, 8, 9, 5];
             let configs = (0..positions.len() as u64)
                 .map(|i| NodeConfig {

@@ -94,7 +94,25 @@ pub struct ChainRules {
     /// the start, and a team that spans the tree of several goals only when they share a
     /// trunk ran out of robots.
     pub join_lower_anchor: bool,
+    /// With `quiet_when_settled`: beacons acknowledge the last message each neighbour sent
+    /// that the sender still holds (not dropped with its sender, not expired advice), and a
+    /// message is withheld only while its recipient acknowledges one that said the same: the same allocation, stage, and advice or share (rather than the very
+    /// same belief, which changes with every step a robot drives). Unacknowledged, it is
+    /// sent again at the next message period, so a lost message costs one period, not
+    /// [`QUIET_REFRESH`].
+    pub acknowledged_quiet: bool,
 }
+
+/// The longest a node with `acknowledged_quiet` goes without sending a message. Nothing it
+/// says is lost unnoticed (an unacknowledged message is sent again at the next period); the
+/// refresh bounds how stale a recipient's copy of a settled belief can grow, which the
+/// acknowledgement does not see (the same allocation, a changed shape). 4 s gave a settled
+/// paper trial 380 kB on the radio, 8 s 250 kB, 30 s 170 kB, with the same successes.
+pub const ACKNOWLEDGED_REFRESH: Duration = Duration::from_secs(30);
+
+/// The most acknowledgements one beacon carries (the latest first): a robot among hundreds
+/// keeps its beacons small.
+pub const MAX_ACKS: usize = 8;
 
 /// The longest a node with `quiet_when_settled` goes without sending a message: shorter
 /// than the tuned advice expiry, so that a successor whose predecessor's beacons are all
@@ -129,6 +147,7 @@ impl ChainRules {
         rally: false,
         quiet_when_settled: false,
         join_lower_anchor: false,
+        acknowledged_quiet: false,
     };
 
     /// Every rule on, advice expiring after 5 s (3 s lost the chain under 30% loss whenever two messages in a row were lost).
@@ -148,6 +167,7 @@ impl ChainRules {
         rally: true,
         quiet_when_settled: true,
         join_lower_anchor: true,
+        acknowledged_quiet: true,
     };
 }
 

@@ -2,7 +2,7 @@
 //! exceeds the budget, and reports the mass it dropped.
 
 use mrbp_bp::Distribution;
-use mrbp_node::wire::{decode, encode, BeaconMessage, Message, Outgoing, Stamp, TeamKey};
+use mrbp_node::wire::{decode, encode, Ack, BeaconMessage, Message, Outgoing, Stamp, TeamKey};
 use mrbp_node::RobotId;
 use proptest::prelude::*;
 
@@ -63,10 +63,12 @@ proptest! {
         anchor in prop::option::of(any::<u32>()),
         successor in prop::option::of(any::<u32>()),
         at in prop::option::of(0u32..7),
+        acks in prop::collection::vec((any::<u32>(), any::<u64>()), 0..8),
     ) {
         let stamp = Stamp { sender: RobotId(sender), epoch, sequence };
-        let beacon = BeaconMessage { stage, allocation, anchor, successor, at };
-        let e = encode(stamp, &Outgoing::Beacon(beacon), None, 1200).expect("fits");
+        let acks = acks.into_iter().map(|(sender, sequence)| Ack { sender, sequence }).collect();
+        let beacon = BeaconMessage { stage, allocation, anchor, successor, at, acks };
+        let e = encode(stamp, &Outgoing::Beacon(beacon.clone()), None, 1200).expect("fits");
         let d = decode(&e.bytes, None, 7).expect("decodes");
         prop_assert_eq!(d.message, Message::Beacon(beacon));
         prop_assert_eq!((d.header.epoch, d.header.sequence), (epoch, sequence));

@@ -288,8 +288,8 @@ fn trailing_garbage() {
 
 #[test]
 fn older_datagrams_are_not_read_as_this_version() {
-    assert_eq!(VERSION, 5);
-    for old in [2, 3, 4] {
+    assert_eq!(VERSION, 6);
+    for old in [2, 3, 4, 5] {
         let mut bytes = plain(0);
         bytes[2] = old;
         assert_eq!(
@@ -324,6 +324,7 @@ fn beacon_declaring_an_allocation_beyond_l() {
         anchor: None,
         successor: None,
         at: None,
+        acks: Vec::new(),
     };
     let bytes = encode(stamp, &Outgoing::Beacon(beacon), None, 1200)
         .expect("fits")

@@ -171,6 +171,10 @@ pub struct MrbpParams {
     /// A robot withholds a message that would tell its recipient nothing new
     /// ([`ChainRules::quiet_when_settled`]).
     pub quiet_when_settled: bool,
+    /// With `quiet_when_settled`: beacons acknowledge messages, and a message is withheld
+    /// while its recipient acknowledged one of the same allocation, stage and kind
+    /// ([`ChainRules::acknowledged_quiet`]).
+    pub acknowledged_quiet: bool,
     /// Chain rule: a chain that links to the chain of a lower anchor needs no more robots
     /// ([`ChainRules::join_lower_anchor`]).
     pub join_lower_anchor: bool,
@@ -222,6 +226,7 @@ impl MrbpParams {
             nearest_successor: false,
             rally: false,
             quiet_when_settled: false,
+            acknowledged_quiet: false,
             join_lower_anchor: false,
             search_without_root: false,
         }
@@ -261,6 +266,7 @@ impl MrbpParams {
             nearest_successor: rules.nearest_successor,
             rally: rules.rally,
             quiet_when_settled: rules.quiet_when_settled,
+            acknowledged_quiet: rules.acknowledged_quiet,
             join_lower_anchor: rules.join_lower_anchor,
             search_without_root: true,
             ..Self::paper()
@@ -325,6 +331,7 @@ struct MrbpTable {
     nearest_successor: Option<bool>,
     rally: Option<bool>,
     quiet_when_settled: Option<bool>,
+    acknowledged_quiet: Option<bool>,
     join_lower_anchor: Option<bool>,
     search_without_root: Option<bool>,
 }
@@ -366,6 +373,7 @@ impl From<MrbpTable> for MrbpParams {
             nearest_successor: t.nearest_successor.unwrap_or(d.nearest_successor),
             rally: t.rally.unwrap_or(d.rally),
             quiet_when_settled: t.quiet_when_settled.unwrap_or(d.quiet_when_settled),
+            acknowledged_quiet: t.acknowledged_quiet.unwrap_or(d.acknowledged_quiet),
             join_lower_anchor: t.join_lower_anchor.unwrap_or(d.join_lower_anchor),
             search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
         }
@@ -596,6 +604,7 @@ impl MrbpParams {
             nearest_successor: self.nearest_successor,
             rally: self.rally,
             quiet_when_settled: self.quiet_when_settled,
+            acknowledged_quiet: self.acknowledged_quiet,
             join_lower_anchor: self.join_lower_anchor,
         }
     }

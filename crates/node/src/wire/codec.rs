@@ -29,7 +29,7 @@ pub struct Stamp {
 }
 
 /// A message to send, borrowing its distributions.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub enum Outgoing<'a> {
     /// A beacon, broadcast: what the sender declares to every robot in range.
     Beacon(BeaconMessage),
@@ -50,7 +50,7 @@ pub enum Outgoing<'a> {
 
 /// What a beacon declares besides the sender's id. All are `None` under the paper's rules,
 /// whose beacon says only "I am here".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct BeaconMessage {
     /// The sender's stage in the chain, as in [`AdviceMessage::stage`].
     pub stage: Option<u32>,
@@ -65,6 +65,20 @@ pub struct BeaconMessage {
     /// The state nearest where the sender stands (for chain-of-sight: the location nearest
     /// its position), below the model's state count: a chain recruits the nearest robot.
     pub at: Option<u32>,
+    /// The messages (advice or shares) the sender received lately, one per neighbour that
+    /// sent it one: the feedback a sender needs to stop repeating what was heard (the
+    /// acknowledged-quiet rule). Empty under the paper's rules.
+    pub acks: Vec<Ack>,
+}
+
+/// "Your message with this sequence number reached me": the last message addressed to the
+/// acknowledging robot by `sender`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Ack {
+    /// The robot that sent the message.
+    pub sender: u32,
+    /// The sequence number of its datagram.
+    pub sequence: u64,
 }
 
 /// A decoded message.
@@ -214,8 +228,8 @@ pub fn encode(
         .checked_sub(HEADER_LEN + tag_len)
         .ok_or(EncodeError::BudgetTooSmall { budget })?;
     let (kind, payload, advice_dropped, belief_dropped) = match *body {
-        Outgoing::Beacon(beacon) => {
-            let payload = postcard::to_allocvec(&beacon).expect("postcard writes into a Vec");
+        Outgoing::Beacon(ref beacon) => {
+            let payload = postcard::to_allocvec(beacon).expect("postcard writes into a Vec");
             if payload.len() > room {
                 return Err(EncodeError::BudgetTooSmall { budget });
             }
@@ -465,7 +479,7 @@ mod tests {
     }
 
     #[test]
-    fn a_beacon_is_a_header_five_options_and_a_tag() {
+    fn a_beacon_is_a_header_five_options_a_list_and_a_tag() {
         let key = TeamKey::new([2; 32]);
         let bare = encode(
             stamp(),
@@ -473,16 +487,28 @@ mod tests {
             Some(&key),
             1200,
         );
-        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 5 + TAG_LEN);
+        assert_eq!(bare.unwrap().bytes.len(), HEADER_LEN + 6 + TAG_LEN);
         let declared = BeaconMessage {
             stage: Some(2),
             allocation: Some(9),
             anchor: Some(3),
             successor: Some(4),
             at: Some(8),
+            acks: vec![Ack {
+                sender: 4,
+                sequence: 300,
+            }],
         };
-        let e = encode(stamp(), &Outgoing::Beacon(declared), Some(&key), 1200).unwrap();
-        assert_eq!(e.bytes.len(), HEADER_LEN + 10 + TAG_LEN);
+        let e = encode(
+            stamp(),
+            &Outgoing::Beacon(declared.clone()),
+            Some(&key),
+            1200,
+        )
+        .unwrap();
+        // Five options of one-byte varints, a list of one: its length, a one-byte sender and
+        // a two-byte sequence.
+        assert_eq!(e.bytes.len(), HEADER_LEN + 10 + 4 + TAG_LEN);
         let d = decode(&e.bytes, Some(&key), 10).unwrap();
         assert_eq!(d.message, Message::Beacon(declared));
         assert_eq!(d.header.sequence, 9);

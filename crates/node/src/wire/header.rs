@@ -15,9 +15,10 @@ pub const MAGIC: [u8; 2] = *b"MR";
 /// the advice message and made its advice optional (a message that only shares the belief);
 /// version 3 gave the beacon a payload, the sender's stage and allocation; version 4 added
 /// the anchor of the sender's chain to the beacon; version 5 the successor the sender
-/// advises and the state it stands at. A datagram of another version is dropped as
+/// advises and the state it stands at; version 6 the messages the sender received lately
+/// (acknowledgements). A datagram of another version is dropped as
 /// [`HeaderError::WrongVersion`], never read as this one.
-pub const VERSION: u8 = 5;
+pub const VERSION: u8 = 6;
 /// Bytes of the header.
 pub const HEADER_LEN: usize = 22;
 

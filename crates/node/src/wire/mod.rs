@@ -14,7 +14,7 @@ mod varint;
 
 pub use auth::{TeamKey, TAG_LEN};
 pub use codec::{
-    decode, encode, AdviceMessage, BeaconMessage, Datagram, DecodeError, EncodeError, Encoded,
+    decode, encode, Ack, AdviceMessage, BeaconMessage, Datagram, DecodeError, EncodeError, Encoded,
     Message, Outgoing, Stamp, MAX_BUDGET,
 };
 pub use header::{Header, HeaderError, Kind, HEADER_LEN, MAGIC, VERSION};
