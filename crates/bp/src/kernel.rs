@@ -211,6 +211,36 @@ impl SparseKernel {
         (&self.cols[start..end], &self.weights[start..end])
     }
 
+    /// The column a row weighs most (ties to the lower column); `None` for a row with no
+    /// explicit entry.
+    pub fn row_peak(&self, row: usize) -> Option<usize> {
+        let (columns, weights) = self.row(row);
+        (columns.iter().zip(weights))
+            .fold(None, |best: Option<(u32, f32)>, (&c, &w)| match best {
+                Some(b) if b.1 >= w => Some(b),
+                _ => Some((c, w)),
+            })
+            .map(|(c, _)| c as usize)
+    }
+
+    /// The walk of peaks from `row` in a square kernel: the peak of `row`, the peak of that
+    /// one's row, and so on until a uniform row, a column met twice, or `most` columns. For
+    /// chain-of-sight, the places a chain whose end stands at `row` still needs.
+    pub fn peaks_from(&self, row: usize, most: usize) -> Vec<usize> {
+        let mut peaks = Vec::new();
+        let mut at = row;
+        while peaks.len() < most && at < self.rows() && !self.is_uniform_row(at) {
+            match self.row_peak(at) {
+                Some(next) if next != at && !peaks.contains(&next) => {
+                    peaks.push(next);
+                    at = next;
+                }
+                _ => break,
+            }
+        }
+        peaks
+    }
+
     /// `out(x_i) += sum_{x_j} h(x_j) psi(x_j, x_i)`: the un-normalised sum of Eq. 2.
     ///
     /// # Panics

@@ -230,14 +230,17 @@ fn prepare<'a>(pending: &[&'a TrialSpec], cache: &Path) -> Vec<(&'a TrialSpec, P
         .collect()
 }
 
-/// What a model depends on: the map (one per scenario file), the start and MRBP's parameters.
+/// What a model depends on: the map (one per scenario file), the start, MRBP's parameters,
+/// and the goals and the team's size (the root-place rule).
 fn model_key(s: &Scenario) -> String {
     format!(
-        "{}|{}|{}|{}",
+        "{}|{}|{}|{}|{:?}|{}",
         s.path.display(),
         s.start.x,
         s.start.y,
-        serde_json::to_string(&s.mrbp).unwrap_or_default()
+        serde_json::to_string(&s.mrbp).unwrap_or_default(),
+        s.goals,
+        s.poses.len()
     )
 }
 

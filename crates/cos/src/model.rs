@@ -9,6 +9,7 @@ use thiserror::Error;
 
 use crate::minimal_chain::ChainMemo;
 use crate::psi_cache::{cache_key, cache_path, load, store};
+use crate::root_place::RootPlaces;
 use crate::travel_memo::TravelMemo;
 use crate::{
     build_psi, sees, sees_fixed_with_margin, sees_with_margin, Clearance, CosObservation,
@@ -85,6 +86,8 @@ pub struct ChainOfSight {
     psi_source: PsiSource,
     minimal_chains: ChainMemo,
     travel: TravelMemo,
+    /// The root-place rule's goals and team, when it is on.
+    pub(crate) root_places: Option<RootPlaces>,
 }
 
 impl ChainOfSight {
@@ -162,6 +165,7 @@ impl ChainOfSight {
             psi_source,
             minimal_chains: ChainMemo::default(),
             travel: TravelMemo::default(),
+            root_places: None,
         })
     }
 
@@ -306,7 +310,14 @@ impl AllocationModel for ChainOfSight {
         shared_beliefs: &[&Distribution],
         out: &mut [f32],
     ) {
-        observation.local_evidence(&self.lattice, &self.params, shared_beliefs, true, out);
+        match self.root_place_factor(observation) {
+            Some(goal) => {
+                observation.local_evidence_with_goal(&self.params, shared_beliefs, &goal, out)
+            }
+            None => {
+                observation.local_evidence(&self.lattice, &self.params, shared_beliefs, true, out)
+            }
+        }
     }
 
     fn is_root(&self, observation: &CosObservation) -> bool {

@@ -231,6 +231,27 @@ impl CosObservation {
         self.occupancy_into(params.occupancy, shared_beliefs, out);
     }
 
+    /// Writes `phi = D * G' * O` into `out` (times `E` for a robot that searches): a root's
+    /// evidence with `goal` (one entry per location) as its goal term in place of the
+    /// Gaussian around its position (the root-place rule, [`root_place_factor`]).
+    ///
+    /// [`root_place_factor`]: crate::ChainOfSight::root_place_factor
+    pub fn local_evidence_with_goal(
+        &self,
+        params: &CosParams,
+        shared_beliefs: &[&Distribution],
+        goal: &[f32],
+        out: &mut [f32],
+    ) {
+        for ((o, &d), &g) in out.iter_mut().zip(self.distance_factor.iter()).zip(goal) {
+            *o = d * g;
+        }
+        if let Some(e) = self.exploration() {
+            out.iter_mut().zip(e).for_each(|(o, &e)| *o *= e);
+        }
+        self.occupancy_into(params.occupancy, shared_beliefs, out);
+    }
+
     fn occupancy_into(
         &self,
         rule: OccupancyRule,

@@ -20,34 +20,11 @@ pub const MAX_PLACES_AHEAD: usize = 12;
 /// The most candidates a chooser weighs, the nearest to any place first.
 pub const MAX_CANDIDATES: usize = 12;
 
-/// The state a row of `psi` recommends most (ties to the lower state); `None` for a row
-/// with no explicit entry.
-pub fn row_peak(psi: &SparseKernel, state: usize) -> Option<usize> {
-    let (columns, weights) = psi.row(state);
-    (columns.iter().zip(weights))
-        .fold(None, |best: Option<(u32, f32)>, (&c, &w)| match best {
-            Some(b) if b.1 >= w => Some(b),
-            _ => Some((c, w)),
-        })
-        .map(|(c, _)| c as usize)
-}
-
-/// The places a chain whose end stands at `from` still needs: the peak of `from`'s row, the
-/// peak of that one's, and so on until a place whose row is uniform (it sees the start), a
-/// place met twice, or [`MAX_PLACES_AHEAD`].
+/// The places a chain whose end stands at `from` still needs: the peak of `from`'s row of
+/// `psi`, the peak of that one's, and so on until a place whose row is uniform (it sees the
+/// start), a place met twice, or [`MAX_PLACES_AHEAD`].
 pub fn places_ahead(psi: &SparseKernel, from: usize) -> Vec<usize> {
-    let mut places = Vec::new();
-    let mut at = from;
-    while places.len() < MAX_PLACES_AHEAD && !psi.is_uniform_row(at) {
-        match row_peak(psi, at) {
-            Some(next) if next != at && !places.contains(&next) => {
-                places.push(next);
-                at = next;
-            }
-            _ => break,
-        }
-    }
-    places
+    psi.peaks_from(from, MAX_PLACES_AHEAD)
 }
 
 /// For each of `candidates` (each with the travel from where it stands to every place, in

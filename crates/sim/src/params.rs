@@ -181,6 +181,10 @@ pub struct MrbpParams {
     /// A robot that sees no goal and hears of no chain searches for the goal as a team whose
     /// goal is not known does (docs/model.md, section 13), also when the goal is known.
     pub search_without_root: bool,
+    /// A root whose place needs more robots than the team has goes to the nearest place
+    /// that sees the goal with the link margin and from which the team suffices
+    /// (`mrbp_cos::ChainOfSight::root_place_factor`).
+    pub root_place: bool,
 }
 
 impl Default for MrbpParams {
@@ -229,6 +233,7 @@ impl MrbpParams {
             acknowledged_quiet: false,
             join_lower_anchor: false,
             search_without_root: false,
+            root_place: false,
         }
     }
 
@@ -269,6 +274,7 @@ impl MrbpParams {
             acknowledged_quiet: rules.acknowledged_quiet,
             join_lower_anchor: rules.join_lower_anchor,
             search_without_root: true,
+            root_place: true,
             ..Self::paper()
         }
     }
@@ -334,6 +340,7 @@ struct MrbpTable {
     acknowledged_quiet: Option<bool>,
     join_lower_anchor: Option<bool>,
     search_without_root: Option<bool>,
+    root_place: Option<bool>,
 }
 
 impl From<MrbpTable> for MrbpParams {
@@ -376,6 +383,7 @@ impl From<MrbpTable> for MrbpParams {
             acknowledged_quiet: t.acknowledged_quiet.unwrap_or(d.acknowledged_quiet),
             join_lower_anchor: t.join_lower_anchor.unwrap_or(d.join_lower_anchor),
             search_without_root: t.search_without_root.unwrap_or(d.search_without_root),
+            root_place: t.root_place.unwrap_or(d.root_place),
         }
     }
 }

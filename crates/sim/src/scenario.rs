@@ -374,6 +374,10 @@ impl Scenario {
             cache_dir,
         )
         .map_err(|e| field("start", e.to_string()))?;
+        let model = match self.mrbp.root_place {
+            true => model.with_root_places(self.goals.clone(), self.poses.len()),
+            false => model,
+        };
         for (i, &goal) in self.goals.iter().enumerate() {
             if minimal_chain(&model, &[goal]).is_none() {
                 let name = match self.goals.len() {

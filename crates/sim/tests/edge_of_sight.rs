@@ -85,3 +85,43 @@ fn a_team_whose_root_dies_before_advising_anyone_finds_the_goal_in_ten_seeds() {
         idle_below_30_s(report);
     }
 }
+
+#[test]
+fn a_root_beside_a_door_frame_whose_place_needs_one_robot_too_many_moves_and_the_chain_forms_in_ten_seeds(
+) {
+    for (s, outcome) in ten_seeds("root-by-a-door.toml") {
+        let root = s.poses[0].position();
+        let d = root.distance(s.goals[0]);
+        assert!((7.8..=8.0).contains(&d), "{d} m");
+        assert!(mrbp_cos::sees(&s.map, root, s.goals[0], s.mrbp.sight_range));
+        // What makes the case: a chain whose root stays in the doorway needs six robots, and
+        // the team has five.
+        let model = s.model(None).unwrap();
+        let here = model.lattice().nearest(root).unwrap().index();
+        let team = s.poses.len();
+        assert_eq!(team, 5);
+        assert_eq!(model.robots_needed_from(here, team), team + 1);
+        let report = &outcome.report;
+        assert!(report.success, "seed {}: {report:?}", s.seed);
+        assert!(report.chain_at_end, "seed {}", s.seed);
+        // The chain's robot by the goal (robot 0, unless another robot that sees the goal
+        // nearer the start took over as the root) stands where the team suffices, not in
+        // the doorway, and sees the goal from there.
+        let last = *report.chain.last().expect("a chain stands");
+        let end = &report.robots[last as usize];
+        let at = mrbp_cos::Point::new(end.final_pose[0], end.final_pose[1]);
+        let there = model.lattice().nearest(at).unwrap().index();
+        assert_ne!(there, here, "seed {}: {end:?}", s.seed);
+        assert!(
+            model.robots_needed_from(there, team) <= team,
+            "seed {}",
+            s.seed
+        );
+        assert!(
+            mrbp_cos::sees(&s.map, at, s.goals[0], s.mrbp.sight_range),
+            "seed {}",
+            s.seed
+        );
+        idle_below_30_s(report);
+    }
+}
