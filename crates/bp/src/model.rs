@@ -79,12 +79,13 @@ pub trait AllocationModel {
         0.0
     }
 
-    /// What a root with `observation` is anchored to, when the structure has several anchors
-    /// (for chain-of-sight, the goal it sees): two roots compete (the lower
-    /// [`root_rank`](Self::root_rank) stays root) only when their anchors are equal. `None`
-    /// by default: every pair of roots competes.
-    fn root_anchor(&self, _observation: &Self::Observation) -> Option<u32> {
-        None
+    /// What a root with `observation` may be anchored to, in order of preference, when the
+    /// structure has several anchors (for chain-of-sight, the goals it sees): two roots
+    /// compete (the lower [`root_rank`](Self::root_rank) stays root) only when their anchors
+    /// are equal, and a root serves the first of its anchors that no better root serves.
+    /// Empty by default: every pair of roots competes.
+    fn root_anchors(&self, _observation: &Self::Observation) -> Vec<u32> {
+        Vec::new()
     }
 
     /// The state nearest where the robot that observed `observation` stands (for

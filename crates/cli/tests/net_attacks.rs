@@ -319,7 +319,7 @@ fn a_robot_refuses_every_forged_replayed_and_old_epoch_world_datagram_and_a_toke
             range_max: 8.0,
             ranges: vec![8.0; 181],
         }),
-        goal_seen: None,
+        goals_seen: mrbp_cos::GoalsInView::none(),
     };
     let first = send(&sense(50_000), Some(&key), 100, None);
     receive(&|m| matches!(m, ToWorld::Drive { .. }));

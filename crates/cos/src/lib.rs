@@ -27,6 +27,7 @@ mod floor;
 mod floorplan;
 mod format;
 mod free_space;
+mod goals_in_view;
 mod grid;
 mod lattice;
 mod lattice_geodesic;
@@ -60,6 +61,7 @@ pub use format::{
     save_ros_as, MapError, RosImage, MAX_IMAGE_SIDE,
 };
 pub use free_space::FreeSpace;
+pub use goals_in_view::GoalsInView;
 pub use grid::{Cell, GridError, GridMap, Point, EIGHT_NEIGHBOURS};
 pub use lattice::{Lattice, LocationId};
 pub use lattice_geodesic::LatticeGraph;

@@ -13,7 +13,8 @@ use crate::root_place::RootPlaces;
 use crate::travel_memo::TravelMemo;
 use crate::{
     build_psi, sees, sees_fixed_with_margin, sees_with_margin, Clearance, CosObservation,
-    CosParams, DistanceField, FreeSpace, GridMap, Lattice, LatticeGraph, LocationId, Point,
+    CosParams, DistanceField, FreeSpace, GoalsInView, GridMap, Lattice, LatticeGraph, LocationId,
+    Point,
 };
 
 /// The chain-of-sight model could not be built.
@@ -260,20 +261,20 @@ impl ChainOfSight {
         )
     }
 
-    /// A robot's observation: its position, which goal it sees (an index into the task's
-    /// goals; `None`: it sees none) and the locations its laser finds blocked. Computes the geodesic distance from
+    /// A robot's observation: its position, the goals it sees (indices into the task's
+    /// goals; `None` or empty: it sees none) and the locations its laser finds blocked. Computes the geodesic distance from
     /// the position to every location once (on the lattice graph) and keeps it in the
     /// observation.
     pub fn observe(
         &self,
         position: Point,
-        goal_seen: Option<u32>,
+        goals: impl Into<GoalsInView>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         let distance = self.graph.from_point(&self.lattice, &self.free, position);
         CosObservation::new(
             position,
-            goal_seen,
+            goals,
             blocked,
             distance,
             self.params.distance_floor,
@@ -287,12 +288,12 @@ impl ChainOfSight {
         &self,
         previous: Option<&CosObservation>,
         position: Point,
-        goal_seen: Option<u32>,
+        goals: impl Into<GoalsInView>,
         blocked: Vec<LocationId>,
     ) -> CosObservation {
         match previous {
-            Some(p) if p.position() == position => p.with_sensing(goal_seen, blocked),
-            _ => self.observe(position, goal_seen, blocked),
+            Some(p) if p.position() == position => p.with_sensing(goals, blocked),
+            _ => self.observe(position, goals, blocked),
         }
     }
 }
@@ -345,10 +346,10 @@ impl AllocationModel for ChainOfSight {
                 <= self.lattice.spacing_m() / 2.0
     }
 
-    /// A root's anchor is the goal it sees: roots of different goals are branches of one
+    /// A root's anchors are the goals it sees: roots of different goals are branches of one
     /// tree, and only roots of the same goal compete.
-    fn root_anchor(&self, observation: &CosObservation) -> Option<u32> {
-        observation.goal_seen()
+    fn root_anchors(&self, observation: &CosObservation) -> Vec<u32> {
+        observation.goals_seen().as_slice().to_vec()
     }
 
     fn standing_state(&self, observation: &CosObservation) -> Option<usize> {

@@ -4,7 +4,7 @@ use std::sync::{Arc, OnceLock};
 
 use mrbp_bp::Distribution;
 
-use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
+use crate::{CosParams, GoalsInView, Lattice, LocationId, OccupancyRule, Point};
 
 /// What one robot perceives, with the geodesic distance from it to every location computed
 /// once (by [`ChainOfSight::observe`](crate::ChainOfSight::observe)).
@@ -14,7 +14,7 @@ use crate::{CosParams, Lattice, LocationId, OccupancyRule, Point};
 #[derive(Debug, Clone)]
 pub struct CosObservation {
     position: Point,
-    goal_seen: Option<u32>,
+    goals: GoalsInView,
     blocked: Vec<LocationId>,
     distance: Arc<[f32]>,
     distance_factor: Arc<[f32]>,
@@ -29,7 +29,7 @@ pub struct CosObservation {
 impl PartialEq for CosObservation {
     fn eq(&self, other: &Self) -> bool {
         self.position == other.position
-            && self.goal_seen == other.goal_seen
+            && self.goals == other.goals
             && self.blocked == other.blocked
             && self.distance == other.distance
             && self.distance_factor == other.distance_factor
@@ -52,12 +52,12 @@ pub struct EvidenceParts {
 }
 
 impl CosObservation {
-    /// An observation from its parts: `goal_seen` is which goal the robot sees (its index
-    /// in the task's goals; `None`: it sees none), `distance` holds metres to every location (`f32::INFINITY`
+    /// An observation from its parts: `goals` are the goals the robot sees (their indices
+    /// in the task's goals; `None` or empty: it sees none), `distance` holds metres to every location (`f32::INFINITY`
     /// unreachable) and `eps` is the distance factor's floor.
     pub fn new(
         position: Point,
-        goal_seen: Option<u32>,
+        goals: impl Into<GoalsInView>,
         mut blocked: Vec<LocationId>,
         distance: Vec<f32>,
         eps: f64,
@@ -67,7 +67,7 @@ impl CosObservation {
         let distance_factor = distance_factor(&distance, eps as f32);
         CosObservation {
             position,
-            goal_seen,
+            goals: goals.into(),
             blocked,
             distance: distance.into(),
             distance_factor: distance_factor.into(),
@@ -99,14 +99,14 @@ impl CosObservation {
     /// exploration factor: [`exploring`](Self::exploring) adds one).
     pub fn with_sensing(
         &self,
-        goal_seen: Option<u32>,
+        goals: impl Into<GoalsInView>,
         mut blocked: Vec<LocationId>,
     ) -> CosObservation {
         blocked.sort_unstable();
         blocked.dedup();
         CosObservation {
             position: self.position,
-            goal_seen,
+            goals: goals.into(),
             blocked,
             distance: self.distance.clone(),
             distance_factor: self.distance_factor.clone(),
@@ -126,7 +126,7 @@ impl CosObservation {
             _ => false,
         };
         self.position == other.position
-            && self.goal_seen == other.goal_seen
+            && self.goals == other.goals
             && self.blocked == other.blocked
             && Arc::ptr_eq(&self.distance_factor, &other.distance_factor)
             && same_exploration
@@ -139,13 +139,18 @@ impl CosObservation {
 
     /// Whether the robot sees a goal.
     pub fn sees_goal(&self) -> bool {
-        self.goal_seen.is_some()
+        !self.goals.is_empty()
     }
 
     /// Which goal the robot sees: its index in the task's goals (with several in view, the
     /// first).
     pub fn goal_seen(&self) -> Option<u32> {
-        self.goal_seen
+        self.goals.first()
+    }
+
+    /// Every goal the robot sees.
+    pub fn goals_seen(&self) -> &GoalsInView {
+        &self.goals
     }
 
     /// Locations the robot found blocked, sorted.

@@ -175,6 +175,9 @@ pub struct Node<M: AllocationModel, A: Copy + Eq + Ord> {
     /// After losing stage `k` (until the instant given), predecessors of stage `k` or beyond
     /// are refused.
     hold_down: Option<(u32, Instant)>,
+    /// The anchor this node serves while it is a root: the first the model offers that no
+    /// better root serves.
+    root_anchor: Option<u32>,
     /// A lost root's last shared belief, searched until the instant given (root succession).
     inherited: Option<Inherited>,
     successor: Option<RobotId>,
@@ -239,6 +242,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             allocation: None,
             role: Role::Free,
             hold_down: None,
+            root_anchor: None,
             inherited: None,
             successor: None,
             message_rounds: 0,
@@ -687,10 +691,7 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// as it declared it, none for a free robot.
     fn anchor(&self) -> Option<u32> {
         match self.role {
-            Role::Root => self
-                .observation
-                .as_ref()
-                .and_then(|o| self.model.root_anchor(o)),
+            Role::Root => self.root_anchor,
             Role::Recruit { predecessor, .. } => {
                 self.neighbours.get(&predecessor).and_then(|n| n.anchor)
             }
@@ -1024,10 +1025,10 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
     /// (unless it is a recruit that keeps its stage, or a better root is heard), a recruit of
     /// the lowest-staged neighbour whose advice it holds (below the stage bound, and below the
     /// stage it lost while held down), free otherwise.
-    fn decide_role(&self, now: Instant, observation: &M::Observation) -> Role {
+    fn decide_role(&self, now: Instant, observation: &M::Observation) -> (Role, Option<u32>) {
         let rules = self.config.rules;
         if !rules.stages {
-            return Role::Free;
+            return (Role::Free, None);
         }
         let below = match self.hold_down {
             Some((lost, until)) if now < until => lost,
@@ -1042,17 +1043,19 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let keeps_stage = rules.recruits_keep_stage
             && matches!(self.role, Role::Recruit { .. })
             && predecessor.is_some();
-        let outranked = rules.single_root && self.outranked(observation);
-        if self.model.is_root(observation) && !keeps_stage && !outranked {
-            return Role::Root;
+        if self.model.is_root(observation) && !keeps_stage {
+            if let Some(anchor) = self.unrivalled_anchor(observation) {
+                return (Role::Root, anchor);
+            }
         }
-        match predecessor {
+        let role = match predecessor {
             Some((stage, predecessor)) => Role::Recruit {
                 predecessor,
                 stage: stage + 1,
             },
             None => Role::Free,
-        }
+        };
+        (role, None)
     }
 
     /// Stages a predecessor may have: below the team's size when the node knows it (a chain
@@ -1084,12 +1087,27 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
             .unwrap_or(self.config.neighbour_timeout)
     }
 
-    /// Whether a neighbour that declares itself a root of the same anchor as this node's
-    /// `observation` (or of an anchor not declared yet) ranks better than this node would.
-    fn outranked(&self, observation: &M::Observation) -> bool {
+    /// The anchor this node would serve as a root (`Some(None)`: the model has no anchors):
+    /// the first the model offers for `observation` that no neighbour serves as a better
+    /// root, under [`ChainRules::single_root`](crate::ChainRules::single_root); without the
+    /// rule, the first. `None` when every anchor is served better. (With "the first goal in
+    /// view" alone, a robot that saw both goals of a two-goal floor, placed to be the second
+    /// goal's root, was outranked as the first goal's root within 0.05 s, and the second
+    /// goal had no root for the rest of the run.)
+    fn unrivalled_anchor(&self, observation: &M::Observation) -> Option<Option<u32>> {
+        let anchors = self.model.root_anchors(observation);
+        let free = |anchor: Option<u32>| !self.config.rules.single_root || !self.outranked(anchor);
+        if anchors.is_empty() {
+            return free(None).then_some(None);
+        }
+        anchors.into_iter().map(Some).find(|&a| free(a))
+    }
+
+    /// Whether a neighbour that declares itself a root of `anchor` (or of an anchor not
+    /// declared yet) ranks better than this node would.
+    fn outranked(&self, anchor: Option<u32>) -> bool {
         let rank = |state: Option<usize>| state.map_or(f32::INFINITY, |s| self.model.root_rank(s));
         let mine = (rank(self.allocation), self.id);
-        let anchor = self.model.root_anchor(observation);
         self.neighbours.iter().any(|(&j, n)| {
             n.stage == Some(0)
                 && n.anchor.is_none_or(|a| Some(a) == anchor)
@@ -1141,7 +1159,8 @@ impl<M: AllocationModel, A: Copy + Eq + Ord> Node<M, A> {
         let Some(observation) = &self.observation else {
             return;
         };
-        let role = self.decide_role(now, observation);
+        let (role, root_anchor) = self.decide_role(now, observation);
+        self.root_anchor = root_anchor;
         if let (Some(lost), Role::Free) = (self.role.stage(), role) {
             if lost > 0 {
                 self.hold_down = Some((lost, now + self.hold_down_time()));

@@ -31,7 +31,7 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::ChainOfSight;
+use mrbp_cos::{ChainOfSight, GoalsInView};
 use mrbp_node::{ConfigError, Counters, Instant, NodeConfig, RobotId, Transmit};
 use mrbp_sites::TaskSites;
 
@@ -101,9 +101,9 @@ impl<P: Copy + Eq + Ord> NodeRobot<P> {
     }
 
     /// What the robot senses at `now` (a task-site robot needs no goal).
-    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
+    pub fn sense(&mut self, now: Instant, pose: Pose, goals: &GoalsInView, scan: &LaserScan) {
         match self {
-            NodeRobot::Chain(r) => r.sense(now, pose, goal_seen, scan),
+            NodeRobot::Chain(r) => r.sense(now, pose, goals, scan),
             NodeRobot::Sites(r) => r.sense(now, pose, scan),
         }
     }

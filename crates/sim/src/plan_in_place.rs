@@ -9,7 +9,7 @@
 use std::sync::Arc;
 
 use mrbp_bp::AllocationModel;
-use mrbp_cos::{chain, minimal_chain, ChainOfSight, LocationId, Point};
+use mrbp_cos::{chain, minimal_chain, ChainOfSight, GoalsInView, LocationId, Point};
 use mrbp_node::{ConfigError, Destination, Event, Instant, Node, RobotId};
 use serde::Serialize;
 
@@ -153,9 +153,10 @@ impl<'a> Planner<'a> {
                 let seed = derive_seed(scenario.seed, "node", i as u64);
                 let id = RobotId(i as u32);
                 let mut node = Node::new(id, params.node_config(seed), model.clone(), t0)?;
-                let goal_seen = (0..scenario.goals.len() as u32)
-                    .find(|&k| model.sees(p, scenario.goals[k as usize]));
-                node.observe(t0, model.observe(p, goal_seen, Vec::new()));
+                let goals: GoalsInView = (0..scenario.goals.len() as u32)
+                    .filter(|&k| model.sees(p, scenario.goals[k as usize]))
+                    .collect();
+                node.observe(t0, model.observe(p, goals, Vec::new()));
                 Ok(node)
             })
             .collect::<Result<Vec<_>, ConfigError>>()?;

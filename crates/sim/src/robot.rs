@@ -21,7 +21,7 @@
 //! let world = World::new(scenario.map.clone(), scenario.mrbp.world_config(), &scenario.poses)?;
 //! let config = scenario.mrbp.node_config(7);
 //! let mut robot: Robot<u32> = Robot::new(RobotId(0), config, model, Instant::ZERO, 0.5)?;
-//! robot.sense(Instant::ZERO, world.pose(0), world.goal_seen(0, &scenario.goals), &world.scan(0));
+//! robot.sense(Instant::ZERO, world.pose(0), &world.goals_seen(0, &scenario.goals), &world.scan(0));
 //! // Its first observation gives it an allocation: a target to drive to.
 //! let mut targets = std::iter::from_fn(|| robot.poll_event())
 //!     .filter(|e| matches!(e, RobotEvent::Target(_)));
@@ -31,7 +31,9 @@
 
 use std::sync::Arc;
 
-use mrbp_cos::{rally_factor, ChainOfSight, CosObservation, Exploration, LocationId, Point};
+use mrbp_cos::{
+    rally_factor, ChainOfSight, CosObservation, Exploration, GoalsInView, LocationId, Point,
+};
 use mrbp_node::{ConfigError, Event, Instant, Node, NodeConfig, RobotId};
 
 use crate::sensing::{observation, BlockedMemory, BLOCKED_HOLD_S};
@@ -97,9 +99,9 @@ impl<P: Copy + Eq + Ord> Robot<P> {
         self
     }
 
-    /// The robot sensed at `now`: its pose, whether it sees the goal, its latest scan. The
-    /// node gets an observation when one is due.
-    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
+    /// The robot sensed at `now`: its pose, the goals it sees, its latest scan. The node
+    /// gets an observation when one is due.
+    pub fn sense(&mut self, now: Instant, pose: Pose, goals: &GoalsInView, scan: &LaserScan) {
         let now_us = now.as_micros();
         if now_us < self.next_observe_us {
             return;
@@ -111,13 +113,13 @@ impl<P: Copy + Eq + Ord> Robot<P> {
             &self.model,
             previous,
             pose,
-            goal_seen,
+            goals.clone(),
             scan,
             &mut self.blocked,
             t,
         );
         let o = match &mut self.exploration {
-            Some(e) if goal_seen.is_none() && !self.node.hears_a_chain() => {
+            Some(e) if goals.is_empty() && !self.node.hears_a_chain() => {
                 e.look_from(&self.model, pose.position());
                 // Where lower-numbered neighbours are heading will be seen by them.
                 let me = self.node.id();
@@ -128,11 +130,7 @@ impl<P: Copy + Eq + Ord> Robot<P> {
                     .collect();
                 o.exploring(e.factor_beside(&self.model, &others))
             }
-            _ => match self
-                .node
-                .chain_beyond_range()
-                .filter(|_| goal_seen.is_none())
-            {
+            _ => match self.node.chain_beyond_range().filter(|_| goals.is_empty()) {
                 Some(place) => o.exploring(self.rally_toward(place)),
                 None => o,
             },

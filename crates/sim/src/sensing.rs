@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use mrbp_cos::{ChainOfSight, CosObservation, LocationId, Point};
+use mrbp_cos::{ChainOfSight, CosObservation, GoalsInView, LocationId, Point};
 
 use crate::world::{LaserScan, Pose};
 
@@ -25,7 +25,7 @@ const BODY_KEEP_OUT_M: f64 = 0.45;
 /// Seconds a location the laser ruled out stays ruled out ([`BlockedMemory`]).
 pub const BLOCKED_HOLD_S: f64 = 3.0;
 
-/// The node's observation: where the robot is, which goal it sees, and the locations
+/// The node's observation: where the robot is, which goals it sees, and the locations
 /// its laser finds occupied now or found occupied in the last [`BLOCKED_HOLD_S`] (`memory`,
 /// one per robot, at time `t_s`). The geodesic distances of the `previous` observation are
 /// reused when the robot has not moved since.
@@ -33,13 +33,13 @@ pub fn observation(
     model: &ChainOfSight,
     previous: Option<&CosObservation>,
     pose: Pose,
-    goal_seen: Option<u32>,
+    goals: GoalsInView,
     scan: &LaserScan,
     memory: &mut BlockedMemory,
     t_s: f64,
 ) -> CosObservation {
     let blocked = memory.remember(t_s, blocked_locations(model, pose, scan));
-    model.observe_after(previous, pose.position(), goal_seen, blocked)
+    model.observe_after(previous, pose.position(), goals, blocked)
 }
 
 /// The locations one robot's laser ruled out recently. A robot beside a body sees a

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use mrbp_cos::chain;
-use mrbp_sim::trial::{run_trial, Method, TrialOptions, TrialOutcome};
+use mrbp_sim::trial::{run_trial, EventKind, Method, TrialOptions, TrialOutcome};
 use mrbp_sim::{Scenario, ScenarioError};
 
 fn shipped(name: &str) -> PathBuf {
@@ -96,4 +96,62 @@ fn a_scenario_with_both_goal_and_goals_or_a_goal_in_a_wall_names_the_field() {
     // The floor's outer wall is at x = 0.
     let in_wall = write("wall.toml", "goals = [[13.0, 15.0], [0.05, 10.0]]");
     assert_eq!(field_of(&in_wall), "goals[1]");
+}
+
+/// Two goals 4.2 m apart, robot 1 placed where the second goal's chain meets it: it sees both
+/// goals, and robot 0, which sees the first, stands nearer the start. Seeds 0-9 (chosen
+/// before they were run): robot 1 serves the second goal, and the tree stands in every one.
+/// (When a robot's sensing named only the first goal in view, robot 1 was outranked as the
+/// first goal's root, the second goal had no root, and 5 of these 10 trials failed.)
+#[test]
+fn a_root_that_sees_two_goals_serves_the_one_no_better_root_serves_in_ten_seeds() {
+    let path = shipped("two-goals-in-one-view.toml");
+    let first = Scenario::load(&path, Some(0)).unwrap();
+    let seer = first.poses[1].position();
+    for goal in &first.goals {
+        assert!(mrbp_cos::sees(
+            &first.map,
+            seer,
+            *goal,
+            first.mrbp.sight_range
+        ));
+    }
+    let outcomes: Vec<(Scenario, TrialOutcome)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..2u64)
+            .map(|half| {
+                let path = &path;
+                scope.spawn(move || {
+                    (0..10u64)
+                        .filter(|seed| seed % 2 == half)
+                        .map(|seed| {
+                            let s = Scenario::load(path, Some(seed)).unwrap();
+                            let outcome = run(&s, Method::Mrbp);
+                            (s, outcome)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("the seeds ran"))
+            .collect()
+    });
+    assert_eq!(outcomes.len(), 10);
+    for (s, outcome) in &outcomes {
+        let report = &outcome.report;
+        assert!(report.success, "seed {}: {report:?}", s.seed);
+        assert!(report.chain_at_end, "seed {}", s.seed);
+        assert!(links_every_goal(s, outcome), "seed {}", s.seed);
+        assert!(report.counts.idle_team_s <= 30.0, "seed {}", s.seed);
+        // Robot 1 became a root at once and stayed one.
+        let roles: Vec<Option<u32>> = (outcome.records.events.iter())
+            .filter(|e| e.robot == Some(1))
+            .filter_map(|e| match e.what {
+                EventKind::Role { stage, .. } => Some(stage),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(roles, vec![Some(0)], "seed {}", s.seed);
+    }
 }

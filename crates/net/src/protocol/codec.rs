@@ -9,8 +9,9 @@ pub const MAGIC: [u8; 2] = *b"MW";
 /// The protocol version this build speaks (2: a `stuck` event names its recovery; 3: the
 /// world decides kills itself, and no datagram can order one; 4: every datagram carries its
 /// sender's epoch and sequence number, and a tag under the team key when there is one; 5: a
-/// sensing names which goal the robot sees, not only whether it sees one).
-pub const VERSION: u8 = 5;
+/// sensing names which goal the robot sees, not only whether it sees one; 6: every goal it
+/// sees, not only the first).
+pub const VERSION: u8 = 6;
 /// Bytes before the message: magic, version, epoch, sequence number.
 pub const HEADER_LEN: usize = 2 + 1 + 4 + 8;
 
@@ -157,7 +158,7 @@ mod tests {
                 range_max: 8.0,
                 ranges: vec![8.0; 181],
             }),
-            goal_seen: Some(1),
+            goals_seen: [0, 1].into_iter().collect(),
         }
     }
 

@@ -1,5 +1,6 @@
 //! The messages of the world protocol (see the table in [`super`]).
 
+use mrbp_cos::GoalsInView;
 use mrbp_node::Counters;
 use mrbp_sim::nav::Recovery;
 use mrbp_sim::trial::EventKind;
@@ -68,9 +69,9 @@ pub enum ToRobot {
         pose: [f64; 3],
         /// A laser sweep, when one is due (10 Hz sim).
         scan: Option<Scan>,
-        /// Which goal the robot sees, its index in the scenario's goals (judged with the
-        /// scan; `None`: it sees none).
-        goal_seen: Option<u32>,
+        /// The goals the robot sees, their indices in the scenario's goals (judged with the
+        /// scan; empty: it sees none, or no scan is due).
+        goals_seen: GoalsInView,
     },
     /// Relay mode: an MRBP datagram the radio delivered.
     Deliver {

@@ -2,6 +2,7 @@
 //! sites), or its CBBA agent. All are sans-IO and take the same inputs (sensing, datagrams,
 //! time); the process drives each the same way.
 
+use mrbp_cos::GoalsInView;
 use mrbp_node::{Counters, Destination, Instant, Transmit};
 use mrbp_sim::cbba_robot::CbbaRobot;
 use mrbp_sim::node_robot::NodeRobot;
@@ -50,11 +51,11 @@ impl Allocator {
     }
 
     /// The robot sensed at `now`.
-    pub fn sense(&mut self, now: Instant, pose: Pose, goal_seen: Option<u32>, scan: &LaserScan) {
+    pub fn sense(&mut self, now: Instant, pose: Pose, goals: &GoalsInView, scan: &LaserScan) {
         match self {
             Allocator::Mrbp(robot) => {
                 if robot.observation_due(now) {
-                    robot.sense(now, pose, goal_seen, scan);
+                    robot.sense(now, pose, goals, scan);
                 }
             }
             Allocator::Cbba { bidder, .. } => bidder.sense(now, pose.position()),

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant as WallInstant};
 
 use mrbp_cbba::AgentConfig;
 use mrbp_cos::chain_the_team_spans;
-use mrbp_cos::{ChainOfSight, GridMap, Point};
+use mrbp_cos::{ChainOfSight, GoalsInView, GridMap, Point};
 use mrbp_node::wire::{ReplayWindow, TeamKey};
 use mrbp_node::{Destination, RobotId};
 use mrbp_sim::cbba_robot::CbbaRobot;
@@ -150,7 +150,10 @@ struct RobotProcess {
     /// The map and the robots' radius, to tell robots from walls in a scan.
     map: GridMap,
     radius_m: f64,
-    goal_seen: Option<u32>,
+    /// The goals the last scan showed, and how many goals the scenario has (a sensing that
+    /// names another is malformed).
+    goals_seen: GoalsInView,
+    goals: usize,
     /// Where the world last put this robot, where its routes are planned from.
     position: Point,
     next_status_us: u64,
@@ -205,7 +208,8 @@ impl RobotProcess {
             seen_beams: SeenCache::default(),
             map: scenario.map.clone(),
             radius_m: world.radius_m,
-            goal_seen: None,
+            goals_seen: GoalsInView::none(),
+            goals: scenario.goals.len(),
             position: scenario
                 .poses
                 .get(config.id as usize)
@@ -368,12 +372,12 @@ impl RobotProcess {
                 time_us,
                 pose,
                 scan,
-                goal_seen,
+                goals_seen,
             } => self.sense(
                 time_us,
                 Pose::new(pose[0], pose[1], pose[2]),
                 scan,
-                goal_seen,
+                goals_seen,
             ),
             ToRobot::Deliver { from, payload } => self.mrbp_datagram(Peer::Robot(from), &payload),
             ToRobot::Shutdown { token } => match (&self.config.control_token, token) {
@@ -389,13 +393,13 @@ impl RobotProcess {
         time_us: u64,
         pose: Pose,
         scan: Option<crate::protocol::Scan>,
-        goal_seen: Option<u32>,
+        goals_seen: GoalsInView,
     ) {
         if !self.phase.fresh(time_us) {
             // An older sensing overtaken by a newer one: the clock never goes back.
             return;
         }
-        if !pose.is_finite() {
+        if !pose.is_finite() || !goals_seen.all_below(self.goals) {
             self.link.refuse_malformed();
             return;
         }
@@ -412,14 +416,14 @@ impl RobotProcess {
             let beams = &mut self.seen_beams;
             self.seen = robots_seen_reusing(&self.map, pose, &scan, self.radius_m, beams);
             self.scan = Some(scan);
-            self.goal_seen = goal_seen;
+            self.goals_seen = goals_seen;
         }
         let Some(scan) = self.scan.clone() else {
             self.tell_world(&ToWorld::Drive { v: 0.0, w: 0.0 });
             return;
         };
         if let Phase::Running { allocator, .. } = &mut self.phase {
-            allocator.sense(now, pose, self.goal_seen, &scan);
+            allocator.sense(now, pose, &self.goals_seen, &scan);
             self.drain();
         }
         let t = time_us as f64 * 1e-6;

@@ -4,7 +4,7 @@ use std::net::{SocketAddr, UdpSocket};
 use std::sync::Arc;
 use std::time::{Duration, Instant as WallInstant};
 
-use mrbp_cos::{ChainOfSight, Point};
+use mrbp_cos::{ChainOfSight, GoalsInView, Point};
 use mrbp_node::wire::TeamKey;
 use mrbp_sim::radio::{self, Radio};
 use mrbp_sim::trial::{Counts, Measurement, Progress, SAMPLE_PERIOD_S};
@@ -377,9 +377,10 @@ impl<'a> WorldServer<'a> {
             let sense = ToRobot::Sense {
                 time_us: self.world.time_us(),
                 pose: [p.x, p.y, p.theta],
-                goal_seen: scan_due
-                    .then(|| self.world.goal_seen(i, &self.scenario.goals))
-                    .flatten(),
+                goals_seen: match scan_due {
+                    true => self.world.goals_seen(i, &self.scenario.goals),
+                    false => GoalsInView::none(),
+                },
                 scan,
             };
             let len = self.send(i, &sense);

@@ -357,7 +357,7 @@ impl<'a> Trial<'a> {
             return;
         }
         let pose = self.world.pose(i);
-        let goal_seen = self.world.goal_seen(i, &self.scenario.goals);
+        let goals = self.world.goals_seen(i, &self.scenario.goals);
         let fresh;
         let scan = match self.fleet.scan(i) {
             Some(scan) => scan,
@@ -366,7 +366,7 @@ impl<'a> Trial<'a> {
                 &fresh
             }
         };
-        self.robots[i].sense(now, pose, goal_seen, scan);
+        self.robots[i].sense(now, pose, &goals, scan);
     }
 
     fn handle_node_events(&mut self, t: f64) {

@@ -5,7 +5,7 @@ use super::body::Body;
 use super::clearance::clearance;
 use super::laser::{sweep_reusing, LaserScan, SweepCache};
 use super::{wrap_angle, Pose, RayCaster, VelocityCommand, WorldConfig, WorldError};
-use mrbp_cos::{GridMap, Point};
+use mrbp_cos::{GoalsInView, GridMap, Point};
 use std::sync::Arc;
 
 /// Bodies that drive and collide on an occupancy grid. Robots are indexed
@@ -218,9 +218,11 @@ impl World {
         mrbp_cos::sees(&self.map, from, goal, self.config.sight_range_m)
     }
 
-    /// The index of the first of `goals` robot `i` [`sees`](Self::sees), if any.
-    pub fn goal_seen(&self, i: usize, goals: &[Point]) -> Option<u32> {
-        (0..goals.len() as u32).find(|&k| self.sees(i, goals[k as usize]))
+    /// The indices of the `goals` robot `i` [`sees`](Self::sees).
+    pub fn goals_seen(&self, i: usize, goals: &[Point]) -> GoalsInView {
+        (0..goals.len() as u32)
+            .filter(|&k| self.sees(i, goals[k as usize]))
+            .collect()
     }
 
     // ---- commands ----
