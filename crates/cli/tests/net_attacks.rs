@@ -190,9 +190,14 @@ fn malformed_forged_and_replayed_datagrams_at_a_robot_and_the_world_are_counted_
     assert!(dropped("BadTag") >= 6, "{net:#}");
     assert!(dropped("Replayed") >= 5, "{net:#}");
     assert!(dropped("OldEpoch") >= 3, "{net:#}");
-    // Still working: it kept talking with its team, which heard it.
-    let sent = net["advice_sent"].as_u64().unwrap_or(0) + net["shares_sent"].as_u64().unwrap_or(0);
-    assert!(sent > 5, "{net:#}");
+    // Still working: it beaconed twice a second for the 30 s, and at every message period
+    // (1 s) it either sent its team what they had not heard or withheld what they
+    // acknowledged (acknowledged quiet): a settled root sends little.
+    let count = |field: &str| net[field].as_u64().unwrap_or(0);
+    let sent = count("advice_sent") + count("shares_sent");
+    assert!(sent >= 1, "{net:#}");
+    assert!(sent + count("messages_withheld") >= 20, "{net:#}");
+    assert!(count("beacons_sent") >= 50, "{net:#}");
     // Robot 0 sees the goal: a root takes no advice, but its team shares beliefs with it.
     let heard =
         net["advice_received"].as_u64().unwrap_or(0) + net["shares_received"].as_u64().unwrap_or(0);

@@ -94,6 +94,7 @@ fn status_json(s: &RobotStatus) -> Value {
         "beacons_sent": s.node.beacons_sent,
         "advice_sent": s.node.advice_sent,
         "shares_sent": s.node.shares_sent,
+        "messages_withheld": s.node.messages_withheld,
         "beacons_received": s.node.beacons_received,
         "advice_received": s.node.advice_received,
         "shares_received": s.node.shares_received,
