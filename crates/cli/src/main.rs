@@ -2,7 +2,7 @@
 //!
 //! Arguments are parsed into plain structs here; each subcommand's module resolves them into
 //! checked configuration and runs. An error (bad input, or an I/O failure) is reported with
-//! its whole chain of causes and exit code 2; a run that completed but failed its criterion
+//! its whole chain of causes, each clause said once ([`error_message`]), and exit code 2; a run that completed but failed its criterion
 //! (`sim` whose chain never stood, `plan` whose allocations never formed one) exits 1.
 
 use std::process::ExitCode;
@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod base64;
+mod error_message;
 mod experiment;
 mod fig4;
 mod infer;
@@ -26,41 +27,49 @@ mod sim;
 mod view;
 mod world;
 
-/// Multi-Robot Belief Propagation.
+/// Multi-Robot Belief Propagation: robots that decide for themselves, by loopy belief
+/// propagation over their neighbours' advice, where to stand so that they form a chain of
+/// sight between a start and a goal.
 #[derive(Debug, Parser)]
-#[command(name = "mrbp", version, about)]
+#[command(
+    name = "mrbp",
+    version,
+    about = "Multi-Robot Belief Propagation: robots form a chain of sight between a start and a goal, in a simulated world or as processes over UDP",
+    long_about = None,
+    after_help = "Start with `mrbp demo`, then `mrbp view runs/demo`; `mrbp scenario new` puts a start and a goal on your own map."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
+/// The subcommands, in the order `--help` lists them: the README's first two, then a run,
+/// many runs, the networked ones, and the files they read.
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Loopy belief propagation on a UAI MARKOV model; writes its marginals in MAR format.
-    Infer(infer::InferArgs),
+    /// The main job: five robots on the shipped floor (scenarios/paper-3.toml) into runs/demo.
+    Demo(sim::DemoArgs),
+    /// A web page that replays a run folder: robots, chain, beliefs, a timeline.
+    View(view::ViewArgs),
+    /// One scenario played out in the simulated world; writes a run folder.
+    Sim(sim::SimArgs),
     /// MRBP on a scenario's initial positions, without motion; writes plan.json and pictures.
     Plan(plan::PlanArgs),
-    /// A scenario played out in the simulated world; writes a run folder.
-    Sim(sim::SimArgs),
-    /// The main job: the shipped scenario `scenarios/paper-3.toml` on the shipped floor.
-    Demo(sim::DemoArgs),
-    /// The world server robot processes connect to over UDP (bodies, sensing, radio relay).
+    /// Every trial of a suite in parallel; writes results.csv, summary.json and report.md.
+    Experiment(experiment::ExperimentArgs),
+    /// Rebuilds a suite's report from its results.csv, or merges the folders of its shards.
+    Report(report::ReportArgs),
+    /// The world server and one process per robot over UDP on loopback; writes a run folder.
+    Launch(launch::LaunchArgs),
+    /// The world server alone, that robot processes connect to (bodies, sensing, radio).
     World(world::WorldArgs),
     /// One robot as its own process: its MRBP node and navigation over UDP.
     Robot(robot::RobotArgs),
-    /// The world and one process per robot on loopback; writes a run folder like `sim`'s
-    /// (run.json, poses.csv, events.jsonl, run.png; no GIF or belief picture).
-    Launch(launch::LaunchArgs),
-    /// Every trial of a suite (scenarios x seeds x grids x methods, fault trials) in
-    /// parallel; writes results.csv, summary.json and report.md with plots.
-    Experiment(experiment::ExperimentArgs),
-    /// Rebuilds an experiment's summary.json, report.md and plots from its results.csv.
-    Report(report::ReportArgs),
-    /// Serves a web page that replays a run folder: robots, chain, beliefs, a timeline.
-    View(view::ViewArgs),
-    /// Maps: `mrbp map generate` writes a realistic floor drawn from a seed.
+    /// Loopy belief propagation on a UAI MARKOV model; writes its marginals in MAR format.
+    Infer(infer::InferArgs),
+    /// Maps: `map generate` draws a realistic floor from a seed.
     Map(map::MapArgs),
-    /// Scenarios: `mrbp scenario draw` places start, goal and team on a map.
+    /// Scenarios: `scenario new` on your map from a start and a goal, `scenario draw` from a seed.
     Scenario(scenario::ScenarioArgs),
 }
 
@@ -96,7 +105,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", error_message::said_once(&err));
             ExitCode::from(2)
         }
     }

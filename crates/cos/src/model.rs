@@ -51,12 +51,12 @@ pub enum CosError {
         radius_m: f64,
     },
     /// The `psi` cache could not be written.
-    #[error("cannot write the psi cache {path}: {source}")]
+    #[error("cannot write the psi cache {path}: {cause}")]
     CacheWrite {
         /// The cache file.
         path: PathBuf,
         /// What failed.
-        source: io::Error,
+        cause: io::Error,
     },
     /// `psi` could not be stored as a kernel (more nonzeros than a `u32` addresses).
     #[error("psi: {0}")]
@@ -146,8 +146,10 @@ impl ChainOfSight {
                     None => {
                         let k =
                             build_psi(&map, &clearance, &lattice, start, &start_distance, &params)?;
-                        store(&path, &key, &k)
-                            .map_err(|source| CosError::CacheWrite { path, source })?;
+                        store(&path, &key, &k).map_err(|source| CosError::CacheWrite {
+                            path,
+                            cause: source,
+                        })?;
                         (k, PsiSource::Built)
                     }
                 }

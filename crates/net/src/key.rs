@@ -8,12 +8,12 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum KeyError {
     /// The file cannot be read.
-    #[error("cannot read the key file {file}: {source}")]
+    #[error("cannot read the key file {file}: {cause}")]
     Read {
         /// The file.
         file: PathBuf,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// Neither 32 bytes nor 64 hex digits.
     #[error("the key file {file} holds {len} bytes: a key is 32 raw bytes or 64 hex digits")]
@@ -37,7 +37,7 @@ pub enum KeyError {
 pub fn read_team_key(path: &Path) -> Result<[u8; 32], KeyError> {
     let bytes = std::fs::read(path).map_err(|source| KeyError::Read {
         file: path.to_owned(),
-        source,
+        cause: source,
     })?;
     parse_team_key(&bytes).map_err(|e| match e {
         KeyProblem::Length(len) => KeyError::Length {

@@ -27,6 +27,7 @@ pub mod radio;
 pub mod robot;
 mod scenario;
 mod scenario_draw;
+mod scenario_place;
 mod seed;
 pub mod sensing;
 pub mod site_robot;
@@ -46,4 +47,5 @@ pub use scenario::{
     TeamFile,
 };
 pub use scenario_draw::{draw_scenario, DrawError, DrawnScenario, ScenarioDraw};
+pub use scenario_place::{place_scenario, PlaceError, ScenarioPlace};
 pub use seed::derive_seed;

@@ -42,15 +42,18 @@ use crate::radio::RadioConfig;
 use crate::world::{clearance, Pose};
 
 /// A scenario could not be read or is impossible.
+///
+/// A variant that says its cause in its message holds it as `cause`, not as a `source()`:
+/// printed with its chain of sources, the cause would be said twice.
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{file}: {source}")]
+    #[error("{file}: {cause}")]
     Read {
         /// The scenario file.
         file: PathBuf,
         /// Why it could not be read.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The file is not valid TOML or does not have the scenario's keys (with line and column).
     #[error("{file}: {message}")]
@@ -61,12 +64,12 @@ pub enum ScenarioError {
         message: String,
     },
     /// The map named by `map` could not be loaded.
-    #[error("{file}: field `map`: {source}")]
+    #[error("{file}: field `map`: {cause}")]
     Map {
         /// The scenario file.
         file: PathBuf,
         /// Why the map failed to load.
-        source: MapError,
+        cause: MapError,
     },
     /// A field has a value that cannot work on this map.
     #[error("{file}: field `{field}`: {reason}")]
@@ -237,7 +240,7 @@ impl ScenarioSource {
     pub fn read(path: &Path) -> Result<Self, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
             file: path.to_owned(),
-            source,
+            cause: source,
         })?;
         let file: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Syntax {
             file: path.to_owned(),
@@ -245,7 +248,7 @@ impl ScenarioSource {
         })?;
         let map = load_map(&map_file(path, &file)).map_err(|source| ScenarioError::Map {
             file: path.to_owned(),
-            source,
+            cause: source,
         })?;
         Ok(Self {
             path: path.to_owned(),
@@ -527,7 +530,7 @@ fn checked_sites(map: &GridMap, file: &ScenarioFile) -> Result<(), (String, Stri
     Ok(())
 }
 
-fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, String> {
+pub(crate) fn checked_point(map: &GridMap, [x, y]: [f64; 2], what: &str) -> Result<Point, String> {
     let p = Point::new(x, y);
     if !(x.is_finite() && y.is_finite()) {
         return Err("must be two finite numbers [x, y]".into());

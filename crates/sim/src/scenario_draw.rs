@@ -220,7 +220,7 @@ fn draw_start(
 
 /// The robots of `goal`'s minimal chain and where the one that sees the goal stands, when a
 /// body fits there.
-fn seer(model: &ChainOfSight, goal: Point, radius: f64) -> Option<(usize, Point)> {
+pub(crate) fn seer(model: &ChainOfSight, goal: Point, radius: f64) -> Option<(usize, Point)> {
     let chain = minimal_chain(model, &[goal])?;
     let at = model.lattice().point(*chain.last()?);
     // Written to the millimetre: the scenario's own check must accept that pose (a location
@@ -253,6 +253,6 @@ fn check_ranges(draw: &ScenarioDraw) -> Result<(), DrawError> {
     Ok(())
 }
 
-fn heading(from: Point, to: Point) -> f64 {
+pub(crate) fn heading(from: Point, to: Point) -> f64 {
     (to.y - from.y).atan2(to.x - from.x)
 }

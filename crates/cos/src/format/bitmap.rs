@@ -21,6 +21,6 @@ pub fn load_bitmap(path: &Path, resolution: f64, origin: Point) -> Result<GridMa
     )
     .map_err(|source| MapError::Grid {
         path: path.to_path_buf(),
-        source,
+        cause: source,
     })
 }

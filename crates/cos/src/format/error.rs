@@ -8,15 +8,18 @@ use thiserror::Error;
 use crate::GridError;
 
 /// A map file could not be read or written.
+///
+/// A variant that says its cause in its message holds it as `cause`, not as a `source()`:
+/// printed with its chain of sources, the cause would be said twice.
 #[derive(Debug, Error)]
 pub enum MapError {
     /// The file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// What failed.
-        source: io::Error,
+        cause: io::Error,
     },
     /// The extension names no map format this crate reads.
     #[error("{path}: unknown map format (expected .yaml, .yml or .map)")]
@@ -67,11 +70,11 @@ pub enum MapError {
         message: String,
     },
     /// The cells do not form a valid grid.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Grid {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: GridError,
+        cause: GridError,
     },
 }

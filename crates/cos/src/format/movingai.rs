@@ -12,7 +12,7 @@ use crate::{GridMap, Point};
 pub fn load_movingai(path: &Path) -> Result<GridMap, MapError> {
     let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
-        source,
+        cause: source,
     })?;
     parse_movingai(path, &text, 1.0, Point::default())
 }
@@ -80,6 +80,6 @@ pub fn parse_movingai(
     let cells: Vec<bool> = rows.into_iter().rev().flatten().collect();
     GridMap::new(width, height, resolution, origin, cells).map_err(|source| MapError::Grid {
         path: path.to_path_buf(),
-        source,
+        cause: source,
     })
 }

@@ -51,12 +51,12 @@ enum Mode {
 pub fn load_ros(path: &Path) -> Result<GridMap, MapError> {
     let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
-        source,
+        cause: source,
     })?;
     parse_ros(path, &text, |image| {
         std::fs::read(image).map_err(|source| MapError::Io {
             path: image.to_path_buf(),
-            source,
+            cause: source,
         })
     })
 }
@@ -97,7 +97,7 @@ pub fn parse_ros(
     let (w, h) = (img.width() as usize, img.height() as usize);
     GridMap::new(w, h, yaml.resolution, origin, occupied).map_err(|source| MapError::Grid {
         path: image_path,
-        source,
+        cause: source,
     })
 }
 
@@ -176,7 +176,7 @@ fn resolve(yaml: &Path, image: &str) -> PathBuf {
 pub(crate) fn open_image(path: &Path) -> Result<DynamicImage, MapError> {
     let bytes = std::fs::read(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
-        source,
+        cause: source,
     })?;
     decode_image(path, &bytes)
 }

@@ -74,7 +74,10 @@ pub fn save_ros_as(map: &GridMap, yaml_path: &Path, image: RosImage) -> Result<(
     );
     let io = |path: &Path| {
         let path = path.to_path_buf();
-        move |source| MapError::Io { path, source }
+        move |source| MapError::Io {
+            path,
+            cause: source,
+        }
     };
     std::fs::write(&pgm_path, pgm).map_err(io(&pgm_path))?;
     std::fs::write(yaml_path, yaml).map_err(io(yaml_path))

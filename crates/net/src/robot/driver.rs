@@ -68,7 +68,7 @@ pub fn run_robot(
     }
     let socket = UdpSocket::bind(config.bind).map_err(|source| RobotError::Bind {
         addr: config.bind,
-        source,
+        cause: source,
     })?;
     let mut robot = RobotProcess::new(scenario, model, config, socket)?;
     robot.join()?;
@@ -296,7 +296,7 @@ impl RobotProcess {
             .set_read_timeout(Some(wait))
             .map_err(|source| RobotError::Io {
                 what: "setting the read timeout",
-                source,
+                cause: source,
             })?;
         if !self.receive_one(&mut buf)? {
             return Ok(());
@@ -331,7 +331,7 @@ impl RobotProcess {
             Err(e) if is_transient(&e) => Ok(false),
             Err(source) => Err(RobotError::Io {
                 what: "receiving",
-                source,
+                cause: source,
             }),
         }
     }
@@ -341,7 +341,7 @@ impl RobotProcess {
             .set_nonblocking(on)
             .map_err(|source| RobotError::Io {
                 what: "switching the socket's blocking",
-                source,
+                cause: source,
             })
     }
 

@@ -73,20 +73,20 @@ pub struct RobotConfig {
 #[derive(Debug, Error)]
 pub enum RobotError {
     /// The socket could not be bound.
-    #[error("cannot bind {addr}: {source}")]
+    #[error("cannot bind {addr}: {cause}")]
     Bind {
         /// The address.
         addr: SocketAddr,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The socket failed.
-    #[error("socket error while {what}: {source}")]
+    #[error("socket error while {what}: {cause}")]
     Io {
         /// What the robot was doing.
         what: &'static str,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The node refused its configuration.
     #[error("node configuration: {0}")]

@@ -69,20 +69,20 @@ pub struct WorldConfig {
 #[derive(Debug, Error)]
 pub enum WorldServerError {
     /// The socket could not be bound.
-    #[error("cannot bind {addr}: {source}")]
+    #[error("cannot bind {addr}: {cause}")]
     Bind {
         /// The address.
         addr: SocketAddr,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The socket failed.
-    #[error("socket error while {what}: {source}")]
+    #[error("socket error while {what}: {cause}")]
     Io {
         /// What the world was doing.
         what: &'static str,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The time scale is outside [`crate::MIN_TIME_SCALE`]..=[`crate::MAX_TIME_SCALE`].
     #[error("time scale {0} is outside {min}..={max}", min = crate::MIN_TIME_SCALE, max = crate::MAX_TIME_SCALE)]

@@ -69,7 +69,7 @@ impl<'a> WorldServer<'a> {
         )?;
         let socket = UdpSocket::bind(config.listen).map_err(|source| WorldServerError::Bind {
             addr: config.listen,
-            source,
+            cause: source,
         })?;
         let wc = world.config();
         let scan_period = (1.0 / (wc.laser.rate_hz * wc.dt_s)).round().max(1.0) as u64;
@@ -99,7 +99,7 @@ impl<'a> WorldServer<'a> {
             .local_addr()
             .map_err(|source| WorldServerError::Io {
                 what: "reading the local address",
-                source,
+                cause: source,
             })
     }
 
@@ -195,7 +195,7 @@ impl<'a> WorldServer<'a> {
                 .set_read_timeout(Some(wait))
                 .map_err(|source| WorldServerError::Io {
                     what: "setting the read timeout",
-                    source,
+                    cause: source,
                 })?;
             match self.socket.recv_from(&mut buf) {
                 Ok((n, from)) => {
@@ -206,7 +206,7 @@ impl<'a> WorldServer<'a> {
                 Err(source) => {
                     return Err(WorldServerError::Io {
                         what: "receiving",
-                        source,
+                        cause: source,
                     })
                 }
             }

@@ -37,15 +37,18 @@ pub use suite::{GridFile, Suite, SuiteFault, SuiteFile};
 pub use summary::{Figures, GroupFigures, OursFigures, PaperFigures, Stats, Summary, PAPER};
 
 /// A suite, a trial's scenario or a results file is not usable.
+///
+/// A variant that says its cause in its message holds it as `cause`, not as a `source()`:
+/// printed with its chain of sources, the cause would be said twice.
 #[derive(Debug, Error)]
 pub enum ExperimentError {
     /// A file could not be read.
-    #[error("{file}: {source}")]
+    #[error("{file}: {cause}")]
     Read {
         /// The file.
         file: PathBuf,
         /// Why it could not be read.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The suite is not valid TOML or has keys a suite does not have.
     #[error("{file}: {message}")]

@@ -121,7 +121,7 @@ impl Suite {
     pub fn load(path: &Path) -> Result<Self, ExperimentError> {
         let text = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
             file: path.to_owned(),
-            source,
+            cause: source,
         })?;
         Self::parse(path, &text)
     }
