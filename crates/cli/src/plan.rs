@@ -87,7 +87,13 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
                 .map(|(_, &p)| p)
                 .collect();
             let name = format!("beliefs-{}.png", snapshot.robot);
-            save_beliefs(&model, snapshot, &others, &dir.path(&name))?;
+            save_beliefs(
+                &model,
+                snapshot,
+                "after the plan",
+                &others,
+                &dir.path(&name),
+            )?;
         }
     }
     let report = &result.report;

@@ -10,7 +10,9 @@ use std::time::Duration;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use mrbp_cos::Point;
-use mrbp_sim::trial::{run_trial, Method, Task, TrialOptions, TrialOutcome, SAMPLE_PERIOD_S};
+use mrbp_sim::trial::{
+    run_trial, BeliefPick, Method, Task, TrialOptions, TrialOutcome, SAMPLE_PERIOD_S,
+};
 use mrbp_sim::{Fault, Scenario};
 
 use crate::fig4::save_beliefs;
@@ -97,7 +99,7 @@ pub fn demo(args: DemoArgs) -> anyhow::Result<ExitCode> {
         speed: None,
     })?;
     eprintln!(
-        "pictures: {} (the run), {} (animated), {} (robot 0's belief, as the paper's Fig. 4)",
+        "pictures: {} (the run), {} (animated), {} (a recruit's evidence, advice and belief, as the paper's Fig. 4)",
         args.out.join("run.png").display(),
         args.out.join("run.gif").display(),
         args.out.join("beliefs.png").display()
@@ -135,6 +137,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<ExitCode> {
         frame_period_s,
         belief_period_s: (picture || args.live.view || args.mcap).then_some(BELIEF_PERIOD_S),
         method: args.method,
+        belief_pick: BeliefPick::Recruit,
         ..TrialOptions::default()
     };
     let title = format!("{} seed {} (live)", args.scenario.display(), scenario.seed);
@@ -266,14 +269,26 @@ fn render(
     gif.finish(&dir.path("run.gif"))?;
 
     if let Some(snapshot) = &outcome.belief {
-        let others: Vec<Point> = outcome
-            .report
-            .robots
+        // The others where they stood when the belief was taken (the frame nearest it), or
+        // at the end when no frame was recorded.
+        let t = outcome.belief_at_s;
+        let frame = outcome
+            .records
+            .frames
             .iter()
-            .filter(|r| r.id != snapshot.robot)
-            .map(|r| Point::new(r.final_pose[0], r.final_pose[1]))
-            .collect();
-        save_beliefs(model, snapshot, &others, &dir.path("beliefs.png"))?;
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()));
+        let others: Vec<Point> = match frame {
+            Some(frame) => (frame.poses.iter().enumerate())
+                .filter(|&(i, _)| i != snapshot.robot as usize && frame.alive[i])
+                .map(|(_, &(p, _))| p)
+                .collect(),
+            None => (outcome.report.robots.iter())
+                .filter(|r| r.id != snapshot.robot)
+                .map(|r| Point::new(r.final_pose[0], r.final_pose[1]))
+                .collect(),
+        };
+        let when = format!("at {t:.1} s");
+        save_beliefs(model, snapshot, &when, &others, &dir.path("beliefs.png"))?;
     }
     Ok(())
 }

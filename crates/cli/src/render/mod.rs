@@ -21,6 +21,8 @@ mod shapes;
 mod style;
 mod view;
 
+#[cfg(test)]
+pub use beliefs::panel_views;
 pub use beliefs::render_beliefs;
 pub use color::{robot_color, Rgb};
 pub use gif::GifRecorder;

@@ -34,5 +34,5 @@ pub use record::{ChainAt, ChainChange, EventKind, Frame, PoseLog, RunEvent};
 pub use report::{Counts, RobotReport, RunMeasures, RunReport, Task};
 pub use victim::cut_vertex_victim;
 
-pub use runner::{run_trial, Progress, TrialError, TrialOptions, TrialOutcome};
+pub use runner::{run_trial, BeliefPick, Progress, TrialError, TrialOptions, TrialOutcome};
 pub use stuck_spells::StuckSpells;

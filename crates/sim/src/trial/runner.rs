@@ -63,8 +63,8 @@ pub struct TrialOptions {
     pub observe_period_s: f64,
     /// Seconds between two animation frames; `None` records none.
     pub frame_period_s: Option<f64>,
-    /// The robot whose belief is kept at the end (the paper's Fig. 4).
-    pub belief_robot: usize,
+    /// Whose belief is kept for the paper's Fig. 4, and when.
+    pub belief_pick: BeliefPick,
     /// Seconds between two samples of every live robot's beliefs (`beliefs.jsonl`, for the
     /// viewer); `None` records none.
     pub belief_period_s: Option<f64>,
@@ -77,11 +77,22 @@ impl Default for TrialOptions {
         Self {
             observe_period_s: 0.5,
             frame_period_s: Some(1.0),
-            belief_robot: 0,
+            belief_pick: BeliefPick::AtEnd(0),
             belief_period_s: None,
             method: Method::Mrbp,
         }
     }
+}
+
+/// Whose belief a trial keeps for the paper's Fig. 4 ([`TrialOutcome::belief`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BeliefPick {
+    /// This robot's, at the end of the run.
+    AtEnd(usize),
+    /// Once a chain has formed, the member nearest the goal after the root that holds advice,
+    /// at the first step it does (the root sees the goal and is advised by no one); robot 0's
+    /// at the end when no member ever does.
+    Recruit,
 }
 
 /// Everything a finished trial produced.
@@ -91,8 +102,10 @@ pub struct TrialOutcome {
     pub report: RunReport,
     /// Poses, events, frames and paths.
     pub records: Records,
-    /// The chosen robot's belief at the end.
+    /// The chosen robot's belief ([`TrialOptions::belief_pick`]).
     pub belief: Option<BeliefSnapshot>,
+    /// Simulated seconds when [`Self::belief`] was taken.
+    pub belief_at_s: f64,
     /// Every live robot's beliefs at the belief period.
     pub beliefs: Vec<BeliefFrame>,
 }
@@ -155,6 +168,8 @@ struct Trial<'a> {
     /// Steps between two belief samples, when they are recorded.
     belief_every: Option<u64>,
     beliefs: Vec<BeliefFrame>,
+    /// The recruit's belief and the time it was taken, once [`BeliefPick::Recruit`] found it.
+    recruit_belief: Option<(f64, BeliefSnapshot)>,
     /// The copies due in the step being run (kept between steps for its room).
     due: Vec<radio::Delivery>,
 }
@@ -212,6 +227,7 @@ impl<'a> Trial<'a> {
         let mut trial = Self {
             belief_every,
             beliefs: Vec::new(),
+            recruit_belief: None,
             due: Vec::new(),
             scenario,
             options,
@@ -310,6 +326,31 @@ impl<'a> Trial<'a> {
         }
         self.measurement
             .after_step(&self.world, &fleet_step.world, self.messages);
+        self.pick_recruit_belief();
+    }
+
+    /// Under [`BeliefPick::Recruit`], once a chain has formed and until one is found: the
+    /// belief of the member nearest the goal after the root that holds advice.
+    fn pick_recruit_belief(&mut self) {
+        if self.options.belief_pick != BeliefPick::Recruit
+            || self.recruit_belief.is_some()
+            || !self.measurement.formed()
+        {
+            return;
+        }
+        let Some(chain) = self.measurement.chain() else {
+            return;
+        };
+        let t = self.world.time();
+        // The chain runs from the start to the goal: its last member is the root.
+        self.recruit_belief = chain.iter().rev().skip(1).find_map(|&i| {
+            let snapshot = self.robots.get(i)?.beliefs()?;
+            snapshot
+                .incoming
+                .iter()
+                .any(|(_, advice)| !advice.is_empty())
+                .then_some((t, snapshot))
+        });
     }
 
     /// CBBA's robots: each rescores from where it stands, keeps its timers, broadcasts its
@@ -440,14 +481,22 @@ impl<'a> Trial<'a> {
             self.counts,
         );
         report.messages_until_agreement = self.agreed_at;
-        let belief = self
-            .robots
-            .get(self.options.belief_robot)
-            .and_then(NodeRobot::beliefs);
+        let at_end = match self.options.belief_pick {
+            BeliefPick::AtEnd(robot) => robot,
+            BeliefPick::Recruit => 0,
+        };
+        let (belief_at_s, belief) = match self.recruit_belief.take() {
+            Some((t, snapshot)) => (t, Some(snapshot)),
+            None => (
+                self.world.time(),
+                self.robots.get(at_end).and_then(NodeRobot::beliefs),
+            ),
+        };
         TrialOutcome {
             report,
             records,
             belief,
+            belief_at_s,
             beliefs: self.beliefs,
         }
     }
