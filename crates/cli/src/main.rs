@@ -8,6 +8,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use tracing_subscriber::filter::Targets;
 
 mod base64;
 mod error_message;
@@ -74,14 +75,20 @@ enum Command {
 }
 
 /// The crates' `tracing` logs (dropped datagrams, failed sends, a node that cannot be built)
-/// go to standard error, filtered by `RUST_LOG` (`RUST_LOG=mrbp_net=debug`, say); warnings
-/// and errors when it is unset or does not parse.
+/// go to standard error, filtered by `RUST_LOG` as targets and levels (`RUST_LOG=mrbp_net=debug`,
+/// `RUST_LOG=info,mrbp_node=trace`); warnings and errors when it is unset or does not parse.
+/// (A `Targets` filter, not an `EnvFilter`: no span or field filters, and no regex engine in
+/// the build.)
 fn init_logging() {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
+    use tracing_subscriber::prelude::*;
+    let warn = || "warn".parse::<Targets>().expect("`warn` is a filter");
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .and_then(|text| text.parse::<Targets>().ok())
+        .unwrap_or_else(warn);
+    tracing_subscriber::registry()
+        .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr))
+        .with(filter)
         .init();
 }
 

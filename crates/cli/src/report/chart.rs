@@ -90,14 +90,26 @@ impl Chart {
         Ok(svg)
     }
 
-    /// Writes the chart as a PNG file.
+    /// Writes the chart as a PNG file: drawn into an RGB buffer, then encoded.
     pub fn save_png(&self, path: &Path) -> anyhow::Result<()> {
-        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
-        self.draw(&root)
-            .map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", self.title))?;
-        root.present()
-            .map_err(|e| anyhow::anyhow!("{e}"))
-            .with_context(|| format!("cannot write {}", path.display()))
+        let (w, h) = self.size();
+        let mut rgb = vec![0u8; w as usize * h as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            self.draw(&root)
+                .map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", self.title))?;
+            root.present()
+                .map_err(|e| anyhow::anyhow!("cannot finish `{}`: {e}", self.title))?;
+        }
+        image::save_buffer_with_format(
+            path,
+            &rgb,
+            w,
+            h,
+            image::ExtendedColorType::Rgb8,
+            image::ImageFormat::Png,
+        )
+        .with_context(|| format!("cannot write {}", path.display()))
     }
 
     /// Draws the chart on `root`.
