@@ -21,7 +21,8 @@
 //! let mut robot: NodeRobot<u32> =
 //!     NodeRobot::new(&model, Some(&sites), false, 0, config, Instant::ZERO, 0.5)?;
 //! let world = World::new(scenario.map.clone(), scenario.mrbp.world_config(), &scenario.poses)?;
-//! robot.sense(Instant::ZERO, world.pose(0), None, &world.scan(0));
+//! let no_goal = mrbp_cos::GoalsInView::none();
+//! robot.sense(Instant::ZERO, world.pose(0), &no_goal, &world.scan(0));
 //! // Alone, it takes a site: a place to drive to.
 //! let target = std::iter::from_fn(|| robot.poll_event())
 //!     .find_map(|e| match e { RobotEvent::Target(t) => t, _ => None });
