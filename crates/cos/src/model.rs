@@ -133,27 +133,13 @@ impl ChainOfSight {
             .ids()
             .map(|id| field.distance(lattice.cell(id)))
             .collect();
+        let build = || {
+            build_psi(&map, &clearance, &lattice, start, &start_distance, &params)
+                .map_err(CosError::from)
+        };
         let (psi, psi_source) = match cache_dir {
-            None => (
-                build_psi(&map, &clearance, &lattice, start, &start_distance, &params)?,
-                PsiSource::Built,
-            ),
-            Some(dir) => {
-                let key = cache_key(&map, start, &params);
-                let path = cache_path(dir, &key);
-                match load(&path, &key).filter(|k| k.rows() == lattice.len()) {
-                    Some(k) => (k, PsiSource::Cached),
-                    None => {
-                        let k =
-                            build_psi(&map, &clearance, &lattice, start, &start_distance, &params)?;
-                        store(&path, &key, &k).map_err(|source| CosError::CacheWrite {
-                            path,
-                            cause: source,
-                        })?;
-                        (k, PsiSource::Built)
-                    }
-                }
-            }
+            None => (build()?, PsiSource::Built),
+            Some(dir) => cached_psi(dir, cache_key(&map, start, &params), lattice.len(), build)?,
         };
         Ok(ChainOfSight {
             map,
@@ -298,6 +284,26 @@ impl ChainOfSight {
             _ => self.observe(position, goals, blocked),
         }
     }
+}
+
+/// `psi` from the cache file of `key` in `dir` when it is there, intact and of `rows` rows;
+/// else built by `build` and written there.
+fn cached_psi(
+    dir: &Path,
+    key: [u8; 32],
+    rows: usize,
+    build: impl FnOnce() -> Result<SparseKernel, CosError>,
+) -> Result<(SparseKernel, PsiSource), CosError> {
+    let path = cache_path(dir, &key);
+    if let Some(k) = load(&path, &key).filter(|k| k.rows() == rows) {
+        return Ok((k, PsiSource::Cached));
+    }
+    let k = build()?;
+    store(&path, &key, &k).map_err(|source| CosError::CacheWrite {
+        path,
+        cause: source,
+    })?;
+    Ok((k, PsiSource::Built))
 }
 
 impl AllocationModel for ChainOfSight {
